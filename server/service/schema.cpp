@@ -1,0 +1,104 @@
+#include "service/schema.hpp"
+
+#include <string>
+
+#include "service/store.hpp"
+
+namespace sphbim::service {
+
+namespace {
+
+// Migration 1: sweeps, the canonical scene of every point hash, points, results.
+//  - scenes and results are keyed by the point hash (canonical scene + engine version), so a
+//    result is shared by every sweep that contains its point and survives a sweep's deletion;
+//  - points reference their scene, so each result can be reproduced from the database alone;
+//  - a sweep's state is derived from its points' states and is never stored.
+constexpr std::string_view kMigration1 = R"sql(
+CREATE TABLE sweeps (
+  id               INTEGER PRIMARY KEY AUTOINCREMENT,
+  created_at       REAL    NOT NULL,
+  request          TEXT    NOT NULL,
+  spec             TEXT    NOT NULL,
+  axis_keys        TEXT    NOT NULL,
+  engine_version   TEXT    NOT NULL,
+  force            INTEGER NOT NULL DEFAULT 0 CHECK (force IN (0, 1)),
+  cancel_requested INTEGER NOT NULL DEFAULT 0 CHECK (cancel_requested IN (0, 1)),
+  idempotency_key  TEXT    UNIQUE,
+  total            INTEGER NOT NULL CHECK (total >= 0)
+) STRICT;
+
+CREATE TABLE scenes (
+  hash           TEXT PRIMARY KEY,
+  engine_version TEXT NOT NULL,
+  scene          TEXT NOT NULL
+) STRICT;
+
+CREATE TABLE points (
+  sweep_id    INTEGER NOT NULL REFERENCES sweeps (id) ON DELETE CASCADE,
+  idx         INTEGER NOT NULL,
+  hash        TEXT    NOT NULL REFERENCES scenes (hash),
+  parameters  TEXT    NOT NULL,
+  state       TEXT    NOT NULL
+              CHECK (state IN ('queued', 'running', 'done', 'failed', 'cancelled')),
+  attempts    INTEGER NOT NULL DEFAULT 0,
+  reused      INTEGER NOT NULL DEFAULT 0 CHECK (reused IN (0, 1)),
+  worker      TEXT,
+  claim_token INTEGER,
+  claimed_at  REAL,
+  finished_at REAL,
+  reason      TEXT,
+  PRIMARY KEY (sweep_id, idx)
+) STRICT;
+
+CREATE INDEX points_queued   ON points (sweep_id, idx) WHERE state = 'queued';
+CREATE INDEX points_by_state ON points (sweep_id, state, idx);
+CREATE INDEX points_finished ON points (sweep_id, finished_at);
+CREATE INDEX points_by_hash  ON points (hash);
+
+CREATE TABLE results (
+  hash           TEXT PRIMARY KEY REFERENCES scenes (hash),
+  engine_version TEXT NOT NULL,
+  result         TEXT NOT NULL,
+  computed_at    REAL NOT NULL,
+  seconds        REAL NOT NULL
+) STRICT;
+)sql";
+
+}  // namespace
+
+const std::vector<std::string_view>& schema_migrations() {
+  static const std::vector<std::string_view> migrations = {kMigration1};
+  return migrations;
+}
+
+int migrate(Connection& db) {
+  {
+    ImmediateTransaction tx(db);
+    db.exec(
+        "CREATE TABLE IF NOT EXISTS schema_migrations ("
+        " version INTEGER PRIMARY KEY, applied_at REAL NOT NULL) STRICT");
+    tx.commit();
+  }
+  const auto& migrations = schema_migrations();
+  const int known = static_cast<int>(migrations.size());
+  for (;;) {
+    ImmediateTransaction tx(db);
+    int version = 0;
+    {
+      Statement current(db, "SELECT coalesce(max(version), 0) FROM schema_migrations");
+      current.step();
+      version = static_cast<int>(current.int64(0));
+    }
+    if (version > known) {
+      throw SqliteError(SQLITE_ERROR, "the database has schema version " + std::to_string(version) +
+                                          "; this build knows up to " + std::to_string(known));
+    }
+    if (version == known) return version;
+    db.exec(std::string(migrations[static_cast<std::size_t>(version)]));
+    Statement record(db, "INSERT INTO schema_migrations (version, applied_at) VALUES (?1, ?2)");
+    record.bind(1, version + 1).bind(2, unix_now()).run();
+    tx.commit();
+  }
+}
+
+}  // namespace sphbim::service

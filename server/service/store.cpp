@@ -1,0 +1,521 @@
+#include "service/store.hpp"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <utility>
+
+#include "service/schema.hpp"
+
+namespace sphbim::service {
+
+namespace {
+
+constexpr const char* kPointStates[] = {"queued", "running", "done", "failed", "cancelled"};
+constexpr const char* kSweepStates[] = {"pending", "running", "done", "failed", "cancelled"};
+
+/// The window over which a sweep's throughput is measured.
+constexpr double kThroughputWindowSeconds = 60.0;
+/// Reused points marked done inside one claim transaction before it commits and starts over.
+constexpr int kReusePerTransaction = 512;
+
+SweepState derive_state(const StateCounts& c, std::int64_t attempts) {
+  if (c.queued + c.running > 0) {
+    return c.running == 0 && attempts == 0 ? SweepState::pending : SweepState::running;
+  }
+  if (c.cancelled > 0) return SweepState::cancelled;
+  if (c.failed > 0) return SweepState::failed;
+  return SweepState::done;
+}
+
+void require_sweep(Connection& db, std::int64_t sweep_id) {
+  Statement exists(db, "SELECT 1 FROM sweeps WHERE id = ?1");
+  if (!exists.bind(1, sweep_id).step()) {
+    throw NotFound("no sweep " + std::to_string(sweep_id));
+  }
+}
+
+}  // namespace
+
+const char* to_string(PointState state) {
+  return kPointStates[static_cast<int>(state)];
+}
+const char* to_string(SweepState state) {
+  return kSweepStates[static_cast<int>(state)];
+}
+
+std::optional<PointState> point_state_from_string(const std::string& text) {
+  for (int i = 0; i < 5; ++i) {
+    if (text == kPointStates[i]) return static_cast<PointState>(i);
+  }
+  return std::nullopt;
+}
+
+std::optional<SweepState> sweep_state_from_string(const std::string& text) {
+  for (int i = 0; i < 5; ++i) {
+    if (text == kSweepStates[i]) return static_cast<SweepState>(i);
+  }
+  return std::nullopt;
+}
+
+bool is_terminal(SweepState state) {
+  return state == SweepState::done || state == SweepState::failed || state == SweepState::cancelled;
+}
+
+double unix_now() {
+  using namespace std::chrono;
+  return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+Store::Store(std::string path, StoreOptions options) : path_(std::move(path)), options_(options) {
+  writer_ =
+      std::make_unique<Connection>(path_, OpenMode::read_write_create, options_.busy_timeout_ms);
+  migrate(*writer_);
+  // Claim tokens only need to differ between claims of one point; a random start keeps them
+  // distinct across restarts too.
+  std::random_device seed;
+  next_token_ = static_cast<std::int64_t>((std::uint64_t{seed()} << 20) & 0x7fffffffffffULL);
+}
+
+Store::~Store() = default;
+
+template <class F>
+auto Store::with_reader(F&& f) {
+  std::unique_ptr<Connection> connection;
+  {
+    std::lock_guard lock(readers_mutex_);
+    if (!idle_readers_.empty()) {
+      connection = std::move(idle_readers_.back());
+      idle_readers_.pop_back();
+    }
+  }
+  if (!connection) {
+    connection = std::make_unique<Connection>(path_, OpenMode::read_only, options_.busy_timeout_ms);
+  }
+  struct GiveBack {
+    Store& store;
+    std::unique_ptr<Connection>& connection;
+    ~GiveBack() {
+      std::lock_guard lock(store.readers_mutex_);
+      if (static_cast<int>(store.idle_readers_.size()) < store.options_.readers) {
+        store.idle_readers_.push_back(std::move(connection));
+      }
+    }
+  } give_back{*this, connection};
+  ReadTransaction tx(*connection);
+  return f(*connection);
+}
+
+int Store::schema_version() {
+  return with_reader([](Connection& db) {
+    Statement version(db, "SELECT coalesce(max(version), 0) FROM schema_migrations");
+    version.step();
+    return static_cast<int>(version.int64(0));
+  });
+}
+
+CreateOutcome Store::create_sweep(const NewSweep& sweep) {
+  std::lock_guard lock(writer_mutex_);
+  Connection& db = *writer_;
+  ImmediateTransaction tx(db);
+  if (sweep.idempotency_key) {
+    Statement existing(db, "SELECT id, request FROM sweeps WHERE idempotency_key = ?1");
+    if (existing.bind(1, *sweep.idempotency_key).step()) {
+      if (existing.text(1) != sweep.request) {
+        throw Conflict("Idempotency-Key was used with another request body");
+      }
+      return {existing.int64(0), false};
+    }
+  }
+  const std::string axis_keys = nlohmann::json(sweep.axis_keys).dump();
+  const double now = unix_now();
+  std::int64_t sweep_id = 0;
+  {
+    Statement insert(db,
+                     "INSERT INTO sweeps (created_at, request, spec, axis_keys, engine_version,"
+                     " force, idempotency_key, total) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)"
+                     " RETURNING id");
+    insert.bind(1, now).bind(2, sweep.request).bind(3, sweep.spec).bind(4, axis_keys);
+    insert.bind(5, sweep.engine_version).bind(6, sweep.force ? 1 : 0);
+    if (sweep.idempotency_key) {
+      insert.bind(7, *sweep.idempotency_key);
+    } else {
+      insert.bind_null(7);
+    }
+    insert.bind(8, static_cast<std::int64_t>(sweep.points.size()));
+    insert.step();
+    sweep_id = insert.int64(0);
+  }
+  Statement scene(db,
+                  "INSERT INTO scenes (hash, engine_version, scene) VALUES (?1, ?2, ?3)"
+                  " ON CONFLICT (hash) DO NOTHING");
+  // A point whose hash already has a result is born done (reused), unless the sweep forces.
+  Statement point(db,
+                  "INSERT INTO points (sweep_id, idx, hash, parameters, state, reused,"
+                  " finished_at) SELECT ?1, ?2, ?3, ?4,"
+                  " CASE WHEN r.hash IS NULL THEN 'queued' ELSE 'done' END,"
+                  " r.hash IS NOT NULL, CASE WHEN r.hash IS NULL THEN NULL ELSE ?6 END"
+                  " FROM (SELECT 1) LEFT JOIN results r ON r.hash = ?3 AND ?5 = 0");
+  for (const NewPoint& p : sweep.points) {
+    scene.bind(1, p.hash).bind(2, sweep.engine_version).bind(3, p.scene).run();
+    scene.reset();
+    point.bind(1, sweep_id).bind(2, p.index).bind(3, p.hash).bind(4, p.parameters);
+    point.bind(5, sweep.force ? 1 : 0).bind(6, now).run();
+    point.reset();
+  }
+  tx.commit();
+  return {sweep_id, true};
+}
+
+std::int64_t Store::recover() {
+  std::lock_guard lock(writer_mutex_);
+  Connection& db = *writer_;
+  ImmediateTransaction tx(db);
+  Statement give_up(db,
+                    "UPDATE points SET state = 'failed', claim_token = NULL, finished_at = ?2,"
+                    " reason = 'interrupted ' || attempts || ' times: the server stopped while"
+                    " computing this point' WHERE state = 'running' AND attempts >= ?1");
+  give_up.bind(1, options_.max_attempts).bind(2, unix_now()).run();
+  Statement requeue(db,
+                    "UPDATE points SET state = 'queued', claim_token = NULL, worker = NULL"
+                    " WHERE state = 'running'");
+  requeue.run();
+  const std::int64_t requeued = db.changes();
+  tx.commit();
+  return requeued;
+}
+
+std::optional<Claim> Store::claim(const std::string& worker) {
+  std::lock_guard lock(writer_mutex_);
+  Connection& db = *writer_;
+  for (;;) {
+    ImmediateTransaction tx(db);
+    Statement next(db,
+                   "SELECT p.rowid, p.sweep_id, p.idx, p.hash, s.force,"
+                   " EXISTS (SELECT 1 FROM results r WHERE r.hash = p.hash)"
+                   " FROM points p JOIN sweeps s ON s.id = p.sweep_id"
+                   " WHERE p.state = 'queued' AND NOT EXISTS (SELECT 1 FROM points q"
+                   "   WHERE q.hash = p.hash AND q.state = 'running')"
+                   " ORDER BY p.sweep_id, p.idx LIMIT 1");
+    Statement reuse(db,
+                    "UPDATE points SET state = 'done', reused = 1, finished_at = ?2"
+                    " WHERE rowid = ?1");
+    for (int reused = 0; reused < kReusePerTransaction; ++reused) {
+      if (!next.step()) {
+        tx.commit();
+        return std::nullopt;
+      }
+      const std::int64_t rowid = next.int64(0);
+      Claim claim{next.int64(1), next.int64(2), next.text(3), {}, 0, 0};
+      const bool force = next.int64(4) != 0;
+      const bool has_result = next.int64(5) != 0;
+      next.reset();
+      if (has_result && !force) {
+        // Computed meanwhile by another sweep (or an earlier point of this one).
+        reuse.bind(1, rowid).bind(2, unix_now()).run();
+        reuse.reset();
+        continue;
+      }
+      claim.token = ++next_token_;
+      {
+        Statement take(db,
+                       "UPDATE points SET state = 'running', worker = ?2, claim_token = ?3,"
+                       " claimed_at = ?4, attempts = attempts + 1, reason = NULL"
+                       " WHERE rowid = ?1 RETURNING attempts");
+        take.bind(1, rowid).bind(2, worker).bind(3, claim.token).bind(4, unix_now());
+        take.step();
+        claim.attempts = take.int64(0);
+        take.run();
+      }
+      {
+        Statement scene(db, "SELECT scene FROM scenes WHERE hash = ?1");
+        scene.bind(1, claim.hash).step();
+        claim.scene = scene.text(0);
+      }
+      tx.commit();
+      return claim;
+    }
+    tx.commit();
+  }
+}
+
+bool Store::complete(const Claim& claim, const std::string& result, double seconds) {
+  std::lock_guard lock(writer_mutex_);
+  Connection& db = *writer_;
+  ImmediateTransaction tx(db);
+  const double now = unix_now();
+  Statement finish(db,
+                   "UPDATE points SET state = 'done', finished_at = ?4, claim_token = NULL"
+                   " WHERE sweep_id = ?1 AND idx = ?2 AND state = 'running'"
+                   " AND claim_token = ?3");
+  finish.bind(1, claim.sweep_id).bind(2, claim.index).bind(3, claim.token).bind(4, now).run();
+  if (db.changes() != 1) return false;
+  bool force = false;
+  {
+    Statement sweep(db, "SELECT force FROM sweeps WHERE id = ?1");
+    sweep.bind(1, claim.sweep_id).step();
+    force = sweep.int64(0) != 0;
+  }
+  // A forced recomputation replaces the stored result; otherwise the first result stands.
+  Statement store(db, force ? "INSERT INTO results (hash, engine_version, result, computed_at,"
+                              " seconds) SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes"
+                              " WHERE hash = ?1 ON CONFLICT (hash) DO UPDATE SET"
+                              " result = excluded.result, computed_at = excluded.computed_at,"
+                              " seconds = excluded.seconds"
+                            : "INSERT INTO results (hash, engine_version, result, computed_at,"
+                              " seconds) SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes"
+                              " WHERE hash = ?1 ON CONFLICT (hash) DO NOTHING");
+  store.bind(1, claim.hash).bind(2, result).bind(3, now).bind(4, seconds).run();
+  tx.commit();
+  return true;
+}
+
+bool Store::fail(const Claim& claim, const std::string& reason) {
+  std::lock_guard lock(writer_mutex_);
+  Connection& db = *writer_;
+  ImmediateTransaction tx(db);
+  Statement fail(db,
+                 "UPDATE points SET state = 'failed', reason = ?4, finished_at = ?5,"
+                 " claim_token = NULL WHERE sweep_id = ?1 AND idx = ?2 AND state = 'running'"
+                 " AND claim_token = ?3");
+  fail.bind(1, claim.sweep_id).bind(2, claim.index).bind(3, claim.token);
+  fail.bind(4, reason).bind(5, unix_now()).run();
+  if (db.changes() != 1) return false;
+  tx.commit();
+  return true;
+}
+
+std::int64_t Store::cancel(std::int64_t sweep_id) {
+  std::lock_guard lock(writer_mutex_);
+  Connection& db = *writer_;
+  ImmediateTransaction tx(db);
+  require_sweep(db, sweep_id);
+  Statement flag(db, "UPDATE sweeps SET cancel_requested = 1 WHERE id = ?1");
+  flag.bind(1, sweep_id).run();
+  Statement stop(db,
+                 "UPDATE points SET state = 'cancelled', finished_at = ?2"
+                 " WHERE sweep_id = ?1 AND state = 'queued'");
+  stop.bind(1, sweep_id).bind(2, unix_now()).run();
+  const std::int64_t cancelled = db.changes();
+  tx.commit();
+  return cancelled;
+}
+
+std::int64_t Store::retry(std::int64_t sweep_id) {
+  std::lock_guard lock(writer_mutex_);
+  Connection& db = *writer_;
+  ImmediateTransaction tx(db);
+  require_sweep(db, sweep_id);
+  Statement flag(db, "UPDATE sweeps SET cancel_requested = 0 WHERE id = ?1");
+  flag.bind(1, sweep_id).run();
+  Statement requeue(db,
+                    "UPDATE points SET state = 'queued', reason = NULL, finished_at = NULL"
+                    " WHERE sweep_id = ?1 AND state IN ('failed', 'cancelled')");
+  requeue.bind(1, sweep_id).run();
+  const std::int64_t requeued = db.changes();
+  tx.commit();
+  return requeued;
+}
+
+void Store::remove(std::int64_t sweep_id) {
+  std::lock_guard lock(writer_mutex_);
+  Connection& db = *writer_;
+  ImmediateTransaction tx(db);
+  require_sweep(db, sweep_id);
+  {
+    Statement active(db,
+                     "SELECT count(*) FROM points WHERE sweep_id = ?1"
+                     " AND state IN ('queued', 'running')");
+    active.bind(1, sweep_id).step();
+    if (active.int64(0) > 0) {
+      throw Conflict("sweep " + std::to_string(sweep_id) +
+                     " is not terminal: cancel it first, or wait for it to finish");
+    }
+  }
+  Statement erase(db, "DELETE FROM sweeps WHERE id = ?1");
+  erase.bind(1, sweep_id).run();
+  tx.commit();
+}
+
+SweepStatus Store::read_status(Connection& db, std::int64_t sweep_id) {
+  SweepStatus status;
+  status.id = sweep_id;
+  {
+    Statement sweep(db,
+                    "SELECT created_at, force, cancel_requested, engine_version, axis_keys,"
+                    " total FROM sweeps WHERE id = ?1");
+    if (!sweep.bind(1, sweep_id).step()) throw NotFound("no sweep " + std::to_string(sweep_id));
+    status.created_at = sweep.real(0);
+    status.force = sweep.int64(1) != 0;
+    status.cancel_requested = sweep.int64(2) != 0;
+    status.engine_version = sweep.text(3);
+    status.axis_keys = sweep.text(4);
+    status.total = sweep.int64(5);
+  }
+  std::int64_t attempts = 0;
+  {
+    Statement counts(db,
+                     "SELECT state, count(*), total(reused), total(attempts) FROM points"
+                     " WHERE sweep_id = ?1 GROUP BY state");
+    counts.bind(1, sweep_id);
+    while (counts.step()) {
+      const auto state = point_state_from_string(counts.text(0));
+      const std::int64_t n = counts.int64(1);
+      switch (state.value_or(PointState::queued)) {
+        case PointState::queued:
+          status.counts.queued += n;
+          break;
+        case PointState::running:
+          status.counts.running += n;
+          break;
+        case PointState::done:
+          status.counts.done += n;
+          break;
+        case PointState::failed:
+          status.counts.failed += n;
+          break;
+        case PointState::cancelled:
+          status.counts.cancelled += n;
+          break;
+      }
+      status.reused += static_cast<std::int64_t>(counts.real(2));
+      attempts += static_cast<std::int64_t>(counts.real(3));
+    }
+  }
+  status.state = derive_state(status.counts, attempts);
+  {
+    // Points computed (not reused) in the last window: throughput = count / span, the span
+    // running from the earliest claim to the latest completion among them.
+    Statement rate(db,
+                   "SELECT count(*), min(claimed_at), max(finished_at) FROM points"
+                   " WHERE sweep_id = ?1 AND finished_at >= ?2 AND reused = 0"
+                   " AND state IN ('done', 'failed')");
+    rate.bind(1, sweep_id).bind(2, unix_now() - kThroughputWindowSeconds).step();
+    const std::int64_t n = rate.int64(0);
+    if (n >= 2 && !rate.is_null(1)) {
+      const double span = rate.real(2) - rate.real(1);
+      if (span > 0) status.points_per_second = static_cast<double>(n) / span;
+    }
+  }
+  return status;
+}
+
+std::optional<SweepStatus> Store::sweep(std::int64_t sweep_id) {
+  return with_reader([&](Connection& db) -> std::optional<SweepStatus> {
+    try {
+      return read_status(db, sweep_id);
+    } catch (const NotFound&) {
+      return std::nullopt;
+    }
+  });
+}
+
+Page<SweepStatus> Store::sweeps(std::optional<SweepState> state, std::optional<std::int64_t> cursor,
+                                std::int64_t limit) {
+  return with_reader([&](Connection& db) {
+    Page<SweepStatus> page;
+    Statement ids(db, "SELECT id FROM sweeps WHERE id <= ?1 ORDER BY id DESC");
+    ids.bind(1, cursor.value_or(INT64_MAX));
+    while (ids.step()) {
+      const std::int64_t id = ids.int64(0);
+      if (static_cast<std::int64_t>(page.rows.size()) == limit) {
+        page.next_cursor = id;  // with a state filter the next page may turn out empty
+        break;
+      }
+      SweepStatus status = read_status(db, id);
+      if (!state || status.state == *state) page.rows.push_back(std::move(status));
+    }
+    return page;
+  });
+}
+
+Page<PointRow> Store::points(std::int64_t sweep_id, std::optional<PointState> state,
+                             std::int64_t cursor, std::int64_t limit) {
+  return with_reader([&](Connection& db) {
+    require_sweep(db, sweep_id);
+    Page<PointRow> page;
+    Statement rows(db,
+                   "SELECT idx, hash, parameters, state, attempts, reused, reason, worker,"
+                   " finished_at FROM points WHERE sweep_id = ?1 AND idx >= ?2"
+                   " AND (?3 IS NULL OR state = ?3) ORDER BY idx LIMIT ?4");
+    rows.bind(1, sweep_id).bind(2, cursor).bind(4, limit + 1);
+    if (state) {
+      rows.bind(3, to_string(*state));
+    } else {
+      rows.bind_null(3);
+    }
+    while (rows.step()) {
+      if (static_cast<std::int64_t>(page.rows.size()) == limit) {
+        page.next_cursor = rows.int64(0);
+        break;
+      }
+      PointRow row;
+      row.index = rows.int64(0);
+      row.hash = rows.text(1);
+      row.parameters = rows.text(2);
+      row.state = point_state_from_string(rows.text(3)).value_or(PointState::queued);
+      row.attempts = rows.int64(4);
+      row.reused = rows.int64(5) != 0;
+      row.reason = rows.optional_text(6);
+      row.worker = rows.optional_text(7);
+      if (!rows.is_null(8)) row.finished_at = rows.real(8);
+      page.rows.push_back(std::move(row));
+    }
+    return page;
+  });
+}
+
+Page<ResultRow> Store::results(std::int64_t sweep_id, const std::vector<ParameterFilter>& filters,
+                               std::int64_t cursor, std::int64_t limit) {
+  return with_reader([&](Connection& db) {
+    require_sweep(db, sweep_id);
+    // Each filter adds one comparison on a bound JSON path; operators come from a fixed list.
+    std::string sql =
+        "SELECT p.idx, p.hash, p.parameters, r.result FROM points p"
+        " JOIN results r ON r.hash = p.hash"
+        " WHERE p.sweep_id = ?1 AND p.state = 'done' AND p.idx >= ?2";
+    int parameter = 4;
+    for (const ParameterFilter& f : filters) {
+      static const char* const kOps[] = {"=", "!=", "<", "<=", ">", ">="};
+      bool known = false;
+      for (const char* op : kOps) known = known || f.op == op;
+      if (!known) throw std::invalid_argument("unknown filter operator " + f.op);
+      sql += " AND json_extract(p.parameters, ?" + std::to_string(parameter) + ") " + f.op + " ?" +
+             std::to_string(parameter + 1);
+      parameter += 2;
+    }
+    sql += " ORDER BY p.idx LIMIT ?3";
+    Statement rows(db, sql);
+    rows.bind(1, sweep_id).bind(2, cursor).bind(3, limit + 1);
+    parameter = 4;
+    for (const ParameterFilter& f : filters) {
+      std::string path = "$.\"" + f.key + "\"";
+      rows.bind(parameter, path);
+      if (f.number) {
+        rows.bind(parameter + 1, *f.number);
+      } else {
+        rows.bind(parameter + 1, f.text);
+      }
+      parameter += 2;
+    }
+    Page<ResultRow> page;
+    while (rows.step()) {
+      if (static_cast<std::int64_t>(page.rows.size()) == limit) {
+        page.next_cursor = rows.int64(0);
+        break;
+      }
+      page.rows.push_back({rows.int64(0), rows.text(1), rows.text(2), rows.text(3)});
+    }
+    return page;
+  });
+}
+
+std::optional<std::string> Store::scene(const std::string& hash) {
+  return with_reader([&](Connection& db) -> std::optional<std::string> {
+    Statement scene(db, "SELECT scene FROM scenes WHERE hash = ?1");
+    if (!scene.bind(1, hash).step()) return std::nullopt;
+    return scene.text(0);
+  });
+}
+
+}  // namespace sphbim::service

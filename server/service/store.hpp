@@ -1,0 +1,210 @@
+#pragma once
+// The sweep store: sweeps, their points, the canonical scene of every point and the results,
+// in one SQLite file. One writer connection behind a mutex (every write a short BEGIN
+// IMMEDIATE transaction) and a small pool of reader connections for the GET handlers.
+//
+// A point's identity is its hash (the canonical scene and the engine version); results are
+// keyed by it, so a point computed once, in any sweep, is reused by every later sweep that
+// contains it, unless the sweep asks `force`.
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "service/sqlite.hpp"
+
+namespace sphbim::service {
+
+enum class PointState { queued, running, done, failed, cancelled };
+const char* to_string(PointState state);
+std::optional<PointState> point_state_from_string(const std::string& text);
+
+/// A sweep's state, derived from its points' states (never stored, so it cannot drift).
+///   pending   points queued, none ever claimed
+///   running   points queued or running
+///   done | failed | cancelled  terminal: nothing queued or running; cancelled wins over
+///             failed, failed over done
+enum class SweepState { pending, running, done, failed, cancelled };
+const char* to_string(SweepState state);
+std::optional<SweepState> sweep_state_from_string(const std::string& text);
+bool is_terminal(SweepState state);
+
+/// Errors the API maps to HTTP statuses.
+class NotFound : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+class Conflict : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct NewPoint {
+  std::int64_t index = 0;
+  std::string hash;
+  std::string parameters;  ///< JSON object text: axis key -> value
+  std::string scene;       ///< canonical scene JSON text
+};
+
+struct NewSweep {
+  std::string request;  ///< canonical request JSON: equal text means an idempotent replay
+  std::string spec;     ///< the sweep spec JSON text
+  std::vector<std::string> axis_keys;
+  std::string engine_version;
+  bool force = false;
+  std::optional<std::string> idempotency_key;
+  std::vector<NewPoint> points;
+};
+
+struct CreateOutcome {
+  std::int64_t sweep_id = 0;
+  bool created = false;  ///< false: an Idempotency-Key replay of an existing sweep
+};
+
+struct StateCounts {
+  std::int64_t queued = 0, running = 0, done = 0, failed = 0, cancelled = 0;
+  std::int64_t total() const { return queued + running + done + failed + cancelled; }
+};
+
+struct SweepStatus {
+  std::int64_t id = 0;
+  double created_at = 0;  ///< unix seconds
+  SweepState state = SweepState::pending;
+  StateCounts counts;
+  std::int64_t total = 0;
+  std::int64_t reused = 0;  ///< done points taken from earlier results
+  bool force = false;
+  bool cancel_requested = false;
+  std::string engine_version;
+  std::string axis_keys;  ///< JSON array text
+  /// Measured throughput of this sweep over the last minute of completions (points/s), if
+  /// at least two points completed in it.
+  std::optional<double> points_per_second;
+};
+
+/// A point handed to a worker. `token` proves the claim is still its own at completion.
+struct Claim {
+  std::int64_t sweep_id = 0;
+  std::int64_t index = 0;
+  std::string hash;
+  std::string scene;
+  std::int64_t token = 0;
+  std::int64_t attempts = 0;
+};
+
+struct PointRow {
+  std::int64_t index = 0;
+  std::string hash;
+  std::string parameters;
+  PointState state = PointState::queued;
+  std::int64_t attempts = 0;
+  bool reused = false;
+  std::optional<std::string> reason;
+  std::optional<std::string> worker;
+  std::optional<double> finished_at;
+};
+
+struct ResultRow {
+  std::int64_t index = 0;
+  std::string hash;
+  std::string parameters;
+  std::string result;  ///< result JSON text
+};
+
+/// A filter on a parameter value: `parameters[key] op value`.
+struct ParameterFilter {
+  std::string key;
+  std::string op;  ///< one of = != < <= > >=
+  std::string text;
+  std::optional<double> number;  ///< set when the value is a number
+};
+
+template <class Row>
+struct Page {
+  std::vector<Row> rows;
+  std::optional<std::int64_t> next_cursor;
+};
+
+struct StoreOptions {
+  int readers = 4;
+  int busy_timeout_ms = 10000;
+  /// A point found running at startup this many times is failed instead of requeued: it
+  /// has brought the server down repeatedly.
+  std::int64_t max_attempts = 3;
+};
+
+class Store {
+ public:
+  explicit Store(std::string path, StoreOptions options = {});
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  const std::string& path() const { return path_; }
+  /// Schema version after the migrations ran.
+  int schema_version();
+
+  // --- writes (writer connection, BEGIN IMMEDIATE) ---
+
+  /// Stores the sweep and all its points in one transaction. A point whose hash already has
+  /// a result is stored done (unless `force`). Same Idempotency-Key and same request: the
+  /// existing sweep; same key and another request: Conflict.
+  CreateOutcome create_sweep(const NewSweep& sweep);
+
+  /// At startup, before any worker: running points go back to queued (or to failed after
+  /// `max_attempts`). Returns the number of points requeued.
+  std::int64_t recover();
+
+  /// Claims the next queued point (oldest sweep first). Points whose result already exists
+  /// are marked done on the way without being handed out; a point whose hash is being
+  /// computed by another worker waits, so that it can reuse that result.
+  std::optional<Claim> claim(const std::string& worker);
+
+  /// Completes a claim. False (and nothing written) if the claim is no longer this one's.
+  bool complete(const Claim& claim, const std::string& result, double seconds);
+  bool fail(const Claim& claim, const std::string& reason);
+
+  /// Queued points become cancelled at once; running ones finish. Returns points cancelled.
+  std::int64_t cancel(std::int64_t sweep_id);
+  /// Failed and cancelled points go back to the queue. Returns points requeued.
+  std::int64_t retry(std::int64_t sweep_id);
+  /// Deletes a terminal sweep and its points (results stay, for reuse). Conflict otherwise.
+  void remove(std::int64_t sweep_id);
+
+  // --- reads (reader connections) ---
+
+  std::optional<SweepStatus> sweep(std::int64_t sweep_id);
+  /// Newest first; the cursor is the id to continue below.
+  Page<SweepStatus> sweeps(std::optional<SweepState> state, std::optional<std::int64_t> cursor,
+                           std::int64_t limit);
+  /// By index; the cursor is the index to continue from.
+  Page<PointRow> points(std::int64_t sweep_id, std::optional<PointState> state, std::int64_t cursor,
+                        std::int64_t limit);
+  Page<ResultRow> results(std::int64_t sweep_id, const std::vector<ParameterFilter>& filters,
+                          std::int64_t cursor, std::int64_t limit);
+  /// The scene and result of one point hash, for reproduction.
+  std::optional<std::string> scene(const std::string& hash);
+
+ private:
+  /// Runs `f(Connection&)` on an idle reader connection (opening one if none is idle).
+  template <class F>
+  auto with_reader(F&& f);
+  SweepStatus read_status(Connection& db, std::int64_t sweep_id);
+
+  std::string path_;
+  StoreOptions options_;
+  std::mutex writer_mutex_;
+  std::unique_ptr<Connection> writer_;
+  std::mutex readers_mutex_;
+  std::vector<std::unique_ptr<Connection>> idle_readers_;
+  std::int64_t next_token_ = 0;
+};
+
+/// Unix time in seconds with sub-second resolution.
+double unix_now();
+
+}  // namespace sphbim::service
