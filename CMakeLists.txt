@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(sphbim VERSION 0.1.0 LANGUAGES CXX)
+
+# Targets are the architecture:
+#   sphbim::engine   pure numerics (Eigen only), engine/
+#   sphbim::io       JSON scene/sweep codec shared by the CLI and the service, server/io/
+#   sphbim::service  SQLite store, job queue and HTTP API, server/service/
+#   sphbim, sphbim-server   the executables
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPHBIM_NATIVE "Optimise for the building machine (-march=native)" OFF)
+option(SPHBIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SPHBIM_BUILD_SERVICE "Build the HTTP sweep service" ON)
+set(SPHBIM_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
+
+include(cmake/warnings.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+
+if(SPHBIM_SANITIZE)
+  add_compile_options(-fsanitize=${SPHBIM_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SPHBIM_SANITIZE})
+endif()
+
+# Where the shared material (paper, NumPy reference) sits beside a checkout.
+set(SPHBIM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the checkout")
+
+add_subdirectory(engine)
+add_subdirectory(server)
+
+if(SPHBIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,109 @@
+#pragma once
+// A scene of the paper's kind, as plain typed values. Lengths are absolute; the kernel support
+// radius R sets the scale and every discretisation is given relative to it (R/dx, R/dl, d/R).
+// Parsing (JSON, defaults, unknown keys) happens at the edge, in server/io; `validate` here
+// checks the values themselves and names the offending key.
+
+#include <cstdint>
+#include <vector>
+
+#include "sphbim/field.hpp"
+#include "sphbim/kernel.hpp"
+#include "sphbim/types.hpp"
+
+namespace sphbim {
+
+/// The wall. Only the infinite plane x = 0 with the fluid in x > 0 exists yet; the sums talk
+/// to the wall through `wall.hpp`, so polygons and a 3D plane add cases, not rewrites.
+enum class WallType { plane };
+
+/// How the SPH-BIM gradient combines phi_i with the neighbours' values.
+///   plain      (paper eqs. 6-7): sum phi_j grad W_ij w_j + sum phi_s W_is n_s w_s
+///   difference: (phi_j - phi_i) and (phi_s - phi_i)   exactly zero on a constant field
+///   symmetric:  (phi_j + phi_i) and (phi_s + phi_i)
+enum class Operator { plain, difference, symmetric };
+
+enum class SigmaRelativeTo { R, dx };
+
+struct KernelSpec {
+  KernelType type = KernelType::wendland_c2;
+  Scalar R = 1.0;  ///< support radius
+};
+
+struct DisorderSpec {
+  Scalar sigma = 0.0;  ///< standard deviation of the displacement, per coordinate
+  SigmaRelativeTo relative_to = SigmaRelativeTo::R;
+  std::uint64_t seed = 1;
+  int realizations = 1;  ///< evaluated once when sigma = 0, however many are asked
+};
+
+struct ParticleSpec {
+  Scalar R_over_dx = 4.0;
+  /// Lattice sites at ((i + offset.x) dx, (k + offset.y) dx) in the probe's frame (wall at
+  /// x = 0, probe line y = 0). (1/2, 0) reproduces the paper's Table I.
+  Vec2 offset = Vec2(0.5, 0.0);
+  DisorderSpec disorder;
+};
+
+struct FaceSpec {
+  Scalar R_over_dl = 4.0;
+  /// Face centres at (0, (k + offset) dl). 0 puts the probe line on a face centre.
+  Scalar offset = 0.0;
+  /// Gauss-Legendre points per face; 1 is the paper's face-centre rule.
+  int points_per_face = 1;
+};
+
+/// Which results a request needs; the work done follows from it.
+struct OutputSet {
+  bool terms = true;  ///< fluid and boundary terms, exact and discrete
+  bool E_dx = true;
+  bool E_dl = true;
+  bool E_discr = true;
+  bool E_smooth = true;
+
+  bool needs_fluid_discrete() const { return terms || E_dx || E_discr; }
+  bool needs_boundary_discrete() const { return terms || E_dl || E_discr; }
+  bool needs_fluid_exact() const { return terms || E_dx || E_discr || E_smooth; }
+  bool needs_boundary_exact() const { return terms || E_dl || E_discr || E_smooth; }
+};
+
+struct Scene {
+  int dimension = 2;
+  KernelSpec kernel;
+  WallType wall = WallType::plane;
+  Field field = AffineField{};
+  ParticleSpec particles;
+  FaceSpec faces;
+  Operator op = Operator::plain;
+  std::vector<Scalar> probes_d_over_R = {0.0};
+  /// Position along the wall (world y) of the probe line, the lattice anchor and the face
+  /// anchor: translates the discretisation and the probes together. The field is given in
+  /// world coordinates and evaluated there; geometry is computed relative to the probe, so a
+  /// translation by 1e8 costs no accuracy (fields that vary along y see the shift, as they
+  /// should).
+  Scalar origin_along_wall = 0.0;
+  OutputSet outputs;
+};
+
+/// Guards against scenes that would exhaust memory or time.
+struct Limits {
+  /// Particles generated per probe and realization. The default keeps the disordered
+  /// particle buffer (16 bytes a particle) well under 2 GiB.
+  std::int64_t max_particles = 100'000'000;
+  std::int64_t max_faces = 100'000'000;
+  int max_realizations = 1'000'000;
+};
+
+/// Throws InvalidScene naming the key of the first bad value: non-finite numbers, zero or
+/// negative spacings, probes outside [0, 1], an unsupported dimension or wall, a particle
+/// count above the cap.
+void validate(const Scene& scene, const Limits& limits = {});
+
+/// Particles of the lattice whose site lies within the kernel support of the given probe
+/// (exact count for an ordered lattice, the count of candidate sites with disorder).
+std::int64_t particles_in_support(const Scene& scene, Scalar d_over_R);
+
+const char* to_string(Operator op);
+const char* to_string(SigmaRelativeTo r);
+
+}  // namespace sphbim

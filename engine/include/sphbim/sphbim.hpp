@@ -1,0 +1,11 @@
+#pragma once
+// The engine's public interface in one include.
+#include "sphbim/evaluator.hpp"
+#include "sphbim/field.hpp"
+#include "sphbim/kernel.hpp"
+#include "sphbim/quadrature.hpp"
+#include "sphbim/result.hpp"
+#include "sphbim/scene.hpp"
+#include "sphbim/table1.hpp"
+#include "sphbim/types.hpp"
+#include "sphbim/wall.hpp"

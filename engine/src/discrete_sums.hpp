@@ -1,0 +1,42 @@
+#pragma once
+// The discrete terms of the SPH-BIM gradient for the planar wall, before division by gamma:
+//   fluid:    sum_j  c(phi_j, phi_i) grad_i W_ij dx^2        (grad_i W_ij = W'(r)/r (x_i - x_j))
+//   boundary: sum_s  c(phi_s, phi_i) W_is n_s w_s            (n_s = -e_x, out of the fluid)
+// with c the operator's combination. Components along e_x.
+
+#include <cstdint>
+#include <vector>
+
+#include "lattice.hpp"
+#include "sphbim/field.hpp"
+#include "sphbim/kernel.hpp"
+#include "sphbim/scene.hpp"
+
+namespace sphbim::detail {
+
+struct DiscreteSample {
+  Scalar value = 0;         ///< component along e_x, not yet divided by gamma
+  std::int64_t points = 0;  ///< particles or face quadrature points inside the support
+};
+
+struct FaceGeometry {
+  Scalar dl = 1;
+  Scalar offset = 0;
+  int points_per_face = 1;
+};
+
+/// Ordered lattice, one probe at (d, 0) of the probe frame; origin = world y of the frame.
+DiscreteSample fluid_sum_ordered(const Kernel& kernel, const Field& field, Operator op,
+                                 const LatticeGeometry& lattice, Scalar d, Scalar origin);
+
+/// Disordered lattice: for every realization r, every probe p: out[r * probes + p].
+/// `cloud` is scratch storage reused across calls.
+void fluid_sums_disordered(const Kernel& kernel, const Field& field, Operator op,
+                           const LatticeGeometry& lattice, const std::vector<Scalar>& d,
+                           Scalar origin, DisorderDraw draw, int realizations, ParticleCloud& cloud,
+                           std::vector<DiscreteSample>& out, std::int64_t& particles_generated);
+
+DiscreteSample boundary_sum(const Kernel& kernel, const Field& field, Operator op,
+                            const FaceGeometry& faces, Scalar d, Scalar origin);
+
+}  // namespace sphbim::detail

@@ -1,0 +1,388 @@
+#include "sphbim/evaluator.hpp"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <string>
+#include <unordered_map>
+
+#include "discrete_sums.hpp"
+#include "references.hpp"
+#include "scene_geometry.hpp"
+#include "sphbim/quadrature.hpp"
+#include "sphbim/wall.hpp"
+
+namespace sphbim {
+namespace {
+
+/// Key of exactly the scene values a term depends on: their bit patterns, hashed and compared
+/// as words (no allocation; a sweep looks keys up millions of times).
+class TermKey {
+ public:
+  TermKey& add(Scalar v) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof v);
+    return add(bits);
+  }
+  TermKey& add(std::uint64_t v) {
+    if (size_ == words_.size()) throw std::logic_error("TermKey: too many words");
+    words_[size_++] = v;
+    return *this;
+  }
+  TermKey& add(int v) { return add(static_cast<std::uint64_t>(static_cast<std::int64_t>(v))); }
+  template <class M>
+  TermKey& add_all(const M& m) {
+    for (Eigen::Index i = 0; i < m.size(); ++i) add(m.data()[i]);
+    return *this;
+  }
+  bool operator==(const TermKey& o) const {
+    return size_ == o.size_ && std::equal(words_.begin(), words_.begin() + size_, o.words_.begin());
+  }
+  std::size_t hash() const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ULL ^ size_;
+    for (std::size_t i = 0; i < size_; ++i) {
+      h ^= words_[i] + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+      h *= 0xff51afd7ed558ccdULL;
+    }
+    return static_cast<std::size_t>(h ^ (h >> 33));
+  }
+
+ private:
+  std::array<std::uint64_t, 40> words_{};
+  std::size_t size_ = 0;
+};
+
+struct TermKeyHash {
+  std::size_t operator()(const TermKey& k) const { return k.hash(); }
+};
+
+/// Kernel, field, operator, wall and the probe: what every term depends on.
+TermKey probe_key(const Scene& s, Scalar d_over_R) {
+  TermKey key;
+  key.add(s.dimension).add(static_cast<int>(s.kernel.type)).add(s.kernel.R);
+  key.add(static_cast<int>(s.field.index()));
+  std::visit(
+      [&](const auto& f) {
+        using F = std::decay_t<decltype(f)>;
+        if constexpr (std::is_same_v<F, AffineField>) key.add(f.c).add_all(f.g);
+        if constexpr (std::is_same_v<F, QuadraticField>) key.add(f.c).add_all(f.g).add_all(f.H);
+        if constexpr (std::is_same_v<F, SineField>) key.add(f.A).add_all(f.k).add(f.p);
+        if constexpr (std::is_same_v<F, ExponentialField>) key.add(f.A).add_all(f.k);
+      },
+      s.field);
+  key.add(static_cast<int>(s.op))
+      .add(static_cast<int>(s.wall))
+      .add(s.origin_along_wall)
+      .add(d_over_R);
+  return key;
+}
+
+/// The fluid term also depends on the particles, nothing else.
+TermKey fluid_key(TermKey key, const Scene& s) {
+  key.add(s.particles.R_over_dx).add_all(s.particles.offset).add(detail::sigma_absolute(s));
+  if (detail::is_disordered(s)) {
+    key.add(static_cast<std::uint64_t>(s.particles.disorder.seed))
+        .add(s.particles.disorder.realizations);
+  }
+  return key;
+}
+
+/// The boundary term also depends on the faces, nothing else.
+TermKey boundary_key(TermKey key, const Scene& s) {
+  key.add(s.faces.R_over_dl).add(s.faces.offset).add(s.faces.points_per_face);
+  return key;
+}
+
+using Clock = std::chrono::steady_clock;
+Scalar seconds_since(Clock::time_point start) {
+  return std::chrono::duration<Scalar>(Clock::now() - start).count();
+}
+
+struct ReferenceEntry {
+  bool initialized = false;  ///< false while (or if) computing it threw
+  WallFactor wall;
+  Scalar exact_gradient = 0;
+  std::optional<detail::ReferenceValue> fluid, boundary;
+};
+
+struct FluidEntry {
+  std::vector<Scalar> values;  ///< per realization, not divided by gamma
+  Scalar mean_particles = 0;
+  Scalar seconds = 0;
+};
+
+struct BoundaryEntry {
+  bool computed = false;  ///< false while (or if) computing it threw
+  Scalar value = 0;
+  std::int64_t points = 0;
+  Scalar seconds = 0;
+};
+
+/// |exact - discrete| / |exact|; undefined when the reference is zero and the sum is not.
+std::optional<Scalar> relative_error(Scalar exact, Scalar discrete) {
+  if (exact == 0.0) return discrete == 0.0 ? std::optional<Scalar>(0.0) : std::nullopt;
+  return std::abs((exact - discrete) / exact);
+}
+
+ErrorValue single(std::optional<Scalar> v) {
+  return ErrorValue{v, std::nullopt};
+}
+
+ErrorValue statistics(const std::vector<std::optional<Scalar>>& samples) {
+  if (samples.size() == 1) return single(samples.front());
+  ErrorStats st;
+  CompensatedSum<Scalar> sum, sum_sq;
+  st.min = std::numeric_limits<Scalar>::infinity();
+  st.max = -st.min;
+  for (const auto& s : samples) {
+    if (!s) {
+      ++st.undefined;
+      continue;
+    }
+    sum.add(*s);
+    sum_sq.add(*s * *s);
+    st.min = std::min(st.min, *s);
+    st.max = std::max(st.max, *s);
+    ++st.count;
+  }
+  if (st.count == 0) return ErrorValue{std::nullopt, std::nullopt};
+  const Scalar n = st.count;
+  st.mean = sum.value() / n;
+  st.rms = std::sqrt(sum_sq.value() / n);
+  // Second pass for the variance: the one-pass formula cancels when std << mean.
+  CompensatedSum<Scalar> dev;
+  for (const auto& s : samples)
+    if (s) dev.add((*s - st.mean) * (*s - st.mean));
+  st.std = st.count > 1 ? std::sqrt(dev.value() / (n - 1.0)) : 0.0;
+  st.standard_error = st.std / std::sqrt(n);
+  return ErrorValue{std::nullopt, st};
+}
+
+}  // namespace
+
+struct Evaluator::Impl {
+  EvaluatorOptions options;
+  WorkCounters counters;
+  // Node-based maps: pointers to entries stay valid while others are inserted.
+  std::unordered_map<TermKey, ReferenceEntry, TermKeyHash> references;
+  std::unordered_map<TermKey, FluidEntry, TermKeyHash> fluid;
+  std::unordered_map<TermKey, BoundaryEntry, TermKeyHash> boundary;
+  detail::ParticleCloud cloud;  // scratch, reused across realizations and scenes
+  std::vector<detail::DiscreteSample> samples;
+  std::vector<std::optional<Scalar>> error_samples;
+
+  // Bounded memory for long sweeps: past this many entries, start afresh.
+  static constexpr std::size_t kMaxEntries = 1'000'000;
+
+  void forget_all() {
+    references.clear();
+    fluid.clear();
+    boundary.clear();
+  }
+
+  const ReferenceEntry& reference(const Scene& s, const Kernel& kernel, const TermKey& key,
+                                  Scalar d_over_R) {
+    ReferenceEntry& e = references[key];
+    const Scalar d = d_over_R * s.kernel.R;
+    if (!e.initialized) {
+      e.wall = plane_wall_factor(kernel, d_over_R);
+      e.exact_gradient = std::visit(
+          [&](const auto& f) { return f.gradient(Vec2(d, s.origin_along_wall)).x(); }, s.field);
+      e.initialized = true;
+    }
+    if (s.outputs.needs_fluid_exact() && !e.fluid) {
+      e.fluid = detail::fluid_reference(kernel, s.field, s.op, d, s.origin_along_wall);
+      ++counters.fluid_exact;
+    }
+    if (s.outputs.needs_boundary_exact() && !e.boundary) {
+      e.boundary = detail::boundary_reference(kernel, s.field, s.op, d, s.origin_along_wall);
+      ++counters.boundary_exact;
+    }
+    return e;
+  }
+
+  /// Fluid sums of every probe; those not yet known are computed, a disordered realization
+  /// once for all of them.
+  std::vector<const FluidEntry*> fluid_terms(const Scene& s, const Kernel& kernel,
+                                             const std::vector<TermKey>& probe_keys) {
+    const auto& probes = s.probes_d_over_R;
+    std::vector<const FluidEntry*> entries(probes.size(), nullptr);
+    std::vector<std::size_t> missing;
+    std::vector<FluidEntry*> slots;
+    for (std::size_t p = 0; p < probes.size(); ++p) {
+      FluidEntry& entry = fluid[fluid_key(probe_keys[p], s)];
+      entries[p] = &entry;
+      if (entry.values.empty()) {  // new, or an earlier attempt threw
+        missing.push_back(p);
+        slots.push_back(&entry);
+      } else {
+        ++counters.cache_hits;
+      }
+    }
+    if (missing.empty()) return entries;
+    const auto lattice = detail::lattice_of(s);
+    if (!detail::is_disordered(s)) {
+      for (std::size_t m = 0; m < missing.size(); ++m) {
+        const auto start = Clock::now();
+        const auto sample = detail::fluid_sum_ordered(
+            kernel, s.field, s.op, lattice, probes[missing[m]] * s.kernel.R, s.origin_along_wall);
+        *slots[m] = {{sample.value}, static_cast<Scalar>(sample.points), seconds_since(start)};
+        counters.particles_generated += sample.points;
+        ++counters.fluid_discrete;
+      }
+      return entries;
+    }
+    std::vector<Scalar> d;
+    for (const std::size_t p : missing) d.push_back(probes[p] * s.kernel.R);
+    const int realizations = detail::effective_realizations(s);
+    const Scalar sigma = detail::sigma_absolute(s);
+    const detail::DisorderDraw draw{sigma, s.particles.disorder.seed, 0,
+                                    detail::kDisorderReachInSigmas * sigma};
+    const auto start = Clock::now();
+    detail::fluid_sums_disordered(kernel, s.field, s.op, lattice, d, s.origin_along_wall, draw,
+                                  realizations, cloud, samples, counters.particles_generated);
+    // One realization serves every probe: its time is shared among them.
+    const Scalar seconds = seconds_since(start) / static_cast<Scalar>(missing.size());
+    for (std::size_t m = 0; m < missing.size(); ++m) {
+      FluidEntry& e = *slots[m];
+      e.values.resize(realizations);
+      Scalar particles = 0;
+      for (int r = 0; r < realizations; ++r) {
+        const auto& sample = samples[static_cast<std::size_t>(r) * missing.size() + m];
+        e.values[r] = sample.value;
+        particles += static_cast<Scalar>(sample.points);
+      }
+      e.mean_particles = particles / realizations;
+      e.seconds = seconds;
+      ++counters.fluid_discrete;
+    }
+    return entries;
+  }
+
+  const BoundaryEntry& boundary_term(const Scene& s, const Kernel& kernel, const TermKey& key,
+                                     Scalar d_over_R) {
+    BoundaryEntry& e = boundary[boundary_key(key, s)];
+    if (e.computed) {
+      ++counters.cache_hits;
+      return e;
+    }
+    const auto start = Clock::now();
+    const auto sample = detail::boundary_sum(kernel, s.field, s.op, detail::faces_of(s),
+                                             d_over_R * s.kernel.R, s.origin_along_wall);
+    e = {true, sample.value, sample.points, seconds_since(start)};
+    counters.faces_generated += sample.points;
+    ++counters.boundary_discrete;
+    return e;
+  }
+
+  /// An error over the realizations: a value for one, statistics for several.
+  template <class Fn>
+  ErrorValue error_over(const std::vector<Scalar>& fluid_values, Scalar gamma, Fn&& error_of) {
+    if (fluid_values.size() == 1) return single(error_of(fluid_values.front() / gamma));
+    error_samples.clear();
+    for (const Scalar v : fluid_values) error_samples.push_back(error_of(v / gamma));
+    return statistics(error_samples);
+  }
+
+  ProbeResult assemble(const Scene& s, Scalar d_over_R, const ReferenceEntry& ref,
+                       const FluidEntry* fl, const BoundaryEntry* bd) {
+    ProbeResult out;
+    out.d_over_R = d_over_R;
+    out.gamma = ref.wall.gamma;
+    out.exact_gradient = ref.exact_gradient;
+    const Scalar g = ref.wall.gamma;
+    if (ref.fluid)
+      out.fluid = {ref.fluid->value / g, 0, true, false, ref.fluid->error_estimate / g};
+    if (ref.boundary)
+      out.boundary = {ref.boundary->value / g, 0, true, false, ref.boundary->error_estimate / g};
+    if (fl) {
+      CompensatedSum<Scalar> mean;
+      for (const Scalar v : fl->values) mean.add(v / g);
+      out.fluid.discrete = mean.value() / static_cast<Scalar>(fl->values.size());
+      out.fluid.has_discrete = true;
+      out.cost.particles = std::llround(fl->mean_particles);
+      out.cost.fluid_seconds = fl->seconds;
+      out.cost.realizations = static_cast<int>(fl->values.size());
+    }
+    if (bd) {
+      out.boundary.discrete = bd->value / g;
+      out.boundary.has_discrete = true;
+      out.cost.faces = bd->points;
+      out.cost.boundary_seconds = bd->seconds;
+    }
+    const auto& want = s.outputs;
+    const Scalar F = out.fluid.exact, B = out.boundary.exact;
+    if (want.E_dx && fl && ref.fluid)
+      out.E_dx = error_over(fl->values, g, [&](Scalar v) { return relative_error(F, v); });
+    if (want.E_dl && bd && ref.boundary)
+      out.E_dl = single(relative_error(B, out.boundary.discrete));
+    if (want.E_discr && fl && bd && ref.fluid && ref.boundary) {
+      const Scalar Bd = out.boundary.discrete;
+      out.E_discr = error_over(
+          fl->values, g, [&](Scalar v) -> std::optional<Scalar> { return (F + B) - (v + Bd); });
+    }
+    if (want.E_smooth && ref.fluid && ref.boundary)
+      out.E_smooth = single(ref.exact_gradient - (F + B));
+    return out;
+  }
+
+  SceneResult evaluate(const Scene& scene) {
+    // 1. Refuse bad scenes before any work.
+    validate(scene, options.limits);
+    if (references.size() + fluid.size() + boundary.size() > kMaxEntries) forget_all();
+    const Kernel kernel = detail::kernel_of(scene);
+    const auto& want = scene.outputs;
+    std::vector<TermKey> keys;
+    for (const Scalar d : scene.probes_d_over_R) keys.push_back(probe_key(scene, d));
+    // 2. The discrete fluid terms (all probes at once: they share a disordered realization).
+    std::vector<const FluidEntry*> fluid_entries;
+    if (want.needs_fluid_discrete()) fluid_entries = fluid_terms(scene, kernel, keys);
+    // 3. References, boundary sums and the errors, probe by probe.
+    SceneResult result;
+    result.probes.reserve(keys.size());
+    for (std::size_t p = 0; p < keys.size(); ++p) {
+      const Scalar d_over_R = scene.probes_d_over_R[p];
+      const ReferenceEntry& ref = reference(scene, kernel, keys[p], d_over_R);
+      const BoundaryEntry* bd = want.needs_boundary_discrete()
+                                    ? &boundary_term(scene, kernel, keys[p], d_over_R)
+                                    : nullptr;
+      result.probes.push_back(
+          assemble(scene, d_over_R, ref, fluid_entries.empty() ? nullptr : fluid_entries[p], bd));
+    }
+    if (!options.reuse_terms) forget_all();
+    return result;
+  }
+};
+
+Evaluator::Evaluator(EvaluatorOptions options) : impl_(std::make_unique<Impl>()) {
+  impl_->options = options;
+}
+Evaluator::~Evaluator() = default;
+Evaluator::Evaluator(Evaluator&&) noexcept = default;
+Evaluator& Evaluator::operator=(Evaluator&&) noexcept = default;
+
+SceneResult Evaluator::evaluate(const Scene& scene) {
+  return impl_->evaluate(scene);
+}
+
+const WorkCounters& Evaluator::counters() const {
+  return impl_->counters;
+}
+
+void Evaluator::clear_cache() {
+  impl_->forget_all();
+}
+
+SceneResult evaluate(const Scene& scene, const Limits& limits) {
+  Evaluator evaluator({false, limits});
+  return evaluator.evaluate(scene);
+}
+
+const char* engine_version() {
+  return SPHBIM_VERSION;
+}
+
+}  // namespace sphbim

@@ -1,0 +1,27 @@
+#pragma once
+// Continuous references of the planar-wall scene at a probe (d, 0), not divided by gamma:
+//   fluid:    int_Omega  c(phi(x'), phi_i) grad_x W(x - x') dx'
+//   boundary: int_dOmega c(phi(x'), phi_i) W(x - x') n_out dGamma
+// by nested adaptive Gauss-Kronrod quadrature whose error estimate is checked: a reference
+// that cannot reach its tolerance throws NumericalError instead of returning a guess.
+
+#include "sphbim/field.hpp"
+#include "sphbim/kernel.hpp"
+#include "sphbim/scene.hpp"
+
+namespace sphbim::detail {
+
+struct ReferenceValue {
+  Scalar value = 0;           ///< component along e_x
+  Scalar error_estimate = 0;  ///< absolute
+};
+
+/// Requested relative accuracy of the references (relative to the integral of |integrand|).
+inline constexpr Scalar kReferenceTolerance = 1e-13;
+
+ReferenceValue fluid_reference(const Kernel& kernel, const Field& field, Operator op, Scalar d,
+                               Scalar origin);
+ReferenceValue boundary_reference(const Kernel& kernel, const Field& field, Operator op, Scalar d,
+                                  Scalar origin);
+
+}  // namespace sphbim::detail

@@ -1,0 +1,126 @@
+#include "sphbim/scene.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "scene_geometry.hpp"
+
+namespace sphbim {
+namespace {
+
+void require_finite(Scalar v, const std::string& key) {
+  if (!std::isfinite(v)) throw InvalidScene(key, "must be a finite number");
+}
+void require_positive(Scalar v, const std::string& key) {
+  require_finite(v, key);
+  if (!(v > 0.0)) throw InvalidScene(key, "must be positive");
+}
+template <class M>
+void require_finite_all(const M& m, const std::string& key) {
+  if (!m.allFinite()) throw InvalidScene(key, "must be finite numbers");
+}
+
+void validate_field(const Field& field) {
+  struct Check {
+    void operator()(const AffineField& f) const {
+      require_finite(f.c, "field.c");
+      require_finite_all(f.g, "field.g");
+    }
+    void operator()(const QuadraticField& f) const {
+      require_finite(f.c, "field.c");
+      require_finite_all(f.g, "field.g");
+      require_finite_all(f.H, "field.H");
+      if (!f.H.isApprox(f.H.transpose(), 0.0)) throw InvalidScene("field.H", "must be symmetric");
+    }
+    void operator()(const SineField& f) const {
+      require_finite(f.A, "field.A");
+      require_finite_all(f.k, "field.k");
+      require_finite(f.p, "field.p");
+    }
+    void operator()(const ExponentialField& f) const {
+      require_finite(f.A, "field.A");
+      require_finite_all(f.k, "field.k");
+    }
+  };
+  std::visit(Check{}, field);
+}
+
+void validate_particles(const Scene& s, const Limits& limits) {
+  const auto& p = s.particles;
+  require_positive(p.R_over_dx, "particles.R_over_dx");
+  require_finite_all(p.offset, "particles.offset");
+  const auto& dis = p.disorder;
+  require_finite(dis.sigma, "particles.disorder.sigma");
+  if (dis.sigma < 0.0) throw InvalidScene("particles.disorder.sigma", "must be >= 0");
+  if (detail::sigma_absolute(s) > s.kernel.R)
+    throw InvalidScene("particles.disorder.sigma", "must not exceed the support radius R");
+  if (dis.realizations < 1) throw InvalidScene("particles.disorder.realizations", "must be >= 1");
+  if (dis.realizations > limits.max_realizations)
+    throw InvalidScene("particles.disorder.realizations",
+                       "exceeds the limit of " + std::to_string(limits.max_realizations));
+  // Refuse before any work: the sites one realization would generate around all probes.
+  const auto [lo, hi] = std::minmax_element(s.probes_d_over_R.begin(), s.probes_d_over_R.end());
+  const Scalar margin = detail::kDisorderReachInSigmas * detail::sigma_absolute(s);
+  const Scalar sites = detail::estimate_cloud_sites(detail::lattice_of(s), s.kernel.R,
+                                                    *lo * s.kernel.R, *hi * s.kernel.R, margin);
+  if (sites > static_cast<Scalar>(limits.max_particles))
+    throw InvalidScene("particles.R_over_dx", "needs about " +
+                                                  std::to_string(static_cast<long long>(sites)) +
+                                                  " particles, above the limit of " +
+                                                  std::to_string(limits.max_particles));
+}
+
+void validate_faces(const Scene& s, const Limits& limits) {
+  const auto& f = s.faces;
+  require_positive(f.R_over_dl, "faces.R_over_dl");
+  require_finite(f.offset, "faces.offset");
+  if (f.points_per_face < 1 || f.points_per_face > 64)
+    throw InvalidScene("faces.points_per_face", "must be between 1 and 64");
+  const Scalar points = (2.0 * f.R_over_dl + 2.0) * f.points_per_face;
+  if (points > static_cast<Scalar>(limits.max_faces))
+    throw InvalidScene("faces.R_over_dl",
+                       "needs more faces than the limit of " + std::to_string(limits.max_faces));
+}
+
+}  // namespace
+
+void validate(const Scene& s, const Limits& limits) {
+  if (s.dimension != 2)
+    throw InvalidScene("dimension", "only 2 is supported by this engine version");
+  if (s.wall != WallType::plane) throw InvalidScene("wall.type", "only \"plane\" is supported");
+  require_positive(s.kernel.R, "kernel.R");
+  require_finite(s.origin_along_wall, "origin_along_wall");
+  validate_field(s.field);
+  if (s.probes_d_over_R.empty()) throw InvalidScene("probes.d_over_R", "needs at least one probe");
+  for (std::size_t p = 0; p < s.probes_d_over_R.size(); ++p) {
+    const Scalar d = s.probes_d_over_R[p];
+    const std::string which = "probe " + std::to_string(p) + " ";
+    if (!std::isfinite(d)) throw InvalidScene("probes.d_over_R", which + "must be a finite number");
+    if (d < 0.0 || d > 1.0) throw InvalidScene("probes.d_over_R", which + "must lie in [0, 1]");
+  }
+  validate_particles(s, limits);
+  validate_faces(s, limits);
+}
+
+std::int64_t particles_in_support(const Scene& scene, Scalar d_over_R) {
+  return detail::count_sites_in_support(detail::lattice_of(scene), scene.kernel.R,
+                                        d_over_R * scene.kernel.R);
+}
+
+const char* to_string(Operator op) {
+  switch (op) {
+    case Operator::plain:
+      return "plain";
+    case Operator::difference:
+      return "difference";
+    case Operator::symmetric:
+      return "symmetric";
+  }
+  return "unknown";
+}
+
+const char* to_string(SigmaRelativeTo r) {
+  return r == SigmaRelativeTo::R ? "R" : "dx";
+}
+
+}  // namespace sphbim

@@ -1,0 +1,7 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_subdirectory(engine)
+add_subdirectory(server)
+if(SPHBIM_BUILD_SERVICE)
+  add_subdirectory(service)
+endif()
