@@ -1,0 +1,67 @@
+#include "cli/cli_support.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "sphbim/types.hpp"
+
+namespace sphbim::cli {
+namespace {
+
+int report(int status, const std::string& message) {
+  std::cerr << "sphbim: error: " << message << '\n';
+  return status;
+}
+
+std::string read_stream(std::istream& in, std::size_t max_bytes) {
+  // One byte beyond the limit is enough for parse_json_text to refuse the document.
+  std::string text(max_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;
+}
+
+}  // namespace
+
+int run_guarded(const CommandRun& run) {
+  try {
+    return run();
+  } catch (const io::InputError& e) {
+    return report(kExitBadInput, e.what());
+  } catch (const InvalidScene& e) {
+    return report(kExitBadInput, e.what());
+  } catch (const NumericalError& e) {
+    return report(kExitNumerical, std::string("numerical: ") + e.what());
+  } catch (const std::exception& e) {
+    return report(kExitFailure, std::string("internal: ") + e.what());
+  } catch (...) {
+    return report(kExitFailure, "internal: unknown exception");
+  }
+}
+
+std::string read_input(const std::string& path, const io::ParseLimits& limits) {
+  if (path == "-") return read_stream(std::cin, limits.max_bytes);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw io::InputError(path, "is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::InputError(path, std::string("cannot read: ") + std::strerror(errno));
+  std::string text = read_stream(in, limits.max_bytes);
+  if (in.bad()) throw io::InputError(path, std::string("cannot read: ") + std::strerror(errno));
+  return text;
+}
+
+void add_limit_options(CLI::App& app, Limits& limits) {
+  app.add_option("--max-particles", limits.max_particles,
+                 "Refuse scenes needing more particles per probe and realization")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-faces", limits.max_faces, "Refuse scenes needing more face points")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+}  // namespace sphbim::cli

@@ -1,0 +1,42 @@
+#pragma once
+// What every subcommand shares: exit statuses, the mapping of exceptions to them, reading the
+// input document, and the resource limits a user may raise.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "io/json_input.hpp"
+#include "sphbim/scene.hpp"
+
+namespace sphbim::cli {
+
+/// Exit statuses of `sphbim`.
+enum ExitStatus : int {
+  kExitOk = 0,
+  kExitFailure = 1,    ///< an unexpected error (a bug, or the output could not be written)
+  kExitBadInput = 2,   ///< malformed or refused input, a bad option; nothing was computed
+  kExitNumerical = 3,  ///< the engine could not reach its promised accuracy
+};
+
+/// A subcommand's work, run after the command line parsed.
+using CommandRun = std::function<int()>;
+
+/// Every subcommand registers itself with one function of this shape (see main.cpp).
+struct Command {
+  CLI::App* app = nullptr;
+  CommandRun run;
+};
+
+/// Runs `run`, turning exceptions into a one-line message on stderr and an exit status:
+/// io::InputError and sphbim::InvalidScene -> 2, sphbim::NumericalError -> 3, anything else -> 1.
+int run_guarded(const CommandRun& run);
+
+/// The text of `path`, or of standard input for "-". A missing or unreadable file, or one
+/// above the size limit, is an InputError naming the path.
+std::string read_input(const std::string& path, const io::ParseLimits& limits = {});
+
+/// --max-particles and friends, added to a subcommand; the values land in `limits`.
+void add_limit_options(CLI::App& app, Limits& limits);
+
+}  // namespace sphbim::cli

@@ -1,0 +1,139 @@
+#include "cli/sweep_writers.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+#include "io/result_table.hpp"
+#include "io/scene_json.hpp"
+
+namespace sphbim::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A file written under a temporary name beside its target and renamed over it at the end.
+class AtomicFile {
+ public:
+  explicit AtomicFile(fs::path target)
+      : target_(std::move(target)), temp_(target_.string() + ".tmp." + std::to_string(::getpid())) {
+    out_.open(temp_, std::ios::binary | std::ios::trunc);
+    if (!out_) {
+      throw io::InputError("--out", "cannot write " + temp_.string() + ": " + std::strerror(errno));
+    }
+  }
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile() {
+    if (committed_) return;
+    out_.close();
+    std::error_code ignored;
+    fs::remove(temp_, ignored);
+  }
+
+  std::ofstream& out() { return out_; }
+
+  void commit() {
+    out_.close();
+    if (!out_) throw std::runtime_error("writing " + temp_.string() + " failed");
+    fs::rename(temp_, target_);  // atomic on one file system: readers see old or new, never half
+    committed_ = true;
+  }
+
+ private:
+  fs::path target_, temp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+/// One row per (point, probe): the axis keys, then io::result_columns().
+class CsvWriter final : public SweepWriter {
+ public:
+  CsvWriter(const fs::path& target, const SweepOutputContext& context) : file_(target) {
+    for (const io::SweepAxis& axis : context.spec.axes) columns_.push_back(axis.key);
+    const auto& results = io::result_columns();
+    columns_.insert(columns_.end(), results.begin(), results.end());
+    file_.out() << io::csv_header(columns_);
+  }
+  void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) override {
+    for (const io::Json& row :
+         io::flatten_result(point.parameters, io::result_to_json(scene, result))) {
+      file_.out() << io::csv_row(columns_, row);
+    }
+  }
+  void commit() override { file_.commit(); }
+
+ private:
+  AtomicFile file_;
+  std::vector<std::string> columns_;
+};
+
+/// {"engine_version", "spec", "points": [{"index", "parameters", "hash", "result"}, ...]},
+/// streamed one point per line.
+class JsonWriter final : public SweepWriter {
+ public:
+  JsonWriter(const fs::path& target, const SweepOutputContext& context) : file_(target) {
+    file_.out() << "{\"engine_version\": " << io::Json(engine_version()).dump()
+                << ",\n\"spec\": " << context.spec_json.dump() << ",\n\"points\": [";
+  }
+  void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) override {
+    const io::Json entry = {{"index", point.index},
+                            {"parameters", point.parameters},
+                            {"hash", io::point_hash(scene)},
+                            {"result", io::result_to_json(scene, result)}};
+    file_.out() << (first_ ? "\n" : ",\n") << entry.dump();
+    first_ = false;
+  }
+  void commit() override {
+    file_.out() << "\n]}\n";
+    file_.commit();
+  }
+
+ private:
+  AtomicFile file_;
+  bool first_ = true;
+};
+
+template <class W>
+std::unique_ptr<SweepWriter> make(const fs::path& target, const SweepOutputContext& context) {
+  return std::make_unique<W>(target, context);
+}
+
+struct Format {
+  const char* extension;
+  std::unique_ptr<SweepWriter> (*make)(const fs::path&, const SweepOutputContext&);
+};
+
+// The output formats. A new one (".db") is a writer class above and a row here.
+constexpr std::array<Format, 2> kFormats = {{
+    {".csv", &make<CsvWriter>},
+    {".json", &make<JsonWriter>},
+}};
+
+}  // namespace
+
+std::unique_ptr<SweepWriter> make_sweep_writer(const fs::path& target,
+                                               const SweepOutputContext& context) {
+  std::error_code ec;
+  if (fs::is_directory(target, ec))
+    throw io::InputError("--out", target.string() + " is a directory");
+  const std::string extension = target.extension().string();
+  for (const Format& format : kFormats) {
+    if (extension == format.extension) return format.make(target, context);
+  }
+  throw io::InputError("--out", "unsupported extension \"" + extension + "\" of " +
+                                    target.string() +
+                                    " (supported: " + supported_sweep_extensions() + ")");
+}
+
+std::string supported_sweep_extensions() {
+  std::string list;
+  for (const Format& format : kFormats)
+    list += (list.empty() ? "" : ", ") + std::string(format.extension);
+  return list;
+}
+
+}  // namespace sphbim::cli

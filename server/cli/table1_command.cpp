@@ -1,0 +1,89 @@
+// sphbim table1 [--json] [--rdx 2,2.5,...]: the paper's Table I beside our values.
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "cli/commands.hpp"
+#include "sphbim/table1.hpp"
+
+namespace sphbim::cli {
+namespace {
+
+struct Table1Options {
+  bool json = false;
+  std::vector<double> R_over_dx = {2.0, 2.5, 3.0, 3.5, 4.0};
+};
+
+std::optional<PaperTable1Entry> paper_entry(Scalar R_over_dx) {
+  for (const PaperTable1Entry& entry : paper_table1()) {
+    if (std::abs(entry.R_over_dx - R_over_dx) < 1e-9) return entry;
+  }
+  return std::nullopt;
+}
+
+io::Json rows_json(const std::vector<Table1Row>& rows) {
+  io::Json array = io::Json::array();
+  for (const Table1Row& row : rows) {
+    const auto paper = paper_entry(row.R_over_dx);
+    array.push_back(
+        {{"R_over_dx", row.R_over_dx},
+         {"R_over_dl", row.R_over_dl},
+         {"dl_over_dx", row.dl_over_dx},
+         {"eps_dx", row.eps_dx},
+         {"paper_R_over_dl", paper ? io::Json(paper->R_over_dl) : io::Json(nullptr)},
+         {"paper_dl_over_dx", paper ? io::Json(paper->dl_over_dx) : io::Json(nullptr)}});
+  }
+  return array;
+}
+
+void print_table(const std::vector<Table1Row>& rows, double seconds) {
+  std::printf("Table I: the R/dl where |eps_dl| = |eps_dx| at the wall (default scene)\n\n");
+  std::printf("%6s | %11s | %12s | %12s | %13s | %10s\n", "R/dx", "R/dl (ours)", "R/dl (paper)",
+              "dl/dx (ours)", "dl/dx (paper)", "difference");
+  std::printf("-------+-------------+--------------+--------------+---------------+-----------\n");
+  for (const Table1Row& row : rows) {
+    const auto paper = paper_entry(row.R_over_dx);
+    char paper_rdl[32] = "-", paper_ratio[32] = "-", difference[32] = "-";
+    if (paper) {
+      std::snprintf(paper_rdl, sizeof paper_rdl, "%.2f", paper->R_over_dl);
+      std::snprintf(paper_ratio, sizeof paper_ratio, "%.3f", paper->dl_over_dx);
+      std::snprintf(difference, sizeof difference, "%+.4f", row.R_over_dl - paper->R_over_dl);
+    }
+    std::printf("%6.2f | %11.4f | %12s | %12.4f | %13s | %10s\n", row.R_over_dx, row.R_over_dl,
+                paper_rdl, row.dl_over_dx, paper_ratio, difference);
+  }
+  std::printf("\n%zu rows in %.3f s (difference = ours - paper, in R/dl)\n", rows.size(), seconds);
+}
+
+int run_table1(const Table1Options& options) {
+  for (const double x : options.R_over_dx) {
+    if (!std::isfinite(x) || x <= 0) throw io::InputError("--rdx", "values must be positive");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const auto rows = solve_table1(Scene{}, options.R_over_dx);
+  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+  if (options.json) {
+    std::cout << rows_json(rows).dump(2) << '\n';
+  } else {
+    print_table(rows, elapsed.count());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_table1_command(CLI::App& app) {
+  auto options = std::make_shared<Table1Options>();
+  CLI::App* sub = app.add_subcommand("table1", "Reproduce the paper's Table I (R/dx -> R/dl)");
+  sub->add_flag("--json", options->json, "Print a JSON array instead of a table");
+  sub->add_option("--rdx", options->R_over_dx, "R/dx values, comma separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  return {sub, [options] { return run_table1(*options); }};
+}
+
+}  // namespace sphbim::cli

@@ -1,0 +1,120 @@
+#include "io/result_table.hpp"
+
+#include <array>
+#include <cstdio>
+
+namespace sphbim::io {
+namespace {
+
+constexpr std::array<const char*, 4> kErrors = {"E_dx", "E_dl", "E_discr", "E_smooth"};
+/// Statistic keys of result_to_json and the column suffix each one fills.
+constexpr std::array<std::pair<const char*, const char*>, 5> kStats = {
+    {{"std", "_std"}, {"rms", "_rms"}, {"min", "_min"}, {"max", "_max"}, {"stderr", "_stderr"}}};
+
+std::vector<std::string> make_columns() {
+  std::vector<std::string> columns = {"d_over_R",       "gamma",          "fluid_exact",
+                                      "fluid_discrete", "boundary_exact", "boundary_discrete"};
+  for (const char* e : kErrors) columns.emplace_back(e);
+  for (const char* e : kErrors) {
+    for (const auto& stat : kStats) columns.push_back(std::string(e) + stat.second);
+  }
+  for (const char* c :
+       {"particles", "faces", "fluid_seconds", "boundary_seconds", "realizations"}) {
+    columns.emplace_back(c);
+  }
+  return columns;
+}
+
+/// j[key] or null, for results that left a part out.
+Json member(const Json& j, const char* key) {
+  if (!j.is_object()) return nullptr;
+  const auto it = j.find(key);
+  return it == j.end() ? Json(nullptr) : *it;
+}
+
+void flatten_errors(const Json& errors, Json& row) {
+  for (const char* e : kErrors) {
+    const Json value = member(errors, e);
+    // One realization: a number. Several: the mean in the main column, the rest beside it.
+    row[e] = value.is_object() ? member(value, "mean") : value;
+    for (const auto& [stat, suffix] : kStats) row[std::string(e) + suffix] = member(value, stat);
+  }
+}
+
+Json flatten_probe(const Json& parameters, const Json& probe) {
+  Json row = parameters.is_object() ? parameters : Json::object();
+  row["d_over_R"] = member(probe, "d_over_R");
+  row["gamma"] = member(probe, "gamma");
+  for (const char* term : {"fluid", "boundary"}) {
+    const Json t = member(probe, term);
+    row[std::string(term) + "_exact"] = member(t, "exact");
+    row[std::string(term) + "_discrete"] = member(t, "discrete");
+  }
+  flatten_errors(member(probe, "errors"), row);
+  const Json cost = member(probe, "cost");
+  for (const char* c :
+       {"particles", "faces", "fluid_seconds", "boundary_seconds", "realizations"}) {
+    row[c] = member(cost, c);
+  }
+  return row;
+}
+
+/// A field as CSV text: numbers at full precision (%.17g round-trips a double).
+std::string cell_text(const Json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_unsigned()) return std::to_string(v.get<std::uint64_t>());
+  if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
+  if (v.is_number_float()) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", v.get<double>());
+    return buffer;
+  }
+  return v.dump();  // arrays and objects (an axis over probes.d_over_R) as their JSON
+}
+
+/// RFC 4180: a field holding a comma, a quote or a line break is quoted, quotes doubled.
+std::string quoted(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+const std::vector<std::string>& result_columns() {
+  static const std::vector<std::string> columns = make_columns();
+  return columns;
+}
+
+std::vector<Json> flatten_result(const Json& parameters, const Json& result) {
+  std::vector<Json> rows;
+  const Json probes = member(result, "probes");
+  if (!probes.is_array()) return rows;
+  for (const Json& probe : probes) rows.push_back(flatten_probe(parameters, probe));
+  return rows;
+}
+
+std::string csv_header(const std::vector<std::string>& columns) {
+  std::string line;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    line += (i == 0 ? "" : ",") + quoted(columns[i]);
+  }
+  return line + "\n";
+}
+
+std::string csv_row(const std::vector<std::string>& columns, const Json& flat_row) {
+  std::string line;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    const auto it = flat_row.is_object() ? flat_row.find(columns[i]) : flat_row.end();
+    line += (i == 0 ? "" : ",") + quoted(it == flat_row.end() ? "" : cell_text(*it));
+  }
+  return line + "\n";
+}
+
+}  // namespace sphbim::io

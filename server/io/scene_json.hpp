@@ -1,0 +1,22 @@
+#pragma once
+// Scene <-> JSON. The keys and defaults are documented in README.md ("Scene keys").
+
+#include "io/json_input.hpp"
+#include "sphbim/result.hpp"
+#include "sphbim/scene.hpp"
+
+namespace sphbim::io {
+
+/// A scene from its JSON object: every key optional with its documented default; an unknown
+/// key, a wrong type or a bad value throws InputError naming the key. Also runs
+/// sphbim::validate and converts its InvalidScene into InputError.
+Scene scene_from_json(const Json& j, const Limits& limits = {});
+
+/// The canonical JSON of a scene: every key present, in a fixed order, so equal scenes give
+/// equal text (the basis of the point hash).
+Json scene_to_json(const Scene& scene);
+
+/// The result of `sphbim eval`: {"engine_version", "scene", "probes": [...]}.
+Json result_to_json(const Scene& scene, const SceneResult& result);
+
+}  // namespace sphbim::io

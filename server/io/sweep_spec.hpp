@@ -1,0 +1,64 @@
+#pragma once
+// A parameter sweep: a base scene plus axes, combined as a product or zipped. The same spec
+// is taken by `sphbim sweep` and by POST /v1/sweeps.
+//
+//   {"base": {scene}, "combine": "product" | "zip",
+//    "axes": [{"key": "particles.R_over_dx", "list": [2, 3, 4]},
+//             {"key": "faces.R_over_dl", "linspace": {"start": 1, "stop": 10, "count": 91}},
+//             {"key": "...", "logspace": {"start": 1, "stop": 3, "count": 5}}     (10^start..)
+//             {"key": "...", "geometric": {"start": 2, "ratio": 2, "count": 6}}]} (x0 r^k)
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/json_input.hpp"
+#include "sphbim/scene.hpp"
+
+namespace sphbim::io {
+
+enum class Combine { product, zip };
+
+struct SweepAxis {
+  std::string key;           ///< dotted path into the scene JSON
+  std::vector<Json> values;  ///< expanded values
+};
+
+struct SweepSpec {
+  Json base = Json::object();
+  std::vector<SweepAxis> axes;
+  Combine combine = Combine::product;
+};
+
+struct SweepLimits {
+  std::int64_t max_points = 1'000'000;
+};
+
+/// One point of a sweep: its axis values and the full scene JSON (base with the values set).
+struct SweepPoint {
+  std::int64_t index = 0;
+  Json parameters = Json::object();  ///< {"particles.R_over_dx": 3, ...}
+  Json scene = Json::object();
+};
+
+/// Parses and checks a spec: unknown keys, axes naming keys that do not exist in a scene,
+/// zipped axes of different lengths, a point count above the limit. The base scene and the
+/// first point are validated as scenes.
+SweepSpec sweep_from_json(const Json& j, const SweepLimits& limits = {});
+
+std::int64_t point_count(const SweepSpec& spec);
+
+/// The points in a fixed order (the last axis varies fastest for a product).
+std::vector<SweepPoint> expand_points(const SweepSpec& spec);
+
+/// Point `index` of expand_points(spec) alone, for callers that stream a large sweep.
+SweepPoint point_at(const SweepSpec& spec, std::int64_t index);
+
+/// The point's scene, validated; an InputError names the point ("points[12]") and its
+/// parameters, with the scene key in the message.
+Scene scene_of_point(const SweepPoint& point, const Limits& limits = {});
+
+/// Stable identity of a point: SHA-256 (hex) of the canonical scene JSON and the engine version.
+std::string point_hash(const Scene& scene);
+
+}  // namespace sphbim::io

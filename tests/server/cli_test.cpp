@@ -1,0 +1,260 @@
+// The real `sphbim` binary, run as a user would: exit statuses, messages naming the key,
+// parseable outputs, files written in a temporary folder.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#include "io/json_input.hpp"
+#include "test_support.hpp"
+
+namespace sphbim::test {
+namespace {
+
+using io::Json;
+
+struct RunOutput {
+  int status = -1;
+  std::string out, err;
+};
+
+/// Runs `sphbim <args>` through the shell, stdout and stderr captured in files of `dir`.
+RunOutput run_sphbim(const TempDir& dir, const std::string& args) {
+  const auto out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
+  const std::string command = std::string("'") + SPHBIM_BINARY + "' " + args + " >'" +
+                              out.string() + "' 2>'" + err.string() + "'";
+  const int raw = std::system(command.c_str());
+  RunOutput run;
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  run.out = read_file(out);
+  run.err = read_file(err);
+  return run;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  TempDir dir_;
+};
+
+// ---- bad input: status 2, the key named, nothing computed -----------------------------------
+
+struct BadScene {
+  std::string name;
+  std::string text;
+  std::string options;
+  std::string expected;  ///< in the message
+};
+void PrintTo(const BadScene& c, std::ostream* os) {
+  *os << c.name;
+}
+
+class CliBadScene : public Cli, public ::testing::WithParamInterface<BadScene> {};
+
+TEST_P(CliBadScene, ExitsTwoNamingTheKey) {
+  const auto& c = GetParam();
+  const auto scene = dir_.write("scene.json", c.text);
+  const RunOutput run = run_sphbim(dir_, "eval " + c.options + " '" + scene.string() + "'");
+  EXPECT_EQ(run.status, 2) << run.err;
+  EXPECT_NE(run.err.find("sphbim: error: "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find(c.expected), std::string::npos) << run.err;
+  EXPECT_TRUE(run.out.empty()) << run.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, CliBadScene,
+    ::testing::Values(
+        BadScene{"Malformed", R"({"particles": )", "", "malformed JSON"},
+        BadScene{"NaN", R"({"kernel": {"R": NaN}})", "", "malformed JSON"},
+        BadScene{"UnknownKey", R"({"particles": {"disorder": {"sigmaa": 0.1}}})", "",
+                 "particles.disorder.sigmaa: unknown key"},
+        BadScene{"WrongType", R"({"particles": {"R_over_dx": "4"}})", "",
+                 "particles.R_over_dx: expected a number"},
+        BadScene{"ZeroSpacing", R"({"particles": {"R_over_dx": 0}})", "", "particles.R_over_dx: "},
+        BadScene{"NegativeSpacing", R"({"faces": {"R_over_dl": -1}})", "", "faces.R_over_dl: "},
+        BadScene{"ProbeOutside", R"({"probes": {"d_over_R": [0, 1.5]}})", "", "probes.d_over_R"},
+        BadScene{"ParticleCap", R"({"particles": {"R_over_dx": 64}})", "--max-particles 100",
+                 "particles"}),
+    [](const ::testing::TestParamInfo<BadScene>& param_info) { return param_info.param.name; });
+
+TEST_F(Cli, UnreadableFileIsBadInput) {
+  const auto missing = dir_.path() / "missing.json";
+  const RunOutput run = run_sphbim(dir_, "eval '" + missing.string() + "'");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find(missing.string() + ": cannot read"), std::string::npos) << run.err;
+  const RunOutput folder = run_sphbim(dir_, "eval '" + dir_.path().string() + "'");
+  EXPECT_EQ(folder.status, 2);
+  EXPECT_NE(folder.err.find("is a directory"), std::string::npos) << folder.err;
+}
+
+TEST_F(Cli, UsageErrorsAreBadInput) {
+  EXPECT_EQ(run_sphbim(dir_, "").status, 2);
+  EXPECT_EQ(run_sphbim(dir_, "eval").status, 2);
+  EXPECT_EQ(run_sphbim(dir_, "frobnicate").status, 2);
+  EXPECT_EQ(run_sphbim(dir_, "table1 --rdx two").status, 2);
+  EXPECT_EQ(run_sphbim(dir_, "--help").status, 0);
+}
+
+TEST_F(Cli, NonPositiveRdxIsBadInput) {
+  const RunOutput run = run_sphbim(dir_, "table1 --rdx 2,-1");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("--rdx"), std::string::npos) << run.err;
+}
+
+// ---- eval ----------------------------------------------------------------------------------
+
+TEST_F(Cli, EvalGivesEveryRequestedProbe) {
+  const auto scene = dir_.write("scene.json", R"({"probes": {"d_over_R": [0, 0.5]},
+                                                   "particles": {"R_over_dx": 4}})");
+  const RunOutput run = run_sphbim(dir_, "eval '" + scene.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json result = Json::parse(run.out);
+  EXPECT_TRUE(result["engine_version"].is_string());
+  ASSERT_EQ(result["probes"].size(), 2u);
+  EXPECT_EQ(result["probes"][0]["d_over_R"], 0.0);
+  EXPECT_EQ(result["probes"][1]["d_over_R"], 0.5);
+  for (const char* e : {"E_dx", "E_dl", "E_discr", "E_smooth"}) {
+    EXPECT_TRUE(result["probes"][0]["errors"].contains(e)) << e;
+  }
+}
+
+TEST_F(Cli, EvalReadsStandardInput) {
+  const auto scene = dir_.write("scene.json", R"({"outputs": ["E_dl"]})");
+  const RunOutput run = run_sphbim(dir_, "eval - <'" + scene.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json result = Json::parse(run.out);
+  EXPECT_EQ(result["probes"][0]["errors"].size(), 1u);
+  EXPECT_FALSE(result["probes"][0].contains("fluid"));
+}
+
+// ---- sweep ---------------------------------------------------------------------------------
+
+constexpr const char* kSpec = R"({
+  "base": {"probes": {"d_over_R": [0, 0.5]}},
+  "axes": [{"key": "particles.R_over_dx", "list": [2, 3]},
+           {"key": "faces.R_over_dl", "geometric": {"start": 2, "ratio": 2, "count": 3}}]})";
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::size_t files_in(const std::filesystem::path& dir) {
+  return static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(dir), {}));
+}
+
+TEST_F(Cli, SweepWritesOneCsvRowPerPointAndProbe) {
+  const auto spec = dir_.write("spec.json", kSpec);
+  const auto out = dir_.path() / "out" / "sweep.csv";
+  std::filesystem::create_directories(out.parent_path());
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto lines = lines_of(read_file(out));
+  ASSERT_EQ(lines.size(), 1u + 2 * 3 * 2);  // header + points x probes
+  EXPECT_EQ(lines[0].rfind("particles.R_over_dx,faces.R_over_dl,d_over_R,gamma,", 0), 0u)
+      << lines[0];
+  EXPECT_EQ(lines[1].rfind("2,2,0,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[3].rfind("2,4,0,", 0), 0u) << lines[3];  // the last axis varies fastest
+  EXPECT_EQ(files_in(out.parent_path()), 1u);              // no temporary file left behind
+  EXPECT_NE(run.err.find("6 points"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("fluid"), std::string::npos) << run.err;
+}
+
+TEST_F(Cli, SweepWritesJsonWithHashes) {
+  const auto spec = dir_.write("spec.json", kSpec);
+  const auto out = dir_.path() / "sweep.json";
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --progress --out '" + out.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json j = Json::parse(read_file(out));
+  EXPECT_EQ(j["spec"], Json::parse(kSpec));
+  EXPECT_TRUE(j["engine_version"].is_string());
+  ASSERT_EQ(j["points"].size(), 6u);
+  EXPECT_EQ(j["points"][5]["index"], 5);
+  EXPECT_EQ(j["points"][5]["parameters"]["faces.R_over_dl"], 8.0);
+  EXPECT_EQ(j["points"][5]["hash"].get<std::string>().size(), 64u);
+  EXPECT_NE(j["points"][0]["hash"], j["points"][1]["hash"]);
+  EXPECT_EQ(j["points"][0]["result"]["probes"].size(), 2u);
+  EXPECT_NE(run.err.find("6/6"), std::string::npos) << run.err;  // the bar was drawn
+}
+
+TEST_F(Cli, SweepRefusesAnUnsupportedExtensionBeforeWork) {
+  const auto spec = dir_.write("spec.json", kSpec);
+  const auto out = dir_.path() / "sweep.txt";
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --out '" + out.string() + "'");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("--out: unsupported extension \".txt\""), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST_F(Cli, SweepRefusesABadAxisKey) {
+  const auto spec =
+      dir_.write("spec.json", R"({"axes": [{"key": "particles.R_over_dxx", "list": [2]}]})");
+  const auto out = dir_.path() / "sweep.csv";
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --out '" + out.string() + "'");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("axes[0].key"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST_F(Cli, SweepRefusesABadPointBeforeWork) {
+  const auto spec = dir_.write("spec.json", R"({"axes": [
+      {"key": "particles.R_over_dx", "list": [2, 4]},
+      {"key": "faces.R_over_dl", "list": [2, 3]}]})");
+  const auto out = dir_.path() / "sweep.csv";
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --max-points 3 --out '" + out.string() + "'");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("axes: the sweep has 4 points"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST_F(Cli, SweepIntoAMissingFolderIsBadInput) {
+  const auto spec = dir_.write("spec.json", kSpec);
+  const auto out = dir_.path() / "no" / "such" / "sweep.csv";
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --out '" + out.string() + "'");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("--out: cannot write"), std::string::npos) << run.err;
+}
+
+// ---- table1 --------------------------------------------------------------------------------
+
+TEST_F(Cli, Table1JsonHasThePapersFiveRows) {
+  const RunOutput run = run_sphbim(dir_, "table1 --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json rows = Json::parse(run.out);
+  ASSERT_EQ(rows.size(), 5u);
+  for (const Json& row : rows) {
+    for (const char* key : {"R_over_dx", "R_over_dl", "dl_over_dx", "paper_R_over_dl"}) {
+      EXPECT_TRUE(row[key].is_number()) << key << " in " << row.dump();
+    }
+  }
+  EXPECT_EQ(rows[0]["R_over_dx"], 2.0);
+  EXPECT_EQ(rows[4]["R_over_dx"], 4.0);
+}
+
+TEST_F(Cli, Table1ChosenRdxNotInThePaperHasNullPaperValue) {
+  const RunOutput run = run_sphbim(dir_, "table1 --json --rdx 2,5");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json rows = Json::parse(run.out);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_TRUE(rows[0]["paper_R_over_dl"].is_number());
+  EXPECT_TRUE(rows[1]["paper_R_over_dl"].is_null());
+}
+
+TEST_F(Cli, Table1PrintsAReadableTable) {
+  const RunOutput run = run_sphbim(dir_, "table1");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("R/dl (paper)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("5 rows in"), std::string::npos) << run.out;
+}
+
+}  // namespace
+}  // namespace sphbim::test

@@ -1,0 +1,97 @@
+// Flat result rows and CSV: columns, statistics spread over columns, RFC 4180 quoting.
+
+#include "io/result_table.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <set>
+
+namespace sphbim::io {
+namespace {
+
+TEST(ResultColumns, FixedOrderAndUnique) {
+  const auto& c = result_columns();
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c.front(), "d_over_R");
+  EXPECT_EQ(c.back(), "realizations");
+  EXPECT_EQ(std::set<std::string>(c.begin(), c.end()).size(), c.size());
+  for (const char* name : {"gamma", "fluid_exact", "boundary_discrete", "E_dx", "E_smooth",
+                           "E_dx_std", "E_dl_rms", "E_discr_min", "E_smooth_max", "E_dx_stderr",
+                           "particles", "faces", "fluid_seconds", "boundary_seconds"}) {
+    EXPECT_NE(std::find(c.begin(), c.end(), name), c.end()) << name;
+  }
+}
+
+const Json kResult = Json::parse(R"({"probes": [
+  {"d_over_R": 0, "gamma": 0.5, "exact_gradient": 1,
+   "fluid": {"exact": 0.9, "discrete": 0.91, "exact_error_estimate": 0},
+   "boundary": {"exact": 0.1, "discrete": null, "exact_error_estimate": 0},
+   "errors": {"E_dx": 0.001, "E_dl": {"mean": 0.5, "std": 0.1, "rms": 0.51, "min": 0.2,
+              "max": 0.8, "stderr": 0.01, "count": 100, "undefined": 0}, "E_discr": null},
+   "cost": {"particles": 50, "faces": 4, "fluid_seconds": 0.5, "boundary_seconds": 0.25,
+            "realizations": 100, "fluid_reused": false, "boundary_reused": true}},
+  {"d_over_R": 0.5, "gamma": 0.97, "errors": {}, "cost": {}}]})");
+
+TEST(FlattenResult, OneRowPerProbeWithParameters) {
+  const auto rows = flatten_result({{"faces.R_over_dl", 2}}, kResult);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["faces.R_over_dl"], 2);
+  EXPECT_EQ(rows[1]["faces.R_over_dl"], 2);
+  EXPECT_EQ(rows[1]["d_over_R"], 0.5);
+}
+
+TEST(FlattenResult, NumbersStatisticsAndNulls) {
+  const Json row = flatten_result(Json::object(), kResult)[0];
+  EXPECT_EQ(row["fluid_discrete"], 0.91);
+  EXPECT_TRUE(row["boundary_discrete"].is_null());
+  EXPECT_EQ(row["E_dx"], 0.001);
+  EXPECT_TRUE(row["E_dx_std"].is_null());
+  EXPECT_EQ(row["E_dl"], 0.5);  // the mean
+  EXPECT_EQ(row["E_dl_std"], 0.1);
+  EXPECT_EQ(row["E_dl_stderr"], 0.01);
+  EXPECT_TRUE(row["E_discr"].is_null());   // undefined
+  EXPECT_TRUE(row["E_smooth"].is_null());  // not requested
+  EXPECT_EQ(row["realizations"], 100);
+  for (const auto& column : result_columns()) EXPECT_TRUE(row.contains(column)) << column;
+}
+
+TEST(Csv, HeaderAndRowsFollowTheColumns) {
+  const std::vector<std::string> columns = {"a", "b", "c"};
+  EXPECT_EQ(csv_header(columns), "a,b,c\n");
+  EXPECT_EQ(csv_row(columns, {{"c", 3}, {"a", "x"}}), "x,,3\n");
+  EXPECT_EQ(csv_row(columns, Json::object()), ",,\n");
+}
+
+TEST(Csv, QuotesFieldsThatNeedIt) {
+  const std::vector<std::string> columns = {"v"};
+  const auto cell = [&](const Json& v) { return csv_row(columns, {{"v", v}}); };
+  EXPECT_EQ(cell("plain"), "plain\n");
+  EXPECT_EQ(cell("a,b"), "\"a,b\"\n");
+  EXPECT_EQ(cell("say \"hi\""), "\"say \"\"hi\"\"\"\n");
+  EXPECT_EQ(cell("two\nlines"), "\"two\nlines\"\n");
+  EXPECT_EQ(cell(Json::array({0, 0.5})), "\"[0,0.5]\"\n");
+  EXPECT_EQ(csv_header({"x,y"}), "\"x,y\"\n");
+}
+
+TEST(Csv, NumbersAtFullPrecision) {
+  const std::vector<std::string> columns = {"v"};
+  const auto cell = [&](const Json& v) {
+    std::string text = csv_row(columns, {{"v", v}});
+    text.pop_back();
+    return text;
+  };
+  EXPECT_EQ(cell(3), "3");
+  EXPECT_EQ(cell(-7), "-7");
+  EXPECT_EQ(cell(18446744073709551615ull), "18446744073709551615");
+  EXPECT_EQ(cell(true), "true");
+  EXPECT_EQ(cell(nullptr), "");
+  EXPECT_EQ(cell(0.1), "0.10000000000000001");
+  for (const double x : {0.1, 1.0 / 3.0, 6.02214076e23, -2.2250738585072014e-308}) {
+    EXPECT_EQ(std::strtod(cell(x).c_str(), nullptr), x) << cell(x);  // round-trips exactly
+  }
+}
+
+}  // namespace
+}  // namespace sphbim::io

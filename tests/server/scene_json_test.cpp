@@ -1,0 +1,313 @@
+// Scene <-> JSON: defaults, round trips of every key, and refusals that name the key.
+
+#include "io/scene_json.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "sphbim/evaluator.hpp"
+
+namespace sphbim::io {
+namespace {
+
+template <class F>
+InputError error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return InputError("<none>", "");
+}
+
+Json canonical(const Json& j) {
+  return scene_to_json(scene_from_json(j));
+}
+
+TEST(SceneJson, EmptyObjectGivesTheEngineDefaults) {
+  EXPECT_EQ(canonical(Json::object()), scene_to_json(Scene{}));
+}
+
+TEST(SceneJson, DefaultsAreThePapersScene) {
+  const Json j = scene_to_json(Scene{});
+  EXPECT_EQ(j["dimension"], 2);
+  EXPECT_EQ(j["kernel"]["type"], "wendland_c2");
+  EXPECT_EQ(j["field"], Json::parse(R"({"type": "affine", "c": 1, "g": [1, 0]})"));
+  EXPECT_EQ(j["particles"]["offset"], Json::parse("[0.5, 0]"));
+  EXPECT_EQ(j["outputs"], Json::parse(R"(["terms", "E_dx", "E_dl", "E_discr", "E_smooth"])"));
+}
+
+TEST(SceneJson, CanonicalJsonIsAFixedPoint) {
+  const Json full = Json::parse(R"({
+    "dimension": 2,
+    "kernel": {"type": "wendland_c4", "R": 0.25},
+    "wall": {"type": "plane"},
+    "field": {"type": "quadratic", "c": 0.5, "g": [1.5, -2], "H": [[1, 0.25], [0.25, -3]]},
+    "particles": {"R_over_dx": 6.5, "offset": [0.25, 0.125],
+                  "disorder": {"sigma": 0.01, "relative_to": "dx", "seed": 18446744073709551615,
+                               "realizations": 16}},
+    "faces": {"R_over_dl": 3.5, "offset": 0.5, "points_per_face": 3},
+    "operator": "difference",
+    "probes": {"d_over_R": [0, 0.25, 1]},
+    "origin_along_wall": 1000000.5,
+    "outputs": ["E_dl", "E_smooth"]})");
+  const Json once = canonical(full);
+  EXPECT_EQ(once, full) << once.dump(2);
+  EXPECT_EQ(canonical(once), once);
+  EXPECT_EQ(once.dump(), canonical(once).dump());
+}
+
+/// One key set alone: it lands at its path in the canonical JSON, and survives a round trip.
+struct KeyCase {
+  std::string key;
+  Json value;
+};
+void PrintTo(const KeyCase& c, std::ostream* os) {
+  *os << c.key;
+}
+
+class SceneKeyRoundTrip : public ::testing::TestWithParam<KeyCase> {};
+
+/// "particles.disorder.seed" -> the JSON pointer /particles/disorder/seed.
+Json::json_pointer pointer_of(std::string key) {
+  for (char& c : key) c = c == '.' ? '/' : c;
+  return Json::json_pointer("/" + key);
+}
+
+TEST_P(SceneKeyRoundTrip, LandsAtItsPathAndRoundTrips) {
+  const auto& [key, value] = GetParam();
+  Json input = Json::object();
+  input[pointer_of(key)] = value;
+  const Json once = canonical(input);
+  EXPECT_EQ(once.at(pointer_of(key)), value) << once.dump();
+  EXPECT_EQ(canonical(once), once);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryKey, SceneKeyRoundTrip,
+    ::testing::Values(
+        KeyCase{"dimension", 2}, KeyCase{"kernel.type", "wendland_c2"},
+        KeyCase{"kernel.type", "wendland_c4"}, KeyCase{"kernel.type", "wendland_c6"},
+        KeyCase{"kernel.R", 2.5}, KeyCase{"wall.type", "plane"},
+        KeyCase{"field", Json::parse(R"({"type": "affine", "c": 2, "g": [0.5, 0.25]})")},
+        KeyCase{"field", Json::parse(R"({"type": "quadratic", "c": 0, "g": [0, 1],
+                                         "H": [[2, 1], [1, 0]]})")},
+        KeyCase{"field", Json::parse(R"({"type": "sine", "A": 2, "k": [3, 1], "p": 0.5})")},
+        KeyCase{"field", Json::parse(R"({"type": "exponential", "A": 1.5, "k": [-4, 0]})")},
+        KeyCase{"particles.R_over_dx", 7.25}, KeyCase{"particles.offset", Json::array({0, 0.5})},
+        KeyCase{"particles.disorder.sigma", 0.05}, KeyCase{"particles.disorder.relative_to", "dx"},
+        KeyCase{"particles.disorder.relative_to", "R"}, KeyCase{"particles.disorder.seed", 42u},
+        KeyCase{"particles.disorder.realizations", 100}, KeyCase{"faces.R_over_dl", 1.25},
+        KeyCase{"faces.offset", 0.5}, KeyCase{"faces.points_per_face", 2},
+        KeyCase{"operator", "plain"}, KeyCase{"operator", "difference"},
+        KeyCase{"operator", "symmetric"}, KeyCase{"probes.d_over_R", Json::array({0.5, 0, 0.75})},
+        KeyCase{"origin_along_wall", -1e6}, KeyCase{"outputs", Json::array({"E_dx"})},
+        KeyCase{"outputs", Json::array({"terms", "E_discr"})}));
+
+TEST(SceneJson, FieldDefaultsWhenOnlyTheTypeIsGiven) {
+  const Scene s = scene_from_json(Json::parse(R"({"field": {"type": "sine"}})"));
+  ASSERT_TRUE(std::holds_alternative<SineField>(s.field));
+  EXPECT_EQ(std::get<SineField>(s.field).A, SineField{}.A);
+}
+
+TEST(SceneJson, TwoDimensionalVectorsHaveZeroZ) {
+  const Scene s = scene_from_json(Json::parse(R"({"field": {"g": [2, 3]}})"));
+  const auto& g = std::get<AffineField>(s.field).g;
+  EXPECT_EQ(g.z(), 0.0);
+  EXPECT_EQ(g.y(), 3.0);
+}
+
+TEST(SceneJson, OutputsSelectTheFlags) {
+  const Scene s = scene_from_json(Json::parse(R"({"outputs": ["E_dl"]})"));
+  EXPECT_FALSE(s.outputs.terms);
+  EXPECT_FALSE(s.outputs.E_dx);
+  EXPECT_TRUE(s.outputs.E_dl);
+  EXPECT_FALSE(s.outputs.needs_fluid_discrete());
+}
+
+TEST(SceneJson, LargeSeedIsExact) {
+  const Scene s = scene_from_json(
+      Json::parse(R"({"particles": {"disorder": {"seed": 12345678901234567890}}})"));
+  EXPECT_EQ(s.particles.disorder.seed, 12345678901234567890ull);
+}
+
+/// A document and the key its error must name.
+struct RefusalCase {
+  std::string text;
+  std::string key;
+  std::string message;  ///< a part of the message
+};
+void PrintTo(const RefusalCase& c, std::ostream* os) {
+  *os << c.text;
+}
+
+class SceneRefusal : public ::testing::TestWithParam<RefusalCase> {};
+
+TEST_P(SceneRefusal, NamesTheKey) {
+  const auto& c = GetParam();
+  const auto e = error_of([&] { scene_from_json(Json::parse(c.text)); });
+  EXPECT_EQ(e.key(), c.key) << e.what();
+  EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    UnknownKeys, SceneRefusal,
+    ::testing::Values(
+        RefusalCase{R"({"colour": 1})", "colour", "unknown key"},
+        RefusalCase{R"({"kernel": {"Rr": 1}})", "kernel.Rr", "unknown key"},
+        RefusalCase{R"({"wall": {"shape": "plane"}})", "wall.shape", "unknown key"},
+        RefusalCase{R"({"field": {"gg": [1, 0]}})", "field.gg", "unknown key"},
+        RefusalCase{R"({"field": {"type": "sine", "g": [1, 0]}})", "field.g", "unknown key"},
+        RefusalCase{R"({"particles": {"dx": 0.1}})", "particles.dx", "unknown key"},
+        RefusalCase{R"({"particles": {"disorder": {"sigmaa": 0.1}}})", "particles.disorder.sigmaa",
+                    "unknown key"},
+        RefusalCase{R"({"faces": {"R_over_dx": 2}})", "faces.R_over_dx", "unknown key"},
+        RefusalCase{R"({"probes": {"d": [0]}})", "probes.d", "unknown key"}));
+
+INSTANTIATE_TEST_SUITE_P(
+    WrongTypes, SceneRefusal,
+    ::testing::Values(
+        RefusalCase{R"([1, 2])", "", "expected an object"},
+        RefusalCase{R"({"particles": {"R_over_dx": "4"}})", "particles.R_over_dx",
+                    "expected a number"},
+        RefusalCase{R"({"particles": {"R_over_dx": null}})", "particles.R_over_dx",
+                    "expected a number"},
+        RefusalCase{R"({"kernel": 3})", "kernel", "expected an object"},
+        RefusalCase{R"({"dimension": 2.5})", "dimension", "expected an integer"},
+        RefusalCase{R"({"dimension": 4})", "dimension", "must be in [2, 3]"},
+        RefusalCase{R"({"field": {"g": [1, 0, 0]}})", "field.g", "expected 2 numbers"},
+        RefusalCase{R"({"field": {"g": [1, "0"]}})", "field.g[1]", "expected a number"},
+        RefusalCase{R"({"field": {"type": "quadratic", "H": [[1, 2], [3, 4]]}})", "field.H",
+                    "symmetric"},
+        RefusalCase{R"({"field": {"type": "cubic"}})", "field.type", "unknown value"},
+        RefusalCase{R"({"particles": {"offset": [0.5]}})", "particles.offset",
+                    "expected 2 numbers"},
+        RefusalCase{R"({"particles": {"disorder": {"seed": -1}}})", "particles.disorder.seed",
+                    "non-negative integer"},
+        RefusalCase{R"({"particles": {"disorder": {"seed": 1.5}}})", "particles.disorder.seed",
+                    "non-negative integer"},
+        RefusalCase{R"({"particles": {"disorder": {"relative_to": "h"}}})",
+                    "particles.disorder.relative_to", "unknown value"},
+        RefusalCase{R"({"particles": {"disorder": {"realizations": 0}}})",
+                    "particles.disorder.realizations", "must be in"},
+        RefusalCase{R"({"faces": {"points_per_face": 1.5}})", "faces.points_per_face",
+                    "expected an integer"},
+        RefusalCase{R"({"kernel": {"type": "gauss"}})", "kernel.type", "unknown value"},
+        RefusalCase{R"({"wall": {"type": "circle"}})", "wall.type", "unknown value"},
+        RefusalCase{R"({"operator": "fancy"})", "operator", "unknown value"},
+        RefusalCase{R"({"operator": 1})", "operator", "expected a string"},
+        RefusalCase{R"({"probes": {"d_over_R": 0.5}})", "probes.d_over_R", "expected an array"},
+        RefusalCase{R"({"probes": {"d_over_R": []}})", "probes.d_over_R", "at least one"},
+        RefusalCase{R"({"outputs": ["E_dx", "E_dy"]})", "outputs[1]", "unknown output"},
+        RefusalCase{R"({"outputs": ["E_dx", "E_dx"]})", "outputs[1]", "twice"},
+        RefusalCase{R"({"outputs": []})", "outputs", "at least one"},
+        RefusalCase{R"({"origin_along_wall": true})", "origin_along_wall", "expected a number"}));
+
+TEST(SceneJson, NonFiniteNumbersBuiltInCodeAreRefused) {
+  Json j = Json::object();
+  j["kernel"]["R"] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(error_of([&] { scene_from_json(j); }).key(), "kernel.R");
+  j = Json::object();
+  j["probes"]["d_over_R"] = {0.0, std::numeric_limits<double>::infinity()};
+  EXPECT_EQ(error_of([&] { scene_from_json(j); }).key(), "probes.d_over_R[1]");
+}
+
+// The value checks below are the engine's (sphbim::validate), reported under the same key.
+
+TEST(SceneJsonValidate, ZeroOrNegativeSpacingIsRefused) {
+  auto e = error_of([] { scene_from_json(Json::parse(R"({"particles": {"R_over_dx": 0}})")); });
+  EXPECT_EQ(e.key(), "particles.R_over_dx") << e.what();
+  e = error_of([] { scene_from_json(Json::parse(R"({"faces": {"R_over_dl": -2}})")); });
+  EXPECT_EQ(e.key(), "faces.R_over_dl") << e.what();
+  e = error_of([] { scene_from_json(Json::parse(R"({"kernel": {"R": 0}})")); });
+  EXPECT_EQ(e.key(), "kernel.R") << e.what();
+}
+
+TEST(SceneJsonValidate, ProbeOutsideTheSupportIsRefused) {
+  const auto e =
+      error_of([] { scene_from_json(Json::parse(R"({"probes": {"d_over_R": [0, 1.5]}})")); });
+  EXPECT_EQ(e.key().rfind("probes.d_over_R", 0), 0u) << e.what();
+}
+
+TEST(SceneJsonValidate, ThreeDimensionsAreRefusedForNow) {
+  const auto e = error_of([] { scene_from_json(Json::parse(R"({"dimension": 3})")); });
+  EXPECT_EQ(e.key(), "dimension") << e.what();
+}
+
+TEST(SceneJsonValidate, ParticleCapIsEnforced) {
+  Limits limits;
+  limits.max_particles = 100;
+  const auto e = error_of(
+      [&] { scene_from_json(Json::parse(R"({"particles": {"R_over_dx": 64}})"), limits); });
+  EXPECT_EQ(e.key().rfind("particles", 0), 0u) << e.what();
+}
+
+// ---- result_to_json ------------------------------------------------------------------------
+
+SceneResult sample_result() {
+  ProbeResult p;
+  p.d_over_R = 0.25;
+  p.gamma = 0.8;
+  p.exact_gradient = 1.0;
+  p.fluid = {0.9, 0.91, true, true, 1e-15};
+  p.boundary = {0.1, 0.0, true, false, 0.0};
+  p.E_dx.value = 1e-3;
+  ErrorStats stats;
+  stats.mean = 0.5;
+  stats.std = 0.1;
+  stats.rms = 0.51;
+  stats.min = 0.2;
+  stats.max = 0.8;
+  stats.standard_error = 0.01;
+  stats.count = 100;
+  stats.undefined = 2;
+  p.E_dl.stats = stats;
+  // E_discr: neither value nor stats (undefined); E_smooth: zero.
+  p.E_smooth.value = 0.0;
+  p.cost.particles = 50;
+  p.cost.faces = 4;
+  p.cost.realizations = 100;
+  p.cost.fluid_reused = true;
+  return {{p}};
+}
+
+TEST(ResultJson, CarriesVersionSceneAndEveryRequestedPart) {
+  const Scene scene;
+  const Json j = result_to_json(scene, sample_result());
+  EXPECT_EQ(j["engine_version"], engine_version());
+  EXPECT_EQ(j["scene"], scene_to_json(scene));
+  ASSERT_EQ(j["probes"].size(), 1u);
+  const Json& p = j["probes"][0];
+  EXPECT_EQ(p["d_over_R"], 0.25);
+  EXPECT_EQ(p["gamma"], 0.8);
+  EXPECT_EQ(p["exact_gradient"], 1.0);
+  EXPECT_EQ(p["fluid"]["discrete"], 0.91);
+  EXPECT_EQ(p["fluid"]["exact_error_estimate"], 1e-15);
+  EXPECT_TRUE(p["boundary"]["discrete"].is_null());  // not computed
+  EXPECT_EQ(p["errors"]["E_dx"], 1e-3);
+  EXPECT_EQ(p["errors"]["E_dl"],
+            Json::parse(R"({"mean": 0.5, "std": 0.1, "rms": 0.51, "min": 0.2, "max": 0.8,
+                            "stderr": 0.01, "count": 100, "undefined": 2})"));
+  EXPECT_TRUE(p["errors"]["E_discr"].is_null());
+  EXPECT_EQ(p["errors"]["E_smooth"], 0.0);
+  EXPECT_EQ(p["cost"]["particles"], 50);
+  EXPECT_EQ(p["cost"]["realizations"], 100);
+  EXPECT_EQ(p["cost"]["fluid_reused"], true);
+  EXPECT_EQ(p["cost"]["boundary_reused"], false);
+}
+
+TEST(ResultJson, OnlyTheRequestedOutputsAppear) {
+  const Scene scene = scene_from_json(Json::parse(R"({"outputs": ["E_dl"]})"));
+  const Json p = result_to_json(scene, sample_result())["probes"][0];
+  EXPECT_FALSE(p.contains("fluid"));
+  EXPECT_FALSE(p.contains("boundary"));
+  EXPECT_EQ(p["errors"].size(), 1u);
+  EXPECT_TRUE(p["errors"].contains("E_dl"));
+  EXPECT_TRUE(p.contains("cost"));
+}
+
+}  // namespace
+}  // namespace sphbim::io

@@ -1,0 +1,261 @@
+// Sweep specs: expansion order, generators, limits, refusals naming the key, the point hash.
+
+#include "io/sweep_spec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "io/scene_json.hpp"
+#include "test_support.hpp"
+
+namespace sphbim::io {
+namespace {
+
+using test::kFewUlps;
+using test::near;
+
+template <class F>
+InputError error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return InputError("<none>", "");
+}
+
+SweepSpec spec_of(const char* text, const SweepLimits& limits = {}) {
+  return sweep_from_json(Json::parse(text), limits);
+}
+
+std::vector<double> values_of(const SweepSpec& spec, std::size_t axis = 0) {
+  std::vector<double> values;
+  for (const Json& v : spec.axes.at(axis).values) values.push_back(v.get<double>());
+  return values;
+}
+
+TEST(SweepSpec, ProductVariesTheLastAxisFastest) {
+  const auto spec = spec_of(R"({"axes": [
+      {"key": "particles.R_over_dx", "list": [2, 3]},
+      {"key": "faces.R_over_dl", "list": [1, 2, 4]}]})");
+  EXPECT_EQ(spec.combine, Combine::product);
+  ASSERT_EQ(point_count(spec), 6);
+  const auto points = expand_points(spec);
+  ASSERT_EQ(points.size(), 6u);
+  const double expected[6][2] = {{2, 1}, {2, 2}, {2, 4}, {3, 1}, {3, 2}, {3, 4}};
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(points[i].index, static_cast<std::int64_t>(i));
+    EXPECT_EQ(points[i].parameters["particles.R_over_dx"], expected[i][0]);
+    EXPECT_EQ(points[i].parameters["faces.R_over_dl"], expected[i][1]);
+    EXPECT_EQ(points[i].scene["particles"]["R_over_dx"], expected[i][0]);
+    EXPECT_EQ(points[i].scene["faces"]["R_over_dl"], expected[i][1]);
+    EXPECT_EQ(points[i].scene, point_at(spec, points[i].index).scene);
+  }
+}
+
+TEST(SweepSpec, ValuesAreSetIntoTheBaseKeepingItsOtherKeys) {
+  const auto spec = spec_of(R"({"base": {"particles": {"offset": [0, 0]}, "operator": "symmetric"},
+                                "axes": [{"key": "particles.R_over_dx", "list": [5]}]})");
+  const Scene s = scene_of_point(point_at(spec, 0));
+  EXPECT_EQ(s.particles.R_over_dx, 5.0);
+  EXPECT_EQ(s.particles.offset.x(), 0.0);
+  EXPECT_EQ(s.op, Operator::symmetric);
+}
+
+TEST(SweepSpec, ZipPairsTheAxes) {
+  const auto spec = spec_of(R"({"combine": "zip", "axes": [
+      {"key": "particles.R_over_dx", "list": [2, 3, 4]},
+      {"key": "faces.R_over_dl", "list": [1, 2, 4]}]})");
+  ASSERT_EQ(point_count(spec), 3);
+  const auto points = expand_points(spec);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(points[i].parameters["particles.R_over_dx"], spec.axes[0].values[i]);
+    EXPECT_EQ(points[i].parameters["faces.R_over_dl"], spec.axes[1].values[i]);
+  }
+}
+
+TEST(SweepSpec, ZipOfUnequalLengthsIsRefused) {
+  const auto e = error_of([] {
+    spec_of(R"({"combine": "zip", "axes": [
+      {"key": "particles.R_over_dx", "list": [2, 3, 4]},
+      {"key": "faces.R_over_dl", "list": [1, 2]}]})");
+  });
+  EXPECT_EQ(e.key(), "axes[1]") << e.what();
+  EXPECT_NE(std::string(e.what()).find("equal lengths"), std::string::npos) << e.what();
+}
+
+TEST(SweepSpec, NoAxesIsOnePointTheBase) {
+  const auto spec = spec_of(R"({"base": {"faces": {"R_over_dl": 3}}})");
+  ASSERT_EQ(point_count(spec), 1);
+  EXPECT_EQ(expand_points(spec)[0].scene, Json::parse(R"({"faces": {"R_over_dl": 3}})"));
+}
+
+TEST(SweepSpec, LinspaceEndsExactlyAtStop) {
+  const auto spec = spec_of(
+      R"({"axes": [{"key": "kernel.R", "linspace": {"start": 1, "stop": 2, "count": 5}}]})");
+  const auto v = values_of(spec);
+  ASSERT_EQ(v.size(), 5u);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    EXPECT_TRUE(near(v[i], 1 + 0.25 * static_cast<double>(i), 0, kFewUlps));
+  EXPECT_EQ(v.back(), 2.0);
+}
+
+TEST(SweepSpec, LinspaceOfOneIsTheStart) {
+  const auto spec = spec_of(
+      R"({"axes": [{"key": "kernel.R", "linspace": {"start": 3, "stop": 9, "count": 1}}]})");
+  EXPECT_EQ(values_of(spec), std::vector<double>{3.0});
+}
+
+TEST(SweepSpec, LogspaceIsPowersOfTen) {
+  const auto spec = spec_of(
+      R"({"axes": [{"key": "kernel.R", "logspace": {"start": -1, "stop": 2, "count": 4}}]})");
+  const auto v = values_of(spec);
+  const double expected[] = {0.1, 1, 10, 100};
+  ASSERT_EQ(v.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_TRUE(near(v[i], expected[i], 0, kFewUlps));
+}
+
+TEST(SweepSpec, GeometricRefinement) {
+  const auto spec = spec_of(
+      R"({"axes": [{"key": "particles.R_over_dx", "geometric": {"start": 2, "ratio": 2, "count": 6}}]})");
+  EXPECT_EQ(values_of(spec), (std::vector<double>{2, 4, 8, 16, 32, 64}));
+}
+
+TEST(SweepSpec, IntegerKeysAcceptIntegralGeneratedValues) {
+  const auto spec = spec_of(R"({"axes": [{"key": "particles.disorder.realizations",
+                                          "linspace": {"start": 1, "stop": 3, "count": 3}}]})");
+  EXPECT_EQ(scene_of_point(point_at(spec, 2)).particles.disorder.realizations, 3);
+}
+
+TEST(SweepSpec, PointCountAboveTheLimitIsRefused) {
+  const auto e = error_of([] {
+    spec_of(R"({"axes": [
+      {"key": "particles.R_over_dx", "linspace": {"start": 2, "stop": 4, "count": 100}},
+      {"key": "faces.R_over_dl", "linspace": {"start": 2, "stop": 4, "count": 100}}]})",
+            {5000});
+  });
+  EXPECT_EQ(e.key(), "axes") << e.what();
+  EXPECT_NE(std::string(e.what()).find("10000 points"), std::string::npos) << e.what();
+}
+
+TEST(SweepSpec, PointCountThatOverflowsIsRefused) {
+  // 1000^7 = 1e21 does not fit in 64 bits: the count saturates instead of wrapping.
+  std::string axes;
+  const char* keys[] = {
+      "particles.R_over_dx", "faces.R_over_dl",          "kernel.R", "origin_along_wall",
+      "faces.offset",        "particles.disorder.sigma", "field.c"};
+  for (const char* key : keys) {
+    axes += std::string(axes.empty() ? "" : ",") + R"({"key": ")" + key +
+            R"(", "geometric": {"start": 1, "ratio": 1, "count": 1000}})";
+  }
+  const std::string text = R"({"axes": [)" + axes + "]}";
+  const auto e = error_of([&] { spec_of(text.c_str(), {1000}); });
+  EXPECT_EQ(e.key(), "axes") << e.what();
+}
+
+TEST(SweepSpec, GeneratorCountAboveTheLimitIsRefusedBeforeExpansion) {
+  const auto e = error_of([] {
+    spec_of(R"({"axes": [{"key": "kernel.R",
+                          "linspace": {"start": 1, "stop": 2, "count": 1000000000000}}]})");
+  });
+  EXPECT_EQ(e.key(), "axes[0].linspace.count") << e.what();
+}
+
+struct SpecRefusal {
+  std::string text;
+  std::string key;
+  std::string message;
+};
+void PrintTo(const SpecRefusal& c, std::ostream* os) {
+  *os << c.text;
+}
+
+class SweepSpecRefusal : public ::testing::TestWithParam<SpecRefusal> {};
+
+TEST_P(SweepSpecRefusal, NamesTheKey) {
+  const auto& c = GetParam();
+  const auto e = error_of([&] { sweep_from_json(Json::parse(c.text)); });
+  EXPECT_EQ(e.key(), c.key) << e.what();
+  EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Refusals, SweepSpecRefusal,
+    ::testing::Values(
+        SpecRefusal{R"({"axis": []})", "axis", "unknown key"},
+        SpecRefusal{R"({"combine": "cartesian"})", "combine", "unknown value"},
+        SpecRefusal{R"({"base": []})", "base", "expected an object"},
+        SpecRefusal{R"({"base": {"particles": {"R_over_dxx": 2}}})", "base.particles.R_over_dxx",
+                    "unknown key"},
+        SpecRefusal{R"({"axes": {}})", "axes", "expected an array"},
+        SpecRefusal{R"({"axes": [{"list": [1]}]})", "axes[0].key", "is required"},
+        SpecRefusal{R"({"axes": [{"key": "kernel.R", "list": [1], "step": 2}]})", "axes[0].step",
+                    "unknown key"},
+        SpecRefusal{R"({"axes": [{"key": "kernel.R"}]})", "axes[0]", "exactly one of"},
+        SpecRefusal{R"({"axes": [{"key": "kernel.R", "list": [1],
+                                  "logspace": {"start": 0, "stop": 1, "count": 2}}]})",
+                    "axes[0]", "exactly one of"},
+        SpecRefusal{R"({"axes": [{"key": "kernel.R", "list": []}]})", "axes[0].list",
+                    "at least one"},
+        SpecRefusal{R"({"axes": [{"key": "kernel.R", "linspace": {"start": 1, "count": 2}}]})",
+                    "axes[0].linspace.stop", "is required"},
+        SpecRefusal{R"({"axes": [{"key": "kernel.R",
+                                  "linspace": {"start": 1, "stop": 2, "count": 0}}]})",
+                    "axes[0].linspace.count", "must be in"},
+        SpecRefusal{R"({"axes": [{"key": "kernel.R",
+                                  "logspace": {"start": 1, "stop": 400, "count": 2}}]})",
+                    "axes[0].logspace", "overflows"},
+        SpecRefusal{R"({"axes": [{"key": "particles.R_over_dxx", "list": [2]}]})", "axes[0].key",
+                    "not a scene key"},
+        SpecRefusal{R"({"axes": [{"key": "nonsense.deep.key", "list": [2]}]})", "axes[0].key",
+                    "not a scene key"},
+        SpecRefusal{R"({"axes": [{"key": "operator.x", "list": [2]}]})", "axes[0].key",
+                    "not an object"},
+        SpecRefusal{R"({"axes": [{"key": "kernel..R", "list": [2]}]})", "axes[0].key",
+                    "dotted scene key"},
+        SpecRefusal{R"({"axes": [{"key": "kernel.R", "list": [1]},
+                                 {"key": "kernel", "list": [{}]}]})",
+                    "axes[1].key", "overlaps"},
+        SpecRefusal{R"({"axes": [{"key": "particles.R_over_dx", "list": [2, "x"]}]})", "axes[0]",
+                    "expected a number"},
+        SpecRefusal{R"({"axes": [{"key": "particles.disorder", "list": [{"sigmaa": 1}]}]})",
+                    "axes[0]", "particles.disorder.sigmaa"},
+        SpecRefusal{R"({"axes": [{"key": "particles.R_over_dx", "list": [2, -1]}]})", "axes[0]",
+                    "particles.R_over_dx"}));
+
+TEST(SweepSpec, BadPointNamesThePointAndItsParameters) {
+  const SweepSpec spec = spec_of(R"({"axes": [{"key": "faces.R_over_dl", "list": [2, 4]}]})");
+  SweepPoint point = point_at(spec, 1);
+  point.scene["faces"]["R_over_dl"] = -4;
+  const auto e = error_of([&] { scene_of_point(point); });
+  EXPECT_EQ(e.key(), "points[1]");
+  EXPECT_NE(std::string(e.what()).find("faces.R_over_dl"), std::string::npos) << e.what();
+}
+
+TEST(PointHash, IsStableAndHex) {
+  const Scene a = scene_from_json(Json::object());
+  const Scene b = scene_from_json(scene_to_json(Scene{}));
+  const std::string h = point_hash(a);
+  EXPECT_EQ(h.size(), 64u);
+  EXPECT_EQ(h.find_first_not_of("0123456789abcdef"), std::string::npos);
+  EXPECT_EQ(h, point_hash(a));
+  EXPECT_EQ(h, point_hash(b));  // written differently, the same scene
+}
+
+TEST(PointHash, ChangesWithAnyValue) {
+  const std::string base = point_hash(Scene{});
+  Scene s;
+  s.particles.R_over_dx = std::nextafter(s.particles.R_over_dx, 10.0);  // one ulp
+  EXPECT_NE(point_hash(s), base);
+  s = Scene{};
+  s.particles.disorder.seed = 2;
+  EXPECT_NE(point_hash(s), base);
+  s = Scene{};
+  s.outputs.E_smooth = false;
+  EXPECT_NE(point_hash(s), base);
+}
+
+}  // namespace
+}  // namespace sphbim::io

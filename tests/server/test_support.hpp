@@ -1,0 +1,62 @@
+#pragma once
+// Shared by the edge tests: one tolerance helper, and a real temporary folder per test.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace sphbim::test {
+
+/// Values computed by a few flops (linspace, logspace): a handful of ulps.
+inline constexpr double kFewUlps = 1e-15;
+
+/// |actual - expected| <= abs_tol + rel_tol |expected|.
+inline ::testing::AssertionResult near(double actual, double expected, double abs_tol,
+                                       double rel_tol) {
+  const double bound = abs_tol + rel_tol * std::abs(expected);
+  if (std::abs(actual - expected) <= bound) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << actual << " differs from " << expected << " by "
+                                       << std::abs(actual - expected) << " > " << bound;
+}
+
+/// A folder of its own under the system temp directory, removed with everything in it.
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path_ = std::filesystem::temp_directory_path() /
+            ("sphbim_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    const auto file = path_ / name;
+    std::ofstream(file, std::ios::binary) << text;
+    return file;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::string read_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace sphbim::test
