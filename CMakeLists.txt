@@ -37,6 +37,7 @@ set(SPHBIM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ fo
 
 add_subdirectory(engine)
 add_subdirectory(server)
+add_subdirectory(bench)
 
 if(SPHBIM_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,220 @@
+// sphbim-bench: runs the workloads of shared/bench/numpy_reference.py on the engine and, when
+// python3 with NumPy and SciPy is installed, the NumPy reference on the same workload in the
+// same invocation; prints both times, their ratio and whether the numbers agree.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "workloads.hpp"
+
+namespace {
+
+using Json = nlohmann::json;
+using sphbim::Scalar;
+using Clock = std::chrono::steady_clock;
+
+/// Median wall time of `repetitions` runs of `work` (each run starts from scratch).
+Scalar median_seconds(int repetitions, const std::function<void()>& work) {
+  std::vector<Scalar> times;
+  for (int r = 0; r < repetitions; ++r) {
+    const auto start = Clock::now();
+    work();
+    times.push_back(std::chrono::duration<Scalar>(Clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+std::optional<std::string> run_command(const std::string& command) {
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  if (!pipe) return std::nullopt;
+  std::string out;
+  std::array<char, 4096> buffer{};
+  while (const std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe.get()))
+    out.append(buffer.data(), n);
+  if (pclose(pipe.release()) != 0) return std::nullopt;
+  return out;
+}
+
+/// A python3 that imports numpy and scipy: Debian's first, then whatever is on PATH.
+std::optional<std::string> find_python(const std::string& requested) {
+  std::vector<std::string> candidates;
+  if (!requested.empty()) candidates.push_back(requested);
+  candidates.insert(candidates.end(), {"/usr/bin/python3", "python3"});
+  for (const auto& python : candidates)
+    if (run_command(python + " -c 'import numpy, scipy' 2>/dev/null")) return python;
+  return std::nullopt;
+}
+
+std::string sci(Scalar x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2e", x);
+  return text;
+}
+
+Scalar relative_difference(Scalar a, Scalar b) {
+  return std::abs(a - b) / std::max(std::abs(a), std::abs(b));
+}
+
+struct Outcome {
+  std::string workload;
+  Scalar ours_seconds = 0;
+  std::optional<Scalar> reference_seconds;
+  bool agree = true;
+  std::string agreement;  ///< what was compared, and how closely
+  Json ours;
+};
+
+Outcome bench_map(int reps, const std::optional<Json>& ref) {
+  sphbim::bench::MapResult result;
+  Outcome o{"map", median_seconds(reps, [&] { result = sphbim::bench::run_map(); }), {}, true, "",
+            {}};
+  o.ours = {{"points", result.points},
+            {"checksum", result.checksum},
+            {"F", result.F},
+            {"B", result.B},
+            {"fluid_terms_computed", result.fluid_terms},
+            {"boundary_terms_computed", result.boundary_terms}};
+  if (ref) {
+    const Scalar diff = relative_difference(result.checksum, (*ref)["checksum"].get<Scalar>());
+    o.agree = diff <= 1e-9 && (*ref)["points"].get<int>() == result.points;
+    o.agreement = "checksum relative difference " + sci(diff) + " (limit 1e-9)";
+  }
+  return o;
+}
+
+Outcome bench_disorder(int reps, const std::optional<Json>& ref) {
+  std::vector<sphbim::bench::DisorderRow> rows;
+  Outcome o{"disorder", median_seconds(reps, [&] { rows = sphbim::bench::run_disorder(); }),
+            {},         true,
+            "",         Json::array()};
+  Scalar worst_z = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    o.ours.push_back({{"R_over_dx", r.R_over_dx},
+                      {"sigma", r.sigma},
+                      {"mean_abs_error", r.mean_abs_error},
+                      {"standard_error", r.standard_error}});
+    if (ref) {
+      const Scalar theirs = (*ref)["rows"][i][2].get<Scalar>();
+      // Two independent estimates of the same mean: their difference has sqrt(2) x the error.
+      worst_z = std::max(worst_z,
+                         std::abs(r.mean_abs_error - theirs) / (std::sqrt(2.0) * r.standard_error));
+    }
+  }
+  if (ref) {
+    o.agree = worst_z <= 4.0;
+    o.agreement =
+        "largest difference of the 15 means: " + sci(worst_z) + " standard errors (limit 4)";
+  }
+  return o;
+}
+
+Outcome bench_highres(int reps, const std::optional<Json>& ref) {
+  std::vector<sphbim::bench::HighresProbe> probes;
+  Outcome o{"highres", median_seconds(reps, [&] { probes = sphbim::bench::run_highres(); }),
+            {},        true,
+            "",        Json::array()};
+  Scalar worst_sum = 0, worst_error = 0;
+  for (const auto& p : probes) {
+    o.ours.push_back({{"d_over_R", p.d_over_R},
+                      {"discrete", p.discrete},
+                      {"exact", p.exact},
+                      {"error", p.error},
+                      {"particles", p.particles}});
+    if (ref) {
+      char key[16];
+      std::snprintf(key, sizeof key, "%.1f", p.d_over_R);
+      const Scalar their_error = (*ref)["errors"][key].get<Scalar>();
+      // The reference prints discrete - exact; with our exact term that gives its discrete sum.
+      worst_sum = std::max(worst_sum, relative_difference(p.discrete, p.exact + their_error));
+      worst_error = std::max(worst_error, std::abs(p.error - their_error) / std::abs(p.exact));
+    }
+  }
+  if (ref) {
+    o.agree = worst_sum <= 1e-9;
+    o.agreement = "discrete sums agree to " + sci(worst_sum) +
+                  " relative (limit 1e-9); the errors (1e-7 of the term) differ by " +
+                  sci(worst_error) + " of the term: round-off of two 10^7-term sums";
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sphbim-bench: the NumPy reference's workloads, side by side with it"};
+  std::vector<std::string> workloads{"map", "disorder", "highres"};
+  int repetitions = 5;
+  std::string reference = SPHBIM_NUMPY_REFERENCE, python;
+  bool no_reference = false, json = false;
+  app.add_option("--workload", workloads, "map, disorder, highres (default: all)")
+      ->check(CLI::IsMember({"map", "disorder", "highres"}));
+  app.add_option("--repetitions", repetitions, "runs of each workload; the median is reported")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--reference", reference, "path of numpy_reference.py");
+  app.add_option("--python", python, "python3 with numpy and scipy");
+  app.add_flag("--no-reference", no_reference, "do not run the NumPy reference");
+  app.add_flag("--json", json, "print the results as JSON");
+  CLI11_PARSE(app, argc, argv);
+
+  std::optional<std::string> py;
+  if (!no_reference) {
+    py = find_python(python);
+    if (!py)
+      std::cerr << "sphbim-bench: no python3 with numpy and scipy: reporting our times only\n";
+  }
+  Json report = Json::array();
+  bool all_agree = true, all_fast = true;
+  for (const auto& w : workloads) {
+    std::optional<Json> ref;
+    if (py) {
+      const auto out = run_command(*py + " '" + reference + "' " + w);
+      if (!out) {
+        std::cerr << "sphbim-bench: the NumPy reference failed on " << w << "\n";
+        return 1;
+      }
+      ref = Json::parse(*out);
+    }
+    Outcome o = w == "map"        ? bench_map(repetitions, ref)
+                : w == "disorder" ? bench_disorder(repetitions, ref)
+                                  : bench_highres(repetitions, ref);
+    if (ref) o.reference_seconds = (*ref)["seconds"].get<Scalar>();
+    all_agree = all_agree && o.agree;
+    Json row = {{"workload", o.workload}, {"sphbim_seconds", o.ours_seconds}, {"result", o.ours}};
+    if (o.reference_seconds) {
+      const Scalar ratio = *o.reference_seconds / o.ours_seconds;
+      all_fast = all_fast && ratio >= 100.0;
+      row["numpy_seconds"] = *o.reference_seconds;
+      row["ratio"] = ratio;
+      row["agree"] = o.agree;
+      row["agreement"] = o.agreement;
+    }
+    report.push_back(row);
+    if (!json) {
+      std::printf("%-9s sphbim %9.3f ms (median of %d)", w.c_str(), 1e3 * o.ours_seconds,
+                  repetitions);
+      if (o.reference_seconds)
+        std::printf("   numpy %8.3f s   ratio %7.0fx   %s\n             %s\n", *o.reference_seconds,
+                    *o.reference_seconds / o.ours_seconds,
+                    o.agree ? "same numbers" : "NUMBERS DIFFER", o.agreement.c_str());
+      else
+        std::printf("\n");
+    }
+  }
+  if (json) std::cout << report.dump(2) << "\n";
+  if (!all_agree) return 2;
+  if (!all_fast && !json) std::printf("note: a workload is below the 100x target\n");
+  return 0;
+}

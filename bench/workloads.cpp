@@ -1,0 +1,81 @@
+#include "workloads.hpp"
+
+#include <cmath>
+
+#include "sphbim/evaluator.hpp"
+
+namespace sphbim::bench {
+namespace {
+
+Scalar linspace(Scalar a, Scalar b, int n, int i) {
+  return a + (b - a) * i / (n - 1);
+}
+
+}  // namespace
+
+MapResult run_map() {
+  // One evaluator for the whole map, as a sweep uses it: 81 fluid and 91 boundary sums.
+  Evaluator evaluator;
+  MapResult out;
+  Scene scene;
+  scene.outputs = OutputSet{false, false, false, true, false};
+  for (int a = 0; a < 81; ++a) {
+    for (int b = 0; b < 91; ++b) {
+      scene.particles.R_over_dx = linspace(2.0, 10.0, 81, a);
+      scene.faces.R_over_dl = linspace(1.0, 10.0, 91, b);
+      const ProbeResult p = evaluator.evaluate(scene).probes.front();
+      out.checksum += std::abs(*p.E_discr.value);
+      out.F = p.fluid.exact;
+      out.B = p.boundary.exact;
+      ++out.points;
+    }
+  }
+  out.fluid_terms = evaluator.counters().fluid_discrete;
+  out.boundary_terms = evaluator.counters().boundary_discrete;
+  return out;
+}
+
+std::vector<DisorderRow> run_disorder() {
+  Evaluator evaluator;
+  std::vector<DisorderRow> rows;
+  Scene scene;
+  scene.outputs = OutputSet{false, true, false, false, false};
+  scene.probes_d_over_R.clear();
+  for (int j = 0; j <= 10; ++j) scene.probes_d_over_R.push_back(j / 10.0);
+  scene.particles.disorder.realizations = 200;
+  scene.particles.disorder.seed = 12345;
+  for (const Scalar u : {2.0, 3.0, 4.0, 6.0, 8.0}) {
+    for (const Scalar sigma : {0.01, 0.02, 0.05}) {
+      scene.particles.R_over_dx = u;
+      scene.particles.disorder.sigma = sigma;
+      DisorderRow row{u, sigma, 0, 0};
+      Scalar std_sum = 0;
+      const auto result = evaluator.evaluate(scene);
+      for (const auto& p : result.probes) {
+        // E_dx is relative; the reference averages the absolute error |eps_dx . n|.
+        const Scalar scale = std::abs(p.fluid.exact);
+        row.mean_abs_error += p.E_dx.stats->mean * scale;
+        std_sum += p.E_dx.stats->std * scale;
+      }
+      const auto probes = static_cast<Scalar>(result.probes.size());
+      row.mean_abs_error /= probes;
+      row.standard_error = std_sum / probes / std::sqrt(200.0);
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
+
+std::vector<HighresProbe> run_highres() {
+  Scene scene;
+  scene.particles.R_over_dx = 2048;
+  scene.probes_d_over_R = {0.0, 0.5};
+  scene.outputs = OutputSet{true, false, false, false, false};
+  std::vector<HighresProbe> out;
+  for (const auto& p : evaluate(scene).probes)
+    out.push_back({p.d_over_R, p.fluid.discrete, p.fluid.exact, p.fluid.discrete - p.fluid.exact,
+                   static_cast<long long>(p.cost.particles)});
+  return out;
+}
+
+}  // namespace sphbim::bench

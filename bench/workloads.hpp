@@ -1,0 +1,39 @@
+#pragma once
+// The three workloads of shared/bench/numpy_reference.py, on the engine.
+
+#include <string>
+#include <vector>
+
+#include "sphbim/types.hpp"
+
+namespace sphbim::bench {
+
+/// map: E_discr at the wall for R/dx in linspace(2, 10, 81) x R/dl in linspace(1, 10, 91).
+struct MapResult {
+  int points = 0;
+  Scalar checksum = 0;                            ///< sum of |E_discr|
+  Scalar F = 0, B = 0;                            ///< continuous terms at the wall
+  long long fluid_terms = 0, boundary_terms = 0;  ///< discrete terms actually computed
+};
+MapResult run_map();
+
+/// disorder: mean |eps_dx| over 200 realizations and 11 probes, for R/dx x sigma/R.
+struct DisorderRow {
+  Scalar R_over_dx = 0, sigma = 0;
+  Scalar mean_abs_error = 0;
+  /// Standard error of mean_abs_error, bounded as if the 11 probes of a realization were
+  /// fully correlated (they share the particles).
+  Scalar standard_error = 0;
+};
+std::vector<DisorderRow> run_disorder();
+
+/// highres: R/dx = 2048 at d/R = 0 and 0.5, the discrete fluid term and its error.
+struct HighresProbe {
+  Scalar d_over_R = 0;
+  Scalar discrete = 0, exact = 0;
+  Scalar error = 0;  ///< discrete - exact, as the reference prints it
+  long long particles = 0;
+};
+std::vector<HighresProbe> run_highres();
+
+}  // namespace sphbim::bench
