@@ -24,7 +24,7 @@ std::string join_key(std::string_view path, std::string_view key);
 /// "a.b" + 2 -> "a.b[2]".
 std::string index_key(std::string_view path, std::size_t index);
 
-/// Messages of the typed reads, shared so that tests and callers can match them.
+/// Typed reads of one value: each throws InputError(path, reason) when the value does not fit.
 double read_number(const Json& value, const std::string& path);  ///< finite numbers only
 std::int64_t read_integer(const Json& value, const std::string& path, std::int64_t min,
                           std::int64_t max);

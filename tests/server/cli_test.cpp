@@ -161,7 +161,18 @@ TEST_F(Cli, SweepWritesOneCsvRowPerPointAndProbe) {
   EXPECT_EQ(lines[3].rfind("2,4,0,", 0), 0u) << lines[3];  // the last axis varies fastest
   EXPECT_EQ(files_in(out.parent_path()), 1u);              // no temporary file left behind
   EXPECT_NE(run.err.find("6 points"), std::string::npos) << run.err;
-  EXPECT_NE(run.err.find("fluid"), std::string::npos) << run.err;
+}
+
+TEST_F(Cli, SweepSharesTermsBetweenPoints) {
+  // 2 R/dx x 3 R/dl, 2 probes: one evaluator computes 2 x 2 fluid and 3 x 2 boundary terms,
+  // not 6 x 2 of each.
+  const auto spec = dir_.write("spec.json", kSpec);
+  const auto out = dir_.path() / "sweep.csv";
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("discrete terms computed: 4 fluid, 6 boundary"), std::string::npos)
+      << run.err;
 }
 
 TEST_F(Cli, SweepWritesJsonWithHashes) {
