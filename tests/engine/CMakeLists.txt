@@ -1,0 +1,17 @@
+# The engine's GoogleTest suites, one file per engine source (style.md: tests mirror the engine).
+add_executable(engine_tests
+  test_kernel.cpp
+  test_quadrature.cpp
+  test_wall.cpp
+  test_field.cpp
+  test_references.cpp
+  test_discrete_sums.cpp
+  test_errors_convergence.cpp
+  test_table1.cpp
+  test_invariance.cpp
+  test_disorder.cpp
+  test_evaluator_reuse.cpp
+  test_validation.cpp)
+target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(engine_tests PRIVATE sphbim::engine GTest::gtest_main sphbim::warnings)
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

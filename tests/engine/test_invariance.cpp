@@ -1,0 +1,133 @@
+// Scale and translation invariance: scaling every length by 1e-6 or 1e6 (the kernel support
+// and the field, so that phi is the same function of x/R), or translating the scene by 1e6
+// along the wall, changes the relative errors by less than 1e-10.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sphbim/sphbim.hpp"
+#include "tolerance.hpp"
+
+namespace sphbim::test {
+namespace {
+
+/// A field that is the same function of x/s as `field` is of x: every wave vector and linear
+/// coefficient divided by s, the Hessian by s^2.
+Field rescaled(const Field& field, double s) {
+  return std::visit(
+      [&](auto f) -> Field {
+        using F = std::decay_t<decltype(f)>;
+        if constexpr (std::is_same_v<F, AffineField>) {
+          f.g /= s;
+        } else if constexpr (std::is_same_v<F, QuadraticField>) {
+          f.g /= s;
+          f.H /= s * s;
+        } else {
+          f.k /= s;
+        }
+        return f;
+      },
+      field);
+}
+
+/// The value of an error for one realization, or its mean for several.
+double central(const ErrorValue& e) {
+  EXPECT_TRUE(e.value.has_value() || e.stats.has_value());
+  return e.value ? *e.value : (e.stats ? e.stats->mean : std::nan(""));
+}
+
+struct InvarianceCase {
+  std::string name;
+  Field field;
+  Operator op = Operator::plain;
+  double sigma = 0;
+};
+
+Scene base_scene(const InvarianceCase& c) {
+  Scene scene;
+  scene.field = c.field;
+  scene.op = c.op;
+  scene.particles.R_over_dx = 5.3;
+  scene.particles.offset = Vec2(0.5, 0.2);
+  scene.faces.R_over_dl = 2.7;
+  scene.faces.offset = 0.1;
+  scene.probes_d_over_R = {0.0, 0.37, 0.8};
+  if (c.sigma > 0) {
+    scene.particles.disorder.sigma = c.sigma;
+    scene.particles.disorder.seed = 99;
+    scene.particles.disorder.realizations = 8;
+  }
+  return scene;
+}
+
+class InvarianceTest : public ::testing::TestWithParam<InvarianceCase> {};
+
+TEST_P(InvarianceTest, ScalingEveryLengthLeavesRelativeErrorsUnchanged) {
+  const Scene unit = base_scene(GetParam());
+  const SceneResult a = evaluate(unit);
+  for (const double s : {1e-6, 1e6}) {
+    SCOPED_TRACE("scale " + std::to_string(s));
+    Scene scaled = unit;
+    scaled.kernel.R = s;
+    scaled.field = rescaled(unit.field, s);
+    const SceneResult b = evaluate(scaled);
+    ASSERT_EQ(a.probes.size(), b.probes.size());
+    for (std::size_t i = 0; i < a.probes.size(); ++i) {
+      const ProbeResult &p = a.probes[i], &q = b.probes[i];
+      SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
+      EXPECT_WITHIN(central(q.E_dx), central(p.E_dx), tol::kInvariance);
+      EXPECT_WITHIN(central(q.E_dl), central(p.E_dl), tol::kInvariance);
+      // Gradients scale as 1/s: the errors relative to the gradient scale are invariant.
+      const double g = std::abs(p.exact_gradient) + std::abs(p.fluid.exact);
+      const Tolerance t{1e-10 * g, 1e-10};
+      EXPECT_WITHIN(s * central(q.E_discr), central(p.E_discr), t);
+      EXPECT_WITHIN(s * central(q.E_smooth), central(p.E_smooth), t);
+      EXPECT_WITHIN(s * q.fluid.discrete, p.fluid.discrete, t);
+      EXPECT_WITHIN(s * q.boundary.discrete, p.boundary.discrete, t);
+      EXPECT_WITHIN(q.gamma, p.gamma, tol::kRoundOff);
+    }
+  }
+}
+
+TEST_P(InvarianceTest, TranslatingAlongTheWallLeavesRelativeErrorsUnchanged) {
+  // scene.hpp: origin_along_wall translates everything at once, and field.hpp evaluates the
+  // field in the scene frame, so the translated scene is the same scene: only round-off in
+  // coordinates of size 1e6 could change it, and it must not.
+  const Scene here = base_scene(GetParam());
+  Scene there = here;
+  there.origin_along_wall = 1e6;
+  const SceneResult a = evaluate(here), b = evaluate(there);
+  ASSERT_EQ(a.probes.size(), b.probes.size());
+  for (std::size_t i = 0; i < a.probes.size(); ++i) {
+    const ProbeResult &p = a.probes[i], &q = b.probes[i];
+    SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
+    EXPECT_WITHIN(central(q.E_dx), central(p.E_dx), tol::kInvariance);
+    EXPECT_WITHIN(central(q.E_dl), central(p.E_dl), tol::kInvariance);
+    const double g = std::abs(p.exact_gradient) + std::abs(p.fluid.exact);
+    const Tolerance t{1e-10 * g, 1e-10};
+    EXPECT_WITHIN(central(q.E_discr), central(p.E_discr), t);
+    EXPECT_WITHIN(central(q.E_smooth), central(p.E_smooth), t);
+    EXPECT_WITHIN(q.fluid.exact, p.fluid.exact, t);
+    EXPECT_WITHIN(q.boundary.exact, p.boundary.exact, t);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    FieldsAndOperators, InvarianceTest,
+    ::testing::Values(InvarianceCase{"paper", AffineField{}},
+                      // Varies along the wall too, so a frame error along y would show.
+                      // (With the difference form this field's boundary reference vanishes by
+                      // symmetry at d = 0, which leaves E_dl undefined: hence the plain form.)
+                      InvarianceCase{"affine_along_wall", AffineField{1.0, Vec3Param(1.0, 0.5, 0)}},
+                      InvarianceCase{"affine_difference", AffineField{2.0, Vec3Param(1.0, 0, 0)},
+                                     Operator::difference},
+                      InvarianceCase{"sine_symmetric", SineField{1.5, Vec3Param(2.0, -1.3, 0), 0.3},
+                                     Operator::symmetric},
+                      InvarianceCase{"exponential", ExponentialField{0.7, Vec3Param(-3.0, 0.5, 0)}},
+                      InvarianceCase{"paper_disordered", AffineField{}, Operator::plain, 0.05}),
+    [](const ::testing::TestParamInfo<InvarianceCase>& tp) { return tp.param.name; });
+
+}  // namespace
+}  // namespace sphbim::test

@@ -1,0 +1,223 @@
+// Continuous references <grad phi>^Omega and <grad phi>^dOmega: consistency for affine fields
+// (their sum is grad phi, eps_smooth = 0), agreement with the tests' own quadrature for every
+// field, operator and kernel, and the smoothing error of non-affine fields.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "independent.hpp"
+#include "sphbim/sphbim.hpp"
+#include "tolerance.hpp"
+
+namespace sphbim::test {
+namespace {
+
+const std::vector<Scalar> kProbes = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
+const KernelType kKernels[] = {KernelType::wendland_c2, KernelType::wendland_c4,
+                               KernelType::wendland_c6};
+const Operator kOperators[] = {Operator::plain, Operator::difference, Operator::symmetric};
+
+std::string describe(KernelType k, Operator op, double d) {
+  return std::string(to_string(k)) + ", " + to_string(op) + ", d/R = " + std::to_string(d);
+}
+
+/// The scale of a cancellation: the sizes of the terms that cancel.
+double term_scale(const ProbeResult& p) {
+  return std::max({1.0, std::abs(p.fluid.exact), std::abs(p.boundary.exact)});
+}
+
+// --- affine fields: exactness of the smoothed gradient ----------------------------------------
+
+class AffineConsistencyTest : public ::testing::TestWithParam<AffineField> {};
+
+TEST_P(AffineConsistencyTest, FluidPlusBoundaryIsTheGradientAtEveryProbe) {
+  for (const KernelType kt : kKernels) {
+    for (const Operator op : kOperators) {
+      Scene scene;
+      scene.kernel.type = kt;
+      scene.kernel.R = 0.8;
+      scene.field = GetParam();
+      scene.op = op;
+      scene.probes_d_over_R = kProbes;
+      const SceneResult result = evaluate(scene);
+      ASSERT_EQ(result.probes.size(), kProbes.size());
+      for (const ProbeResult& p : result.probes) {
+        SCOPED_TRACE(describe(kt, op, p.d_over_R));
+        ASSERT_TRUE(p.fluid.has_exact && p.boundary.has_exact);
+        EXPECT_WITHIN(p.exact_gradient, GetParam().g[0], tol::kRoundOff);
+        const Tolerance t{1e-12 * term_scale(p), 0};
+        EXPECT_WITHIN(p.fluid.exact + p.boundary.exact, p.exact_gradient, t);
+        ASSERT_TRUE(p.E_smooth.value.has_value());
+        EXPECT_WITHIN(*p.E_smooth.value, 0.0, t);
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SeveralAffineFields, AffineConsistencyTest,
+    ::testing::Values(AffineField{}, AffineField{-2.5, Vec3Param(0.3, -1.7, 0)},
+                      AffineField{10.0, Vec3Param(-4.0, 2.0, 0)},
+                      AffineField{0.0, Vec3Param(0.0, 1.0, 0)},
+                      AffineField{3.7, Vec3Param(0.0, 0.0, 0)}),
+    [](const ::testing::TestParamInfo<AffineField>& tp) {
+      const char* names[] = {"paper", "oblique", "steep", "along_wall", "constant"};
+      return std::string(names[tp.index]);
+    });
+
+// --- every field against the tests' own quadrature --------------------------------------------
+
+Field quadratic_field() {
+  QuadraticField q;
+  q.c = 0.3;
+  q.g = Vec3Param(1.0, -2.0, 0.0);
+  q.H << 2.0, 0.7, 0.0,  //
+      0.7, -1.0, 0.0,    //
+      0.0, 0.0, 0.0;
+  return q;
+}
+
+struct FieldCase {
+  std::string name;
+  Field field;
+};
+
+class ReferenceTest : public ::testing::TestWithParam<FieldCase> {};
+
+TEST_P(ReferenceTest, TermsMatchAnIndependentQuadrature) {
+  const std::vector<Scalar> probes = {0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0};
+  for (const KernelType kt : kKernels) {
+    for (const Operator op : kOperators) {
+      Scene scene;
+      scene.kernel.type = kt;
+      scene.field = GetParam().field;
+      scene.op = op;
+      scene.probes_d_over_R = probes;
+      const SceneResult result = evaluate(scene);
+      ASSERT_EQ(result.probes.size(), probes.size());
+      for (std::size_t i = 0; i < probes.size(); ++i) {
+        EXPECT_WITHIN(result.probes[i].d_over_R, probes[i], tol::kRoundOff);
+      }
+      for (const ProbeResult& p : result.probes) {
+        SCOPED_TRACE(describe(kt, op, p.d_over_R));
+        const RefTerms ref = ref_terms(RefKernel{kt, 1.0, 2}, scene.field, op, p.d_over_R);
+        const double scale = std::abs(ref.fluid) + std::abs(ref.boundary) + std::abs(ref.total);
+        const Tolerance t{1e-13 * scale, 1e-12};
+        EXPECT_WITHIN(p.gamma, ref.gamma, tol::kGamma);
+        EXPECT_WITHIN(p.exact_gradient, ref.exact_gradient, tol::kRoundOff);
+        EXPECT_WITHIN(p.fluid.exact, ref.fluid, t);
+        EXPECT_WITHIN(p.boundary.exact, ref.boundary, t);
+        // The divergence theorem: the two terms add up to (1/gamma) int_Omega W grad phi.
+        EXPECT_WITHIN(ref.fluid + ref.boundary, ref.total, t) << "(the test's own quadrature)";
+        ASSERT_TRUE(p.E_smooth.value.has_value());
+        EXPECT_WITHIN(*p.E_smooth.value, ref.exact_gradient - ref.total, t);
+        // The reported error estimates are tiny and cover the true error.
+        EXPECT_LE(p.fluid.exact_error_estimate, 1e-12 * std::abs(p.fluid.exact) + 1e-14 * scale);
+        EXPECT_LE(p.boundary.exact_error_estimate,
+                  1e-12 * std::abs(p.boundary.exact) + 1e-14 * scale);
+        EXPECT_GE(p.fluid.exact_error_estimate, 0.0);
+        EXPECT_GE(p.boundary.exact_error_estimate, 0.0);
+      }
+    }
+  }
+}
+
+TEST_P(ReferenceTest, SmoothingErrorOfANonAffineFieldIsNonZeroAndFinite) {
+  if (std::holds_alternative<AffineField>(GetParam().field)) GTEST_SKIP() << "affine: zero";
+  Scene scene;
+  scene.field = GetParam().field;
+  scene.probes_d_over_R = {0.0, 0.5};
+  for (const ProbeResult& p : evaluate(scene).probes) {
+    ASSERT_TRUE(p.E_smooth.value.has_value());
+    EXPECT_TRUE(std::isfinite(*p.E_smooth.value));
+    EXPECT_GT(std::abs(*p.E_smooth.value), 1e-6) << "d/R = " << p.d_over_R;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllFieldTypes, ReferenceTest,
+    ::testing::Values(FieldCase{"affine", AffineField{-0.5, Vec3Param(1.3, 0.6, 0)}},
+                      FieldCase{"quadratic", quadratic_field()},
+                      FieldCase{"sine", SineField{1.5, Vec3Param(2.0, -1.0, 0), 0.3}},
+                      FieldCase{"exponential", ExponentialField{0.7, Vec3Param(-3.0, 0.5, 0)}}),
+    [](const ::testing::TestParamInfo<FieldCase>& tp) { return tp.param.name; });
+
+// --- smoothing error: exact for a quadratic field, its order in R ----------------------------
+
+/// mu(delta) = (1/R^3) int_Omega (x' - x)_x W dx': the first moment of the kernel cut by the wall.
+double first_moment(double delta) {
+  const RefKernel k{KernelType::wendland_c2, 1.0, 2};
+  return ref_fluid_integral(
+      delta, 1.0, [&](double x, double y) { return (x - delta) * k.W(std::hypot(x - delta, y)); });
+}
+
+TEST(SmoothingError, QuadraticFieldHasTheFirstMomentError) {
+  // grad phi(x') = grad phi(x) + H (x' - x), so eps_smooth = -H_xx R mu(delta) / gamma exactly.
+  const Field field = quadratic_field();
+  const double H_xx = std::get<QuadraticField>(field).H(0, 0);
+  for (const double R : {1.0, 0.5, 0.25}) {
+    Scene scene;
+    scene.kernel.R = R;
+    scene.field = field;
+    scene.probes_d_over_R = {0.0, 0.1, 0.5, 0.9, 1.0};
+    for (const ProbeResult& p : evaluate(scene).probes) {
+      const double expected = -H_xx * R * first_moment(p.d_over_R) / p.gamma;
+      ASSERT_TRUE(p.E_smooth.value.has_value());
+      EXPECT_WITHIN(*p.E_smooth.value, expected, (Tolerance{1e-13, 1e-11}))
+          << "R = " << R << ", d/R = " << p.d_over_R;
+    }
+  }
+}
+
+double smoothing_error(const Field& field, double R, double d_over_R) {
+  Scene scene;
+  scene.kernel.R = R;
+  scene.field = field;
+  scene.probes_d_over_R = {d_over_R};
+  scene.outputs = OutputSet{false, false, false, false, true};
+  const ProbeResult p = evaluate(scene).probes.at(0);
+  EXPECT_TRUE(p.E_smooth.value.has_value());
+  return p.E_smooth.value.value_or(0.0);
+}
+
+/// The least-squares slope of log|e| against log R: the order of e = O(R^p).
+double observed_order(const std::vector<double>& R, const std::vector<double>& e) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(R.size());
+  for (std::size_t i = 0; i < R.size(); ++i) {
+    const double x = std::log(R[i]), y = std::log(std::abs(e[i]));
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+TEST(SmoothingError, DecreasesWithRAtFirstOrderAtTheWall) {
+  const std::vector<double> radii = {0.04, 0.02, 0.01};
+  const Field fields[] = {SineField{1.5, Vec3Param(2.0, -1.0, 0), 0.3},
+                          ExponentialField{0.7, Vec3Param(-3.0, 0.5, 0)}};
+  for (const Field& field : fields) {
+    std::vector<double> errors;
+    for (const double R : radii) errors.push_back(smoothing_error(field, R, 0.0));
+    for (std::size_t i = 1; i < errors.size(); ++i) {
+      EXPECT_LT(std::abs(errors[i]), std::abs(errors[i - 1])) << field_type_name(field);
+    }
+    EXPECT_NEAR(observed_order(radii, errors), 1.0, kOrderTolerance) << field_type_name(field);
+  }
+}
+
+TEST(SmoothingError, IsSecondOrderAwayFromTheWall) {
+  // At d = R the support is a full disc: the first moment vanishes, the error is O(R^2).
+  const std::vector<double> radii = {0.04, 0.02, 0.01};
+  const Field fields[] = {SineField{1.5, Vec3Param(2.0, -1.0, 0), 0.3},
+                          ExponentialField{0.7, Vec3Param(-3.0, 0.5, 0)}};
+  for (const Field& field : fields) {
+    std::vector<double> errors;
+    for (const double R : radii) errors.push_back(smoothing_error(field, R, 1.0));
+    EXPECT_NEAR(observed_order(radii, errors), 2.0, kOrderTolerance) << field_type_name(field);
+  }
+}
+
+}  // namespace
+}  // namespace sphbim::test

@@ -1,0 +1,94 @@
+// The paper's Table I: for each R/dx, the R/dl at which |eps_dl| = |eps_dx| at the wall.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "sphbim/sphbim.hpp"
+#include "tolerance.hpp"
+
+namespace sphbim::test {
+namespace {
+
+/// The paper's Table I, typed from the paper (R/dx, R/dl, dl/dx).
+const PaperTable1Entry kPaper[] = {
+    {2, 1.25, 1.6}, {2.5, 1.35, 1.85}, {3, 1.51, 2}, {3.5, 1.63, 2.14}, {4, 1.77, 2.26}};
+
+/// The paper reports two decimals; the issue asks for agreement within +-0.02.
+constexpr double kPaperAgreement = 0.02;
+
+TEST(Table1, PaperValuesAreTheOnesOfThePaper) {
+  const auto& table = paper_table1();
+  ASSERT_EQ(table.size(), std::size(kPaper));
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    EXPECT_WITHIN(table[i].R_over_dx, kPaper[i].R_over_dx, tol::kRoundOff);
+    EXPECT_WITHIN(table[i].R_over_dl, kPaper[i].R_over_dl, tol::kRoundOff);
+    EXPECT_WITHIN(table[i].dl_over_dx, kPaper[i].dl_over_dx, tol::kRoundOff);
+  }
+}
+
+class Table1Test : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::vector<Scalar> rdx;
+    for (const auto& e : kPaper) rdx.push_back(e.R_over_dx);
+    rows_ = new std::vector<Table1Row>(solve_table1(Scene{}, rdx));
+  }
+  static void TearDownTestSuite() {
+    delete rows_;
+    rows_ = nullptr;
+  }
+  static std::vector<Table1Row>* rows_;
+};
+std::vector<Table1Row>* Table1Test::rows_ = nullptr;
+
+TEST_F(Table1Test, DefaultSceneReproducesThePaper) {
+  ASSERT_EQ(rows_->size(), std::size(kPaper));
+  for (std::size_t i = 0; i < rows_->size(); ++i) {
+    const Table1Row& row = (*rows_)[i];
+    EXPECT_WITHIN(row.R_over_dx, kPaper[i].R_over_dx, tol::kRoundOff);
+    EXPECT_NEAR(row.R_over_dl, kPaper[i].R_over_dl, kPaperAgreement) << "R/dx = " << row.R_over_dx;
+    EXPECT_WITHIN(row.dl_over_dx, row.R_over_dx / row.R_over_dl, tol::kRoundOff);
+    EXPECT_EQ(row.disorder_realizations, 1);
+  }
+}
+
+TEST_F(Table1Test, ErrorsAreEqualInMagnitudeAtTheSolution) {
+  for (const Table1Row& row : *rows_) {
+    Scene scene;
+    scene.particles.R_over_dx = row.R_over_dx;
+    scene.faces.R_over_dl = row.R_over_dl;
+    const ProbeResult p = evaluate(scene).probes.at(0);
+    const double eps_dx = std::abs(p.fluid.exact - p.fluid.discrete);
+    const double eps_dl = std::abs(p.boundary.exact - p.boundary.discrete);
+    // The root is refined to 1e-10 in R/dl; |eps_dl| varies by O(1) relative per unit R/dl.
+    EXPECT_WITHIN(eps_dl, eps_dx, (Tolerance{0, 1e-6})) << "R/dx = " << row.R_over_dx;
+    EXPECT_WITHIN(row.eps_dx, eps_dx, (Tolerance{0, 1e-12})) << "R/dx = " << row.R_over_dx;
+  }
+}
+
+TEST_F(Table1Test, IsTheFirstCrossingAboveTheScanStart) {
+  // Below the returned R/dl the faces are the worse quadrature all the way down to the scan
+  // start (Table1Options::R_over_dl_min = 1): no earlier crossing was skipped.
+  for (const Table1Row& row : *rows_) {
+    for (double r = 1.0; r < row.R_over_dl - 0.01; r += 0.01) {
+      Scene scene;
+      scene.particles.R_over_dx = row.R_over_dx;
+      scene.faces.R_over_dl = r;
+      const ProbeResult p = evaluate(scene).probes.at(0);
+      EXPECT_GT(std::abs(p.boundary.exact - p.boundary.discrete),
+                std::abs(p.fluid.exact - p.fluid.discrete))
+          << "R/dx = " << row.R_over_dx << ", R/dl = " << r;
+    }
+  }
+}
+
+TEST(Table1Solver, ThrowsWhenNoCrossingIsBracketed) {
+  Table1Options options;
+  options.R_over_dl_min = 1.0;
+  options.R_over_dl_max = 1.05;  // far below every crossing
+  EXPECT_THROW(solve_table1(Scene{}, {4.0}, options), NumericalError);
+}
+
+}  // namespace
+}  // namespace sphbim::test
