@@ -63,7 +63,9 @@ int run_sweep_command(const SweepOptions& options) {
   // 2. Open the output (its temporary file) before computing, so a bad --out fails early.
   auto writer = make_sweep_writer(options.out_path, {spec_json, spec});
   // 3. Evaluate every point with one evaluator, so shared terms are computed once.
-  Evaluator evaluator(EvaluatorOptions{true, options.limits});
+  EvaluatorOptions evaluator_options;
+  evaluator_options.limits = options.limits;
+  Evaluator evaluator(evaluator_options);
   ProgressCallback progress;
   if (options.progress || ::isatty(STDERR_FILENO)) progress = ProgressBar{};
   const SweepSummary summary = run_sweep(spec, evaluator, *writer, progress, options.limits);
