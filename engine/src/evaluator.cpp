@@ -101,6 +101,28 @@ Scalar seconds_since(Clock::time_point start) {
   return std::chrono::duration<Scalar>(Clock::now() - start).count();
 }
 
+struct Timed {
+  Scalar seconds = 0;  ///< minimum over the repetitions
+  int repetitions = 0;
+};
+
+/// Runs `work` once for its result and again as TimingOptions asks, for the time alone.
+template <class Work>
+Timed time_repeated(const TimingOptions& options, Work&& work) {
+  Timed t{std::numeric_limits<Scalar>::infinity(), 0};
+  Scalar total = 0;
+  do {
+    const auto start = Clock::now();
+    work();
+    const Scalar s = seconds_since(start);
+    t.seconds = std::min(t.seconds, s);
+    total += s;
+    ++t.repetitions;
+  } while ((t.repetitions < options.min_repetitions || total < options.min_seconds) &&
+           t.repetitions < options.max_repetitions);
+  return t;
+}
+
 struct ReferenceEntry {
   bool initialized = false;  ///< false while (or if) computing it threw
   WallFactor wall;
@@ -112,6 +134,14 @@ struct FluidEntry {
   std::vector<Scalar> values;  ///< per realization, not divided by gamma
   Scalar mean_particles = 0;
   Scalar seconds = 0;
+  int repetitions = 1;
+};
+
+/// A term and whether it came from the cache.
+template <class Entry>
+struct Found {
+  const Entry* entry = nullptr;
+  bool reused = false;
 };
 
 struct BoundaryEntry {
@@ -206,30 +236,33 @@ struct Evaluator::Impl {
 
   /// Fluid sums of every probe; those not yet known are computed, a disordered realization
   /// once for all of them.
-  std::vector<const FluidEntry*> fluid_terms(const Scene& s, const Kernel& kernel,
+  std::vector<Found<FluidEntry>> fluid_terms(const Scene& s, const Kernel& kernel,
                                              const std::vector<TermKey>& probe_keys) {
     const auto& probes = s.probes_d_over_R;
-    std::vector<const FluidEntry*> entries(probes.size(), nullptr);
+    std::vector<Found<FluidEntry>> entries(probes.size());
     std::vector<std::size_t> missing;
     std::vector<FluidEntry*> slots;
     for (std::size_t p = 0; p < probes.size(); ++p) {
       FluidEntry& entry = fluid[fluid_key(probe_keys[p], s)];
-      entries[p] = &entry;
-      if (entry.values.empty()) {  // new, or an earlier attempt threw
+      const bool reused = !entry.values.empty();  // empty: new, or an earlier attempt threw
+      entries[p] = {&entry, reused};
+      if (reused) {
+        ++counters.cache_hits;
+      } else {
         missing.push_back(p);
         slots.push_back(&entry);
-      } else {
-        ++counters.cache_hits;
       }
     }
     if (missing.empty()) return entries;
     const auto lattice = detail::lattice_of(s);
     if (!detail::is_disordered(s)) {
       for (std::size_t m = 0; m < missing.size(); ++m) {
-        const auto start = Clock::now();
-        const auto sample = detail::fluid_sum_ordered(
-            kernel, s.field, s.op, lattice, probes[missing[m]] * s.kernel.R, s.origin_along_wall);
-        *slots[m] = {{sample.value}, static_cast<Scalar>(sample.points), seconds_since(start)};
+        detail::DiscreteSample sample;
+        const Timed t = time_repeated(options.timing, [&] {
+          sample = detail::fluid_sum_ordered(kernel, s.field, s.op, lattice,
+                                             probes[missing[m]] * s.kernel.R, s.origin_along_wall);
+        });
+        *slots[m] = {{sample.value}, static_cast<Scalar>(sample.points), t.seconds, t.repetitions};
         counters.particles_generated += sample.points;
         ++counters.fluid_discrete;
       }
@@ -241,11 +274,15 @@ struct Evaluator::Impl {
     const Scalar sigma = detail::sigma_absolute(s);
     const detail::DisorderDraw draw{sigma, s.particles.disorder.seed, 0,
                                     detail::kDisorderReachInSigmas * sigma};
-    const auto start = Clock::now();
-    detail::fluid_sums_disordered(kernel, s.field, s.op, lattice, d, s.origin_along_wall, draw,
-                                  realizations, cloud, samples, counters.particles_generated);
+    std::int64_t generated = 0;
+    const Timed t = time_repeated(options.timing, [&] {
+      generated = 0;
+      detail::fluid_sums_disordered(kernel, s.field, s.op, lattice, d, s.origin_along_wall, draw,
+                                    realizations, cloud, samples, generated);
+    });
+    counters.particles_generated += generated;
     // One realization serves every probe: its time is shared among them.
-    const Scalar seconds = seconds_since(start) / static_cast<Scalar>(missing.size());
+    const Scalar seconds = t.seconds / static_cast<Scalar>(missing.size());
     for (std::size_t m = 0; m < missing.size(); ++m) {
       FluidEntry& e = *slots[m];
       e.values.resize(realizations);
@@ -257,25 +294,28 @@ struct Evaluator::Impl {
       }
       e.mean_particles = particles / realizations;
       e.seconds = seconds;
+      e.repetitions = t.repetitions;
       ++counters.fluid_discrete;
     }
     return entries;
   }
 
-  const BoundaryEntry& boundary_term(const Scene& s, const Kernel& kernel, const TermKey& key,
+  Found<BoundaryEntry> boundary_term(const Scene& s, const Kernel& kernel, const TermKey& key,
                                      Scalar d_over_R) {
     BoundaryEntry& e = boundary[boundary_key(key, s)];
     if (e.computed) {
       ++counters.cache_hits;
-      return e;
+      return {&e, true};
     }
-    const auto start = Clock::now();
-    const auto sample = detail::boundary_sum(kernel, s.field, s.op, detail::faces_of(s),
-                                             d_over_R * s.kernel.R, s.origin_along_wall);
-    e = {true, sample.value, sample.points, seconds_since(start)};
+    detail::DiscreteSample sample;
+    const Timed t = time_repeated(options.timing, [&] {
+      sample = detail::boundary_sum(kernel, s.field, s.op, detail::faces_of(s),
+                                    d_over_R * s.kernel.R, s.origin_along_wall);
+    });
+    e = {true, sample.value, sample.points, t.seconds};
     counters.faces_generated += sample.points;
     ++counters.boundary_discrete;
-    return e;
+    return {&e, false};
   }
 
   /// An error over the realizations: a value for one, statistics for several.
@@ -288,7 +328,9 @@ struct Evaluator::Impl {
   }
 
   ProbeResult assemble(const Scene& s, Scalar d_over_R, const ReferenceEntry& ref,
-                       const FluidEntry* fl, const BoundaryEntry* bd) {
+                       Found<FluidEntry> fluid_found, Found<BoundaryEntry> boundary_found) {
+    const FluidEntry* fl = fluid_found.entry;
+    const BoundaryEntry* bd = boundary_found.entry;
     ProbeResult out;
     out.d_over_R = d_over_R;
     out.gamma = ref.wall.gamma;
@@ -305,6 +347,8 @@ struct Evaluator::Impl {
       out.fluid.has_discrete = true;
       out.cost.particles = std::llround(fl->mean_particles);
       out.cost.fluid_seconds = fl->seconds;
+      out.cost.timing_repetitions = fl->repetitions;
+      out.cost.fluid_reused = fluid_found.reused;
       out.cost.realizations = static_cast<int>(fl->values.size());
     }
     if (bd) {
@@ -312,6 +356,7 @@ struct Evaluator::Impl {
       out.boundary.has_discrete = true;
       out.cost.faces = bd->points;
       out.cost.boundary_seconds = bd->seconds;
+      out.cost.boundary_reused = boundary_found.reused;
     }
     const auto& want = s.outputs;
     const Scalar F = out.fluid.exact, B = out.boundary.exact;
@@ -338,7 +383,7 @@ struct Evaluator::Impl {
     std::vector<TermKey> keys;
     for (const Scalar d : scene.probes_d_over_R) keys.push_back(probe_key(scene, d));
     // 2. The discrete fluid terms (all probes at once: they share a disordered realization).
-    std::vector<const FluidEntry*> fluid_entries;
+    std::vector<Found<FluidEntry>> fluid_entries(keys.size());
     if (want.needs_fluid_discrete()) fluid_entries = fluid_terms(scene, kernel, keys);
     // 3. References, boundary sums and the errors, probe by probe.
     SceneResult result;
@@ -346,11 +391,10 @@ struct Evaluator::Impl {
     for (std::size_t p = 0; p < keys.size(); ++p) {
       const Scalar d_over_R = scene.probes_d_over_R[p];
       const ReferenceEntry& ref = reference(scene, kernel, keys[p], d_over_R);
-      const BoundaryEntry* bd = want.needs_boundary_discrete()
-                                    ? &boundary_term(scene, kernel, keys[p], d_over_R)
-                                    : nullptr;
-      result.probes.push_back(
-          assemble(scene, d_over_R, ref, fluid_entries.empty() ? nullptr : fluid_entries[p], bd));
+      const Found<BoundaryEntry> bd = want.needs_boundary_discrete()
+                                          ? boundary_term(scene, kernel, keys[p], d_over_R)
+                                          : Found<BoundaryEntry>{};
+      result.probes.push_back(assemble(scene, d_over_R, ref, fluid_entries[p], bd));
     }
     if (!options.reuse_terms) forget_all();
     return result;
@@ -377,7 +421,7 @@ void Evaluator::clear_cache() {
 }
 
 SceneResult evaluate(const Scene& scene, const Limits& limits) {
-  Evaluator evaluator({false, limits});
+  Evaluator evaluator({false, limits, {}});
   return evaluator.evaluate(scene);
 }
 

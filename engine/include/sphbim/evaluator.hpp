@@ -25,9 +25,20 @@ struct WorkCounters {
   std::int64_t cache_hits = 0;
 };
 
+/// How discrete sums are timed. One evaluation can take nanoseconds: each sum is repeated
+/// until it ran at least `min_repetitions` times and for at least `min_seconds` in total (at
+/// most `max_repetitions`), and the minimum time of one repetition is reported. Timing never
+/// changes a computed value.
+struct TimingOptions {
+  int min_repetitions = 1;
+  Scalar min_seconds = 0.0;
+  int max_repetitions = 100000;
+};
+
 struct EvaluatorOptions {
   bool reuse_terms = true;  ///< keep computed terms for later scenes
   Limits limits;
+  TimingOptions timing;
 };
 
 class Evaluator {

@@ -40,10 +40,13 @@ struct Term {
 };
 
 struct Cost {
-  std::int64_t particles = 0;   ///< particles inside the support (mean over realizations)
-  std::int64_t faces = 0;       ///< face quadrature points inside the support
-  Scalar fluid_seconds = 0;     ///< measured time of the discrete fluid sum (all realizations)
-  Scalar boundary_seconds = 0;  ///< measured time of the discrete boundary sum
+  std::int64_t particles = 0;  ///< particles inside the support (mean over realizations)
+  std::int64_t faces = 0;      ///< face quadrature points inside the support
+  /// Measured time of the discrete fluid sum of this probe (all realizations; a disordered
+  /// realization shared by several probes is split evenly), minimum over repetitions.
+  Scalar fluid_seconds = 0;
+  Scalar boundary_seconds = 0;  ///< measured time of the discrete boundary sum, likewise
+  int timing_repetitions = 1;   ///< repetitions behind the fluid time (TimingOptions)
   int realizations = 1;         ///< realizations actually evaluated
   bool fluid_reused = false;    ///< the fluid term came from the evaluator's cache
   bool boundary_reused = false;
