@@ -25,9 +25,9 @@ std::int64_t rows_inside(const LatticeGeometry& lattice, std::int64_t k_first, s
 
 template <class K, class F, class C>
 DiscreteSample fluid_ordered(const K& kernel, const F& field, const LatticeGeometry& lattice,
-                             Scalar d, Scalar origin) {
+                             Scalar d) {
   const Scalar R = kernel.support_radius();
-  const Scalar phi_i = field.value(Vec2(d, origin));
+  const Scalar phi_i = field.value(d, 0.0);
   std::int64_t i_first = 0, i_last = -1, count = 0;
   lattice.column_range(d, d, R, i_first, i_last);
   // Each column is summed plainly (at most 2 R/dx terms, in SIMD lanes), the columns with
@@ -44,7 +44,7 @@ DiscreteSample fluid_ordered(const K& kernel, const F& field, const LatticeGeome
 #pragma omp simd reduction(+ : column)
     for (std::int64_t n = 0; n < rows; ++n) {
       const Scalar y = lattice.y(k_first + n);
-      const Scalar phi_j = field.value(x, origin + y);
+      const Scalar phi_j = field.value(x, y);
       column += C::apply(phi_j, phi_i) * kernel.grad_factor(std::sqrt(rx * rx + y * y));
     }
     total.add(column * rx);
@@ -55,8 +55,8 @@ DiscreteSample fluid_ordered(const K& kernel, const F& field, const LatticeGeome
 
 template <class K, class F, class C>
 void fluid_disordered(const K& kernel, const F& field, const LatticeGeometry& lattice,
-                      const std::vector<Scalar>& d, Scalar origin, DisorderDraw draw,
-                      int realizations, ParticleCloud& cloud, std::vector<DiscreteSample>& out,
+                      const std::vector<Scalar>& d, DisorderDraw draw, int realizations,
+                      ParticleCloud& cloud, std::vector<DiscreteSample>& out,
                       std::int64_t& particles_generated) {
   const Scalar R = kernel.support_radius(), R2 = R * R;
   const Scalar reach = R + draw.margin;
@@ -69,11 +69,10 @@ void fluid_disordered(const K& kernel, const F& field, const LatticeGeometry& la
     generate_cloud(lattice, R, *d_lo, *d_hi, draw, cloud);
     particles_generated += static_cast<std::int64_t>(cloud.x.size());
     phi.resize(cloud.x.size());
-    for (std::size_t j = 0; j < phi.size(); ++j)
-      phi[j] = field.value(cloud.x[j], origin + cloud.y[j]);
+    for (std::size_t j = 0; j < phi.size(); ++j) phi[j] = field.value(cloud.x[j], cloud.y[j]);
     for (std::size_t p = 0; p < d.size(); ++p) {
       const Scalar dp = d[p];
-      const Scalar phi_i = field.value(Vec2(dp, origin));
+      const Scalar phi_i = field.value(dp, 0.0);
       CompensatedSum<Scalar> total;
       std::int64_t count = 0;
       for (std::size_t c = 0; c + 1 < cloud.column_start.size(); ++c) {
@@ -101,11 +100,10 @@ void fluid_disordered(const K& kernel, const F& field, const LatticeGeometry& la
 }
 
 template <class K, class F, class C>
-DiscreteSample boundary(const K& kernel, const F& field, const FaceGeometry& faces, Scalar d,
-                        Scalar origin) {
+DiscreteSample boundary(const K& kernel, const F& field, const FaceGeometry& faces, Scalar d) {
   const Scalar R = kernel.support_radius();
   if (d >= R) return {0.0, 0};
-  const Scalar phi_i = field.value(Vec2(d, origin));
+  const Scalar phi_i = field.value(d, 0.0);
   const Scalar half_chord = std::sqrt((R - d) * (R + d));
   const GaussRule rule = gauss_legendre(faces.points_per_face);
   const Scalar half = 0.5 * faces.dl;
@@ -121,7 +119,7 @@ DiscreteSample boundary(const K& kernel, const F& field, const FaceGeometry& fac
       const Scalar y = centre + half * rule.nodes[q];
       const Scalar r = std::sqrt(d * d + y * y);
       if (r >= R) continue;
-      const Scalar phi_s = field.value(Vec2(0.0, origin + y));
+      const Scalar phi_s = field.value(0.0, y);
       total.add(C::apply(phi_s, phi_i) * kernel.W(r) * half * rule.weights[q]);
       ++count;
     }
@@ -132,28 +130,28 @@ DiscreteSample boundary(const K& kernel, const F& field, const FaceGeometry& fac
 }  // namespace
 
 DiscreteSample fluid_sum_ordered(const Kernel& kernel, const Field& field, Operator op,
-                                 const LatticeGeometry& lattice, Scalar d, Scalar origin) {
+                                 const LatticeGeometry& lattice, Scalar d) {
   return dispatch(kernel, field, op, [&](const auto& k, const auto& f, auto c) {
     return fluid_ordered<std::decay_t<decltype(k)>, std::decay_t<decltype(f)>, decltype(c)>(
-        k, f, lattice, d, origin);
+        k, f, lattice, d);
   });
 }
 
 void fluid_sums_disordered(const Kernel& kernel, const Field& field, Operator op,
                            const LatticeGeometry& lattice, const std::vector<Scalar>& d,
-                           Scalar origin, DisorderDraw draw, int realizations, ParticleCloud& cloud,
+                           DisorderDraw draw, int realizations, ParticleCloud& cloud,
                            std::vector<DiscreteSample>& out, std::int64_t& particles_generated) {
   dispatch(kernel, field, op, [&](const auto& k, const auto& f, auto c) {
     fluid_disordered<std::decay_t<decltype(k)>, std::decay_t<decltype(f)>, decltype(c)>(
-        k, f, lattice, d, origin, draw, realizations, cloud, out, particles_generated);
+        k, f, lattice, d, draw, realizations, cloud, out, particles_generated);
   });
 }
 
 DiscreteSample boundary_sum(const Kernel& kernel, const Field& field, Operator op,
-                            const FaceGeometry& faces, Scalar d, Scalar origin) {
+                            const FaceGeometry& faces, Scalar d) {
   return dispatch(kernel, field, op, [&](const auto& k, const auto& f, auto c) {
     return boundary<std::decay_t<decltype(k)>, std::decay_t<decltype(f)>, decltype(c)>(k, f, faces,
-                                                                                       d, origin);
+                                                                                       d);
   });
 }
 

@@ -25,18 +25,18 @@ struct FaceGeometry {
   int points_per_face = 1;
 };
 
-/// Ordered lattice, one probe at (d, 0) of the probe frame; origin = world y of the frame.
+/// Ordered lattice, one probe at (d, 0) of the probe frame (the field is evaluated there too).
 DiscreteSample fluid_sum_ordered(const Kernel& kernel, const Field& field, Operator op,
-                                 const LatticeGeometry& lattice, Scalar d, Scalar origin);
+                                 const LatticeGeometry& lattice, Scalar d);
 
 /// Disordered lattice: for every realization r, every probe p: out[r * probes + p].
 /// `cloud` is scratch storage reused across calls.
 void fluid_sums_disordered(const Kernel& kernel, const Field& field, Operator op,
                            const LatticeGeometry& lattice, const std::vector<Scalar>& d,
-                           Scalar origin, DisorderDraw draw, int realizations, ParticleCloud& cloud,
+                           DisorderDraw draw, int realizations, ParticleCloud& cloud,
                            std::vector<DiscreteSample>& out, std::int64_t& particles_generated);
 
 DiscreteSample boundary_sum(const Kernel& kernel, const Field& field, Operator op,
-                            const FaceGeometry& faces, Scalar d, Scalar origin);
+                            const FaceGeometry& faces, Scalar d);
 
 }  // namespace sphbim::detail

@@ -59,7 +59,8 @@ struct TermKeyHash {
   std::size_t operator()(const TermKey& k) const { return k.hash(); }
 };
 
-/// Kernel, field, operator, wall and the probe: what every term depends on.
+/// Kernel, field, operator, wall and the probe: what every term depends on (not the origin:
+/// a translated scene is the same scene).
 TermKey probe_key(const Scene& s, Scalar d_over_R) {
   TermKey key;
   key.add(s.dimension).add(static_cast<int>(s.kernel.type)).add(s.kernel.R);
@@ -151,9 +152,10 @@ struct BoundaryEntry {
   Scalar seconds = 0;
 };
 
-/// |exact - discrete| / |exact|; undefined when the reference is zero and the sum is not.
+/// |exact - discrete| / |exact|; undefined (no value, never NaN) when the reference is zero,
+/// as at d = R where the boundary term vanishes and E_dl has no finite limit.
 std::optional<Scalar> relative_error(Scalar exact, Scalar discrete) {
-  if (exact == 0.0) return discrete == 0.0 ? std::optional<Scalar>(0.0) : std::nullopt;
+  if (exact == 0.0) return std::nullopt;
   return std::abs((exact - discrete) / exact);
 }
 
@@ -219,16 +221,16 @@ struct Evaluator::Impl {
     const Scalar d = d_over_R * s.kernel.R;
     if (!e.initialized) {
       e.wall = plane_wall_factor(kernel, d_over_R);
-      e.exact_gradient = std::visit(
-          [&](const auto& f) { return f.gradient(Vec2(d, s.origin_along_wall)).x(); }, s.field);
+      e.exact_gradient =
+          std::visit([&](const auto& f) { return f.gradient(Vec2(d, 0.0)).x(); }, s.field);
       e.initialized = true;
     }
     if (s.outputs.needs_fluid_exact() && !e.fluid) {
-      e.fluid = detail::fluid_reference(kernel, s.field, s.op, d, s.origin_along_wall);
+      e.fluid = detail::fluid_reference(kernel, s.field, s.op, d);
       ++counters.fluid_exact;
     }
     if (s.outputs.needs_boundary_exact() && !e.boundary) {
-      e.boundary = detail::boundary_reference(kernel, s.field, s.op, d, s.origin_along_wall);
+      e.boundary = detail::boundary_reference(kernel, s.field, s.op, d);
       ++counters.boundary_exact;
     }
     return e;
@@ -260,7 +262,7 @@ struct Evaluator::Impl {
         detail::DiscreteSample sample;
         const Timed t = time_repeated(options.timing, [&] {
           sample = detail::fluid_sum_ordered(kernel, s.field, s.op, lattice,
-                                             probes[missing[m]] * s.kernel.R, s.origin_along_wall);
+                                             probes[missing[m]] * s.kernel.R);
         });
         *slots[m] = {{sample.value}, static_cast<Scalar>(sample.points), t.seconds, t.repetitions};
         counters.particles_generated += sample.points;
@@ -277,8 +279,8 @@ struct Evaluator::Impl {
     std::int64_t generated = 0;
     const Timed t = time_repeated(options.timing, [&] {
       generated = 0;
-      detail::fluid_sums_disordered(kernel, s.field, s.op, lattice, d, s.origin_along_wall, draw,
-                                    realizations, cloud, samples, generated);
+      detail::fluid_sums_disordered(kernel, s.field, s.op, lattice, d, draw, realizations, cloud,
+                                    samples, generated);
     });
     counters.particles_generated += generated;
     // One realization serves every probe: its time is shared among them.
@@ -309,8 +311,8 @@ struct Evaluator::Impl {
     }
     detail::DiscreteSample sample;
     const Timed t = time_repeated(options.timing, [&] {
-      sample = detail::boundary_sum(kernel, s.field, s.op, detail::faces_of(s),
-                                    d_over_R * s.kernel.R, s.origin_along_wall);
+      sample =
+          detail::boundary_sum(kernel, s.field, s.op, detail::faces_of(s), d_over_R * s.kernel.R);
     });
     e = {true, sample.value, sample.points, t.seconds};
     counters.faces_generated += sample.points;

@@ -19,9 +19,7 @@ struct ReferenceValue {
 /// Requested relative accuracy of the references (relative to the integral of |integrand|).
 inline constexpr Scalar kReferenceTolerance = 1e-13;
 
-ReferenceValue fluid_reference(const Kernel& kernel, const Field& field, Operator op, Scalar d,
-                               Scalar origin);
-ReferenceValue boundary_reference(const Kernel& kernel, const Field& field, Operator op, Scalar d,
-                                  Scalar origin);
+ReferenceValue fluid_reference(const Kernel& kernel, const Field& field, Operator op, Scalar d);
+ReferenceValue boundary_reference(const Kernel& kernel, const Field& field, Operator op, Scalar d);
 
 }  // namespace sphbim::detail

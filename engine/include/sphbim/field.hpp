@@ -1,7 +1,8 @@
 #pragma once
-// Scalar fields phi with analytic gradients, evaluated in the scene frame (wall at x = 0,
-// fluid x > 0). Parameters are stored in 3D so the same field serves 2D and 3D scenes;
-// a 2D scene uses the first two components.
+// Scalar fields phi with analytic gradients, given in the scene frame: wall at x = 0, fluid
+// x > 0, the probe line at y = 0 (Scene::origin_along_wall moves the field with the scene).
+// Parameters are stored in 3D so the same field serves 2D and 3D scenes; a 2D scene uses the first
+// two components.
 //
 //   affine:      phi = c + g.x                 (the paper's phi_1 = x + 1 is the default)
 //   quadratic:   phi = c + g.x + 1/2 x^T H x   (H symmetric)

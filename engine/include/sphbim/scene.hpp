@@ -76,11 +76,10 @@ struct Scene {
   FaceSpec faces;
   Operator op = Operator::plain;
   std::vector<Scalar> probes_d_over_R = {0.0};
-  /// Position along the wall (world y) of the probe line, the lattice anchor and the face
-  /// anchor: translates the discretisation and the probes together. The field is given in
-  /// world coordinates and evaluated there; geometry is computed relative to the probe, so a
-  /// translation by 1e8 costs no accuracy (fields that vary along y see the shift, as they
-  /// should).
+  /// Position of the whole scene along the wall (wall, probes, lattice, faces and field move
+  /// together). Every quantity is computed relative to the probe and the field is given in
+  /// the scene frame, so no coordinate of size origin is ever formed: a translated scene gives
+  /// the same numbers, and reuses the same cached terms.
   Scalar origin_along_wall = 0.0;
   OutputSet outputs;
 };
