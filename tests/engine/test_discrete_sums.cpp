@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "evaluate_or_report.hpp"
 #include "independent.hpp"
 #include "sphbim/sphbim.hpp"
 #include "tolerance.hpp"
@@ -26,6 +28,7 @@ struct SumCase {
   double R_over_dl = 4;
   double face_offset = 0;
   int points_per_face = 1;
+  friend void PrintTo(const SumCase& c, std::ostream* os) { *os << c.name; }
 };
 
 Scene scene_of(const SumCase& c) {
@@ -95,13 +98,14 @@ class DiscreteSumTest : public ::testing::TestWithParam<SumCase> {};
 TEST_P(DiscreteSumTest, ParticleAndFaceSumsMatchBruteForce) {
   const SumCase& c = GetParam();
   const Scene scene = scene_of(c);
-  const SceneResult result = evaluate(scene);
   const RefKernel k{c.kernel, c.R, 2};
   const RefLattice lattice{c.R / c.R_over_dx, c.lattice_offset};
   const RefFaces faces{c.R / c.R_over_dl, c.face_offset, c.points_per_face};
-  ASSERT_EQ(result.probes.size(), scene.probes_d_over_R.size());
-  for (const ProbeResult& p : result.probes) {
-    SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
+  for (const Scalar d_over_R : scene.probes_d_over_R) {
+    SCOPED_TRACE("d/R = " + std::to_string(d_over_R));
+    const auto probe = evaluate_probe(scene, d_over_R, c.name);
+    if (!probe) continue;
+    const ProbeResult& p = *probe;
     const double d = p.d_over_R * c.R;
     ASSERT_TRUE(p.fluid.has_discrete && p.boundary.has_discrete);
     const double fluid = ref_fluid_sum(k, c.field, c.op, d, lattice, p.gamma);
@@ -123,6 +127,7 @@ struct ConstantCase {
   Vec2 lattice_offset;
   double face_offset;
   int points_per_face;
+  friend void PrintTo(const ConstantCase& c, std::ostream* os) { *os << c.name; }
 };
 
 class DifferenceFormTest : public ::testing::TestWithParam<ConstantCase> {};

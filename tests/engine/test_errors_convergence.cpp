@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,7 @@ struct DefinitionCase {
   std::string name;
   Field field;
   Operator op;
+  friend void PrintTo(const DefinitionCase& c, std::ostream* os) { *os << c.name; }
 };
 
 class ErrorDefinitionTest : public ::testing::TestWithParam<DefinitionCase> {};

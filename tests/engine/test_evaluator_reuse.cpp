@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -199,6 +200,7 @@ struct CostCase {
   double R_over_dl;
   double face_offset;
   int points_per_face;
+  friend void PrintTo(const CostCase& c, std::ostream* os) { *os << c.name; }
 };
 
 class CostTest : public ::testing::TestWithParam<CostCase> {};

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,7 @@ struct InvarianceCase {
   Field field;
   Operator op = Operator::plain;
   double sigma = 0;
+  friend void PrintTo(const InvarianceCase& c, std::ostream* os) { *os << c.name; }
 };
 
 Scene base_scene(const InvarianceCase& c) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -145,6 +146,7 @@ struct AdaptiveCase {
   std::string name;
   std::function<double(double)> f;
   double a, b, exact, rel_tol;
+  friend void PrintTo(const AdaptiveCase& c, std::ostream* os) { *os << c.name; }
 };
 
 class AdaptiveTest : public ::testing::TestWithParam<AdaptiveCase> {};

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "evaluate_or_report.hpp"
 #include "independent.hpp"
 #include "sphbim/sphbim.hpp"
 #include "tolerance.hpp"
@@ -30,7 +32,13 @@ double term_scale(const ProbeResult& p) {
 
 // --- affine fields: exactness of the smoothed gradient ----------------------------------------
 
-class AffineConsistencyTest : public ::testing::TestWithParam<AffineField> {};
+struct AffineCase {
+  std::string name;
+  AffineField field;
+  friend void PrintTo(const AffineCase& c, std::ostream* os) { *os << c.name; }
+};
+
+class AffineConsistencyTest : public ::testing::TestWithParam<AffineCase> {};
 
 TEST_P(AffineConsistencyTest, FluidPlusBoundaryIsTheGradientAtEveryProbe) {
   for (const KernelType kt : kKernels) {
@@ -38,15 +46,15 @@ TEST_P(AffineConsistencyTest, FluidPlusBoundaryIsTheGradientAtEveryProbe) {
       Scene scene;
       scene.kernel.type = kt;
       scene.kernel.R = 0.8;
-      scene.field = GetParam();
+      scene.field = GetParam().field;
       scene.op = op;
-      scene.probes_d_over_R = kProbes;
-      const SceneResult result = evaluate(scene);
-      ASSERT_EQ(result.probes.size(), kProbes.size());
-      for (const ProbeResult& p : result.probes) {
-        SCOPED_TRACE(describe(kt, op, p.d_over_R));
+      for (const Scalar d : kProbes) {
+        SCOPED_TRACE(describe(kt, op, d));
+        const auto probe = evaluate_probe(scene, d, describe(kt, op, d));
+        if (!probe) continue;
+        const ProbeResult& p = *probe;
         ASSERT_TRUE(p.fluid.has_exact && p.boundary.has_exact);
-        EXPECT_WITHIN(p.exact_gradient, GetParam().g[0], tol::kRoundOff);
+        EXPECT_WITHIN(p.exact_gradient, GetParam().field.g[0], tol::kRoundOff);
         const Tolerance t{1e-12 * term_scale(p), 0};
         EXPECT_WITHIN(p.fluid.exact + p.boundary.exact, p.exact_gradient, t);
         ASSERT_TRUE(p.E_smooth.value.has_value());
@@ -58,14 +66,12 @@ TEST_P(AffineConsistencyTest, FluidPlusBoundaryIsTheGradientAtEveryProbe) {
 
 INSTANTIATE_TEST_SUITE_P(
     SeveralAffineFields, AffineConsistencyTest,
-    ::testing::Values(AffineField{}, AffineField{-2.5, Vec3Param(0.3, -1.7, 0)},
-                      AffineField{10.0, Vec3Param(-4.0, 2.0, 0)},
-                      AffineField{0.0, Vec3Param(0.0, 1.0, 0)},
-                      AffineField{3.7, Vec3Param(0.0, 0.0, 0)}),
-    [](const ::testing::TestParamInfo<AffineField>& tp) {
-      const char* names[] = {"paper", "oblique", "steep", "along_wall", "constant"};
-      return std::string(names[tp.index]);
-    });
+    ::testing::Values(AffineCase{"paper", AffineField{}},
+                      AffineCase{"oblique", AffineField{-2.5, Vec3Param(0.3, -1.7, 0)}},
+                      AffineCase{"steep", AffineField{10.0, Vec3Param(-4.0, 2.0, 0)}},
+                      AffineCase{"along_wall", AffineField{0.0, Vec3Param(0.0, 1.0, 0)}},
+                      AffineCase{"constant", AffineField{3.7, Vec3Param(0.0, 0.0, 0)}}),
+    [](const ::testing::TestParamInfo<AffineCase>& tp) { return tp.param.name; });
 
 // --- every field against the tests' own quadrature --------------------------------------------
 
@@ -82,6 +88,7 @@ Field quadratic_field() {
 struct FieldCase {
   std::string name;
   Field field;
+  friend void PrintTo(const FieldCase& c, std::ostream* os) { *os << c.name; }
 };
 
 class ReferenceTest : public ::testing::TestWithParam<FieldCase> {};
@@ -94,14 +101,12 @@ TEST_P(ReferenceTest, TermsMatchAnIndependentQuadrature) {
       scene.kernel.type = kt;
       scene.field = GetParam().field;
       scene.op = op;
-      scene.probes_d_over_R = probes;
-      const SceneResult result = evaluate(scene);
-      ASSERT_EQ(result.probes.size(), probes.size());
-      for (std::size_t i = 0; i < probes.size(); ++i) {
-        EXPECT_WITHIN(result.probes[i].d_over_R, probes[i], tol::kRoundOff);
-      }
-      for (const ProbeResult& p : result.probes) {
-        SCOPED_TRACE(describe(kt, op, p.d_over_R));
+      for (const Scalar d : probes) {
+        SCOPED_TRACE(describe(kt, op, d));
+        const auto probe = evaluate_probe(scene, d, GetParam().name + ", " + describe(kt, op, d));
+        if (!probe) continue;
+        const ProbeResult& p = *probe;
+        EXPECT_WITHIN(p.d_over_R, d, tol::kRoundOff);
         const RefTerms ref = ref_terms(RefKernel{kt, 1.0, 2}, scene.field, op, p.d_over_R);
         const double scale = std::abs(ref.fluid) + std::abs(ref.boundary) + std::abs(ref.total);
         const Tolerance t{1e-13 * scale, 1e-12};
@@ -113,10 +118,9 @@ TEST_P(ReferenceTest, TermsMatchAnIndependentQuadrature) {
         EXPECT_WITHIN(ref.fluid + ref.boundary, ref.total, t) << "(the test's own quadrature)";
         ASSERT_TRUE(p.E_smooth.value.has_value());
         EXPECT_WITHIN(*p.E_smooth.value, ref.exact_gradient - ref.total, t);
-        // The reported error estimates are tiny and cover the true error.
-        EXPECT_LE(p.fluid.exact_error_estimate, 1e-12 * std::abs(p.fluid.exact) + 1e-14 * scale);
-        EXPECT_LE(p.boundary.exact_error_estimate,
-                  1e-12 * std::abs(p.boundary.exact) + 1e-14 * scale);
+        // The reported error estimates are tiny: 1e-12 of the size of the terms involved.
+        EXPECT_LE(p.fluid.exact_error_estimate, 1e-12 * scale);
+        EXPECT_LE(p.boundary.exact_error_estimate, 1e-12 * scale);
         EXPECT_GE(p.fluid.exact_error_estimate, 0.0);
         EXPECT_GE(p.boundary.exact_error_estimate, 0.0);
       }

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <limits>
+#include <ostream>
 #include <string>
 
 #include "sphbim/sphbim.hpp"
@@ -39,6 +40,7 @@ struct BadCase {
   std::string name;
   std::function<void(Scene&)> spoil;
   std::string key;
+  friend void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 };
 
 class InvalidSceneTest : public ::testing::TestWithParam<BadCase> {};
