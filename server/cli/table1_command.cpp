@@ -56,7 +56,8 @@ void print_table(const std::vector<Table1Row>& rows, double seconds) {
     std::printf("%6.2f | %11.4f | %12s | %12.4f | %13s | %10s\n", row.R_over_dx, row.R_over_dl,
                 paper_rdl, row.dl_over_dx, paper_ratio, difference);
   }
-  std::printf("\n%zu rows in %.3f s (difference = ours - paper, in R/dl)\n", rows.size(), seconds);
+  std::printf("\n%zu rows in %.3f ms (difference = ours - paper, in R/dl)\n", rows.size(),
+              1e3 * seconds);
 }
 
 int run_table1(const Table1Options& options) {
