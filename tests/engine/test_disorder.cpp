@@ -72,7 +72,9 @@ TEST(Disorder, IsBitwiseReproduciblePerSeed) {
   const SceneResult a = evaluate(scene);
   const SceneResult b = evaluate(scene);
   expect_same_bits(a, b);
-  Evaluator evaluator(EvaluatorOptions{false, {}});
+  EvaluatorOptions no_reuse;
+  no_reuse.reuse_terms = false;
+  Evaluator evaluator(no_reuse);
   expect_same_bits(a, evaluator.evaluate(scene));
 }
 
@@ -185,10 +187,13 @@ MonteCarlo independent_E_discr(double R_over_dx, double sigma, double R_over_dl,
   return mc;
 }
 
-TEST(Disorder, MeanAgreesWithAnIndependentMonteCarlo) {
-  const ProbeResult p = evaluate(disordered_scene(0.05, 12345, kRealizations)).probes.at(0);
+class DisorderMonteCarloTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(DisorderMonteCarloTest, MeanAgreesWithAnIndependentMonteCarlo) {
+  const double sigma = GetParam();
+  const ProbeResult p = evaluate(disordered_scene(sigma, 12345, kRealizations)).probes.at(0);
   const ErrorStats& s = stats(p.E_discr);
-  const MonteCarlo mc = independent_E_discr(4, 0.05, 4, kRealizations, 777);
+  const MonteCarlo mc = independent_E_discr(4, sigma, 4, kRealizations, 777);
   EXPECT_LE(std::abs(s.mean - mc.mean),
             kStandardErrors * std::hypot(s.standard_error, mc.standard_error))
       << "engine " << s.mean << " +- " << s.standard_error << ", independent " << mc.mean << " +- "
@@ -196,6 +201,14 @@ TEST(Disorder, MeanAgreesWithAnIndependentMonteCarlo) {
   // The spread agrees too (the std of a std estimate from 1000 draws is ~2%).
   EXPECT_WITHIN(s.std, mc.std, (Tolerance{0, 0.15}));
 }
+
+// The paper's sigma = 0.05 R, and a strong disorder where many draws leave the fluid and are
+// redrawn (the redraw rule then shapes the mean).
+INSTANTIATE_TEST_SUITE_P(Sigmas, DisorderMonteCarloTest, ::testing::Values(0.05, 0.15),
+                         [](const ::testing::TestParamInfo<double>& tp) {
+                           return "sigma_" + std::to_string(static_cast<int>(tp.param * 100)) +
+                                  "_percent_of_R";
+                         });
 
 TEST(Disorder, SigmaRelativeToDxOrRGivesTheSameDisplacements) {
   for (const double R_over_dx : {4.0, 3.0}) {

@@ -133,7 +133,9 @@ TEST(EvaluatorReuse, SweepComputesNdxPlusNdlTermsPerProbe) {
 }
 
 TEST(EvaluatorReuse, WithoutReuseEveryTermIsComputed) {
-  Evaluator evaluator(EvaluatorOptions{false, {}});
+  EvaluatorOptions no_reuse;
+  no_reuse.reuse_terms = false;
+  Evaluator evaluator(no_reuse);
   for (const double rdx : kRdx) {
     for (const double rdl : kRdl) evaluator.evaluate(sweep_scene(rdx, rdl));
   }

@@ -39,6 +39,15 @@ double central(const ErrorValue& e) {
   return e.value ? *e.value : (e.stats ? e.stats->mean : std::nan(""));
 }
 
+Field quadratic_field() {
+  QuadraticField q;
+  q.c = 2.0;
+  q.g = Vec3Param(1.0, 0.3, 0.0);
+  q.H.diagonal() = Vec3Param(0.5, 1.5, 0.0);
+  q.H(0, 1) = q.H(1, 0) = 0.4;
+  return q;
+}
+
 struct InvarianceCase {
   std::string name;
   Field field;
@@ -120,10 +129,11 @@ INSTANTIATE_TEST_SUITE_P(
     FieldsAndOperators, InvarianceTest,
     ::testing::Values(InvarianceCase{"paper", AffineField{}},
                       // Varies along the wall too, so a frame error along y would show.
-                      // (With the difference form this field's boundary reference vanishes by
-                      // symmetry at d = 0, which leaves E_dl undefined: hence the plain form.)
+                      // (In the difference form the boundary reference at d = 0 vanishes for
+                      // every affine field, leaving E_dl undefined: hence the plain form here
+                      // and a quadratic field for the difference form.)
                       InvarianceCase{"affine_along_wall", AffineField{1.0, Vec3Param(1.0, 0.5, 0)}},
-                      InvarianceCase{"affine_difference", AffineField{2.0, Vec3Param(1.0, 0, 0)},
+                      InvarianceCase{"quadratic_difference", quadratic_field(),
                                      Operator::difference},
                       InvarianceCase{"sine_symmetric", SineField{1.5, Vec3Param(2.0, -1.3, 0), 0.3},
                                      Operator::symmetric},

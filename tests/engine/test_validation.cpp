@@ -124,7 +124,9 @@ TEST(Validation, ParticleCapIsCheckedBeforeAnyWork) {
   scene.particles.R_over_dx = 100;  // ~15700 particles in the support of the wall probe
   EXPECT_TRUE(names_key(thrown_key([&] { validate(scene, limits); }), "particles.R_over_dx"));
   EXPECT_TRUE(names_key(thrown_key([&] { evaluate(scene, limits); }), "particles.R_over_dx"));
-  Evaluator evaluator(EvaluatorOptions{true, limits});
+  EvaluatorOptions options;
+  options.limits = limits;
+  Evaluator evaluator(options);
   EXPECT_TRUE(names_key(thrown_key([&] { evaluator.evaluate(scene); }), "particles.R_over_dx"));
   EXPECT_EQ(evaluator.counters().particles_generated, 0);
   EXPECT_EQ(evaluator.counters().fluid_discrete, 0);
