@@ -54,6 +54,7 @@ CREATE INDEX points_queued   ON points (sweep_id, idx) WHERE state = 'queued';
 CREATE INDEX points_by_state ON points (sweep_id, state, idx);
 CREATE INDEX points_finished ON points (sweep_id, finished_at);
 CREATE INDEX points_by_hash  ON points (hash);
+CREATE INDEX points_reused   ON points (sweep_id) WHERE reused = 1;
 
 CREATE TABLE results (
   hash           TEXT PRIMARY KEY REFERENCES scenes (hash),

@@ -16,6 +16,8 @@ constexpr const char* kSweepStates[] = {"pending", "running", "done", "failed", 
 
 /// The window over which a sweep's throughput is measured.
 constexpr double kThroughputWindowSeconds = 60.0;
+/// ... and at most this many of the latest completions in it.
+constexpr std::int64_t kThroughputSample = 256;
 /// Reused points marked done inside one claim transaction before it commits and starts over.
 constexpr int kReusePerTransaction = 512;
 
@@ -186,8 +188,15 @@ std::int64_t Store::recover() {
 }
 
 std::optional<Claim> Store::claim(const std::string& worker) {
+  auto claims = claim_batch(worker, 1);
+  if (claims.empty()) return std::nullopt;
+  return std::move(claims.front());
+}
+
+std::vector<Claim> Store::claim_batch(const std::string& worker, int max_points) {
   std::lock_guard lock(writer_mutex_);
   Connection& db = *writer_;
+  std::vector<Claim> claims;
   for (;;) {
     ImmediateTransaction tx(db);
     Statement next(db,
@@ -200,10 +209,17 @@ std::optional<Claim> Store::claim(const std::string& worker) {
     Statement reuse(db,
                     "UPDATE points SET state = 'done', reused = 1, finished_at = ?2"
                     " WHERE rowid = ?1");
-    for (int reused = 0; reused < kReusePerTransaction; ++reused) {
+    Statement take(db,
+                   "UPDATE points SET state = 'running', worker = ?2, claim_token = ?3,"
+                   " claimed_at = ?4, attempts = attempts + 1, reason = NULL"
+                   " WHERE rowid = ?1 RETURNING attempts");
+    Statement scene(db, "SELECT scene FROM scenes WHERE hash = ?1");
+    bool exhausted = false;
+    for (int reused = 0; reused < kReusePerTransaction;) {
+      if (static_cast<int>(claims.size()) == max_points) break;
       if (!next.step()) {
-        tx.commit();
-        return std::nullopt;
+        exhausted = true;
+        break;
       }
       const std::int64_t rowid = next.int64(0);
       Claim claim{next.int64(1), next.int64(2), next.text(3), {}, 0, 0};
@@ -214,75 +230,134 @@ std::optional<Claim> Store::claim(const std::string& worker) {
         // Computed meanwhile by another sweep (or an earlier point of this one).
         reuse.bind(1, rowid).bind(2, unix_now()).run();
         reuse.reset();
+        ++reused;
         continue;
       }
       claim.token = ++next_token_;
-      {
-        Statement take(db,
-                       "UPDATE points SET state = 'running', worker = ?2, claim_token = ?3,"
-                       " claimed_at = ?4, attempts = attempts + 1, reason = NULL"
-                       " WHERE rowid = ?1 RETURNING attempts");
-        take.bind(1, rowid).bind(2, worker).bind(3, claim.token).bind(4, unix_now());
-        take.step();
-        claim.attempts = take.int64(0);
-        take.run();
-      }
-      {
-        Statement scene(db, "SELECT scene FROM scenes WHERE hash = ?1");
-        scene.bind(1, claim.hash).step();
-        claim.scene = scene.text(0);
-      }
-      tx.commit();
-      return claim;
+      take.bind(1, rowid).bind(2, worker).bind(3, claim.token).bind(4, unix_now());
+      take.step();
+      claim.attempts = take.int64(0);
+      take.run();
+      take.reset();
+      scene.bind(1, claim.hash).step();
+      claim.scene = scene.text(0);
+      scene.reset();
+      claims.push_back(std::move(claim));
     }
     tx.commit();
+    if (exhausted || !claims.empty()) return claims;
   }
 }
 
 bool Store::complete(const Claim& claim, const std::string& result, double seconds) {
+  return complete_batch({{claim, result, {}, seconds}}) == 1;
+}
+
+bool Store::fail(const Claim& claim, const std::string& reason) {
+  return complete_batch({{claim, std::nullopt, reason, 0}}) == 1;
+}
+
+std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
   std::lock_guard lock(writer_mutex_);
   Connection& db = *writer_;
   ImmediateTransaction tx(db);
   const double now = unix_now();
+  // Each completion lands only if its point is still running under this very claim.
   Statement finish(db,
-                   "UPDATE points SET state = 'done', finished_at = ?4, claim_token = NULL"
-                   " WHERE sweep_id = ?1 AND idx = ?2 AND state = 'running'"
+                   "UPDATE points SET state = ?4, finished_at = ?5, claim_token = NULL,"
+                   " reason = ?6 WHERE sweep_id = ?1 AND idx = ?2 AND state = 'running'"
                    " AND claim_token = ?3");
-  finish.bind(1, claim.sweep_id).bind(2, claim.index).bind(3, claim.token).bind(4, now).run();
-  if (db.changes() != 1) return false;
-  bool force = false;
-  {
-    Statement sweep(db, "SELECT force FROM sweeps WHERE id = ?1");
-    sweep.bind(1, claim.sweep_id).step();
-    force = sweep.int64(0) != 0;
-  }
+  Statement force(db, "SELECT force FROM sweeps WHERE id = ?1");
   // A forced recomputation replaces the stored result; otherwise the first result stands.
-  Statement store(db, force ? "INSERT INTO results (hash, engine_version, result, computed_at,"
-                              " seconds) SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes"
-                              " WHERE hash = ?1 ON CONFLICT (hash) DO UPDATE SET"
-                              " result = excluded.result, computed_at = excluded.computed_at,"
-                              " seconds = excluded.seconds"
-                            : "INSERT INTO results (hash, engine_version, result, computed_at,"
-                              " seconds) SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes"
-                              " WHERE hash = ?1 ON CONFLICT (hash) DO NOTHING");
-  store.bind(1, claim.hash).bind(2, result).bind(3, now).bind(4, seconds).run();
+  Statement replace(db,
+                    "INSERT INTO results (hash, engine_version, result, computed_at, seconds)"
+                    " SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes WHERE hash = ?1"
+                    " ON CONFLICT (hash) DO UPDATE SET result = excluded.result,"
+                    " computed_at = excluded.computed_at, seconds = excluded.seconds");
+  Statement keep(db,
+                 "INSERT INTO results (hash, engine_version, result, computed_at, seconds)"
+                 " SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes WHERE hash = ?1"
+                 " ON CONFLICT (hash) DO NOTHING");
+  std::int64_t landed = 0;
+  for (const Completion& c : completions) {
+    finish.bind(1, c.claim.sweep_id).bind(2, c.claim.index).bind(3, c.claim.token);
+    finish.bind(4, c.result ? "done" : "failed").bind(5, now);
+    if (c.result) {
+      finish.bind_null(6);
+    } else {
+      finish.bind(6, c.reason);
+    }
+    finish.run();
+    finish.reset();
+    if (db.changes() != 1) continue;
+    ++landed;
+    if (!c.result) continue;
+    force.bind(1, c.claim.sweep_id).step();
+    const bool forced = force.int64(0) != 0;
+    force.reset();
+    Statement& store = forced ? replace : keep;
+    store.bind(1, c.claim.hash).bind(2, *c.result).bind(3, now).bind(4, c.seconds).run();
+    store.reset();
+  }
   tx.commit();
-  return true;
+  return landed;
 }
 
-bool Store::fail(const Claim& claim, const std::string& reason) {
+void Store::release(const std::vector<Claim>& claims) {
+  if (claims.empty()) return;
   std::lock_guard lock(writer_mutex_);
   Connection& db = *writer_;
   ImmediateTransaction tx(db);
-  Statement fail(db,
-                 "UPDATE points SET state = 'failed', reason = ?4, finished_at = ?5,"
-                 " claim_token = NULL WHERE sweep_id = ?1 AND idx = ?2 AND state = 'running'"
-                 " AND claim_token = ?3");
-  fail.bind(1, claim.sweep_id).bind(2, claim.index).bind(3, claim.token);
-  fail.bind(4, reason).bind(5, unix_now()).run();
-  if (db.changes() != 1) return false;
+  Statement release(db,
+                    "UPDATE points SET state = 'queued', claim_token = NULL, worker = NULL,"
+                    " claimed_at = NULL, attempts = attempts - 1 WHERE sweep_id = ?1"
+                    " AND idx = ?2 AND state = 'running' AND claim_token = ?3");
+  for (const Claim& c : claims) {
+    release.bind(1, c.sweep_id).bind(2, c.index).bind(3, c.token).run();
+    release.reset();
+  }
   tx.commit();
-  return true;
+}
+
+std::int64_t Store::record(std::int64_t sweep_id, const std::vector<DirectOutcome>& outcomes) {
+  std::lock_guard lock(writer_mutex_);
+  Connection& db = *writer_;
+  ImmediateTransaction tx(db);
+  require_sweep(db, sweep_id);
+  Statement done(db,
+                 "UPDATE points SET state = 'done', attempts = attempts + 1, worker = ?3,"
+                 " claimed_at = ?4, finished_at = ?4 WHERE sweep_id = ?1 AND idx = ?2"
+                 " AND state = 'queued' RETURNING hash");
+  Statement failed(db,
+                   "UPDATE points SET state = 'failed', attempts = attempts + 1, worker = ?3,"
+                   " claimed_at = ?4, finished_at = ?4, reason = ?5 WHERE sweep_id = ?1"
+                   " AND idx = ?2 AND state = 'queued'");
+  Statement result(db,
+                   "INSERT INTO results (hash, engine_version, result, computed_at, seconds)"
+                   " SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes WHERE hash = ?1"
+                   " ON CONFLICT (hash) DO NOTHING");
+  std::int64_t changed = 0;
+  const double now = unix_now();
+  for (const DirectOutcome& o : outcomes) {
+    if (o.result) {
+      done.bind(1, sweep_id).bind(2, o.index).bind(3, o.worker).bind(4, now);
+      if (done.step()) {
+        const std::string hash = done.text(0);
+        done.run();
+        result.bind(1, hash).bind(2, *o.result).bind(3, now).bind(4, o.seconds).run();
+        result.reset();
+        ++changed;
+      }
+      done.reset();
+    } else {
+      failed.bind(1, sweep_id).bind(2, o.index).bind(3, o.worker).bind(4, now);
+      failed.bind(5, o.reason).run();
+      changed += db.changes();
+      failed.reset();
+    }
+  }
+  tx.commit();
+  return changed;
 }
 
 std::int64_t Store::cancel(std::int64_t sweep_id) {
@@ -352,11 +427,9 @@ SweepStatus Store::read_status(Connection& db, std::int64_t sweep_id) {
     status.axis_keys = sweep.text(4);
     status.total = sweep.int64(5);
   }
-  std::int64_t attempts = 0;
+  // Every query below is answered from an index, so a status stays cheap at 10^6 points.
   {
-    Statement counts(db,
-                     "SELECT state, count(*), total(reused), total(attempts) FROM points"
-                     " WHERE sweep_id = ?1 GROUP BY state");
+    Statement counts(db, "SELECT state, count(*) FROM points WHERE sweep_id = ?1 GROUP BY state");
     counts.bind(1, sweep_id);
     while (counts.step()) {
       const auto state = point_state_from_string(counts.text(0));
@@ -378,19 +451,33 @@ SweepStatus Store::read_status(Connection& db, std::int64_t sweep_id) {
           status.counts.cancelled += n;
           break;
       }
-      status.reused += static_cast<std::int64_t>(counts.real(2));
-      attempts += static_cast<std::int64_t>(counts.real(3));
     }
+  }
+  {
+    Statement reused(db, "SELECT count(*) FROM points WHERE sweep_id = ?1 AND reused = 1");
+    reused.bind(1, sweep_id).step();
+    status.reused = reused.int64(0);
+  }
+  std::int64_t attempts = 0;
+  {
+    // Points are claimed in index order, so an attempted point, if any, is found at once.
+    Statement claimed(db,
+                      "SELECT EXISTS (SELECT 1 FROM points WHERE sweep_id = ?1"
+                      " AND state IN ('running', 'done', 'failed') AND reused = 0)");
+    claimed.bind(1, sweep_id).step();
+    attempts = claimed.int64(0);
   }
   status.state = derive_state(status.counts, attempts);
   {
-    // Points computed (not reused) in the last window: throughput = count / span, the span
-    // running from the earliest claim to the latest completion among them.
+    // Throughput over the latest completions computed here (not reused): count / span, the
+    // span running from the earliest claim to the latest completion among them.
     Statement rate(db,
-                   "SELECT count(*), min(claimed_at), max(finished_at) FROM points"
-                   " WHERE sweep_id = ?1 AND finished_at >= ?2 AND reused = 0"
-                   " AND state IN ('done', 'failed')");
-    rate.bind(1, sweep_id).bind(2, unix_now() - kThroughputWindowSeconds).step();
+                   "SELECT count(*), min(claimed_at), max(finished_at) FROM ("
+                   " SELECT claimed_at, finished_at FROM points WHERE sweep_id = ?1"
+                   " AND finished_at >= ?2 AND reused = 0 AND claimed_at IS NOT NULL"
+                   " ORDER BY finished_at DESC LIMIT ?3)");
+    rate.bind(1, sweep_id).bind(2, unix_now() - kThroughputWindowSeconds);
+    rate.bind(3, kThroughputSample).step();
     const std::int64_t n = rate.int64(0);
     if (n >= 2 && !rate.is_null(1)) {
       const double span = rate.real(2) - rate.real(1);
@@ -465,39 +552,50 @@ Page<PointRow> Store::points(std::int64_t sweep_id, std::optional<PointState> st
   });
 }
 
+namespace {
+
+/// The WHERE clause of a results query: each filter adds one comparison on a bound JSON path
+/// (?4, ?5, ...); operators come from a fixed list, never from the request text.
+std::string results_where(const std::vector<ParameterFilter>& filters) {
+  static const char* const kOps[] = {"=", "!=", "<", "<=", ">", ">="};
+  std::string sql =
+      " FROM points p JOIN results r ON r.hash = p.hash"
+      " WHERE p.sweep_id = ?1 AND p.state = 'done' AND p.idx >= ?2";
+  int parameter = 4;
+  for (const ParameterFilter& f : filters) {
+    bool known = false;
+    for (const char* op : kOps) known = known || f.op == op;
+    if (!known) throw std::invalid_argument("unknown filter operator " + f.op);
+    sql += " AND json_extract(p.parameters, ?" + std::to_string(parameter) + ") " + f.op + " ?" +
+           std::to_string(parameter + 1);
+    parameter += 2;
+  }
+  return sql;
+}
+
+void bind_filters(Statement& statement, const std::vector<ParameterFilter>& filters) {
+  int parameter = 4;
+  for (const ParameterFilter& f : filters) {
+    statement.bind(parameter, "$.\"" + f.key + "\"");
+    if (f.number) {
+      statement.bind(parameter + 1, *f.number);
+    } else {
+      statement.bind(parameter + 1, f.text);
+    }
+    parameter += 2;
+  }
+}
+
+}  // namespace
+
 Page<ResultRow> Store::results(std::int64_t sweep_id, const std::vector<ParameterFilter>& filters,
                                std::int64_t cursor, std::int64_t limit) {
   return with_reader([&](Connection& db) {
     require_sweep(db, sweep_id);
-    // Each filter adds one comparison on a bound JSON path; operators come from a fixed list.
-    std::string sql =
-        "SELECT p.idx, p.hash, p.parameters, r.result FROM points p"
-        " JOIN results r ON r.hash = p.hash"
-        " WHERE p.sweep_id = ?1 AND p.state = 'done' AND p.idx >= ?2";
-    int parameter = 4;
-    for (const ParameterFilter& f : filters) {
-      static const char* const kOps[] = {"=", "!=", "<", "<=", ">", ">="};
-      bool known = false;
-      for (const char* op : kOps) known = known || f.op == op;
-      if (!known) throw std::invalid_argument("unknown filter operator " + f.op);
-      sql += " AND json_extract(p.parameters, ?" + std::to_string(parameter) + ") " + f.op + " ?" +
-             std::to_string(parameter + 1);
-      parameter += 2;
-    }
-    sql += " ORDER BY p.idx LIMIT ?3";
-    Statement rows(db, sql);
+    Statement rows(db, "SELECT p.idx, p.hash, p.parameters, r.result" + results_where(filters) +
+                           " ORDER BY p.idx LIMIT ?3");
     rows.bind(1, sweep_id).bind(2, cursor).bind(3, limit + 1);
-    parameter = 4;
-    for (const ParameterFilter& f : filters) {
-      std::string path = "$.\"" + f.key + "\"";
-      rows.bind(parameter, path);
-      if (f.number) {
-        rows.bind(parameter + 1, *f.number);
-      } else {
-        rows.bind(parameter + 1, f.text);
-      }
-      parameter += 2;
-    }
+    bind_filters(rows, filters);
     Page<ResultRow> page;
     while (rows.step()) {
       if (static_cast<std::int64_t>(page.rows.size()) == limit) {
@@ -507,6 +605,20 @@ Page<ResultRow> Store::results(std::int64_t sweep_id, const std::vector<Paramete
       page.rows.push_back({rows.int64(0), rows.text(1), rows.text(2), rows.text(3)});
     }
     return page;
+  });
+}
+
+std::optional<std::int64_t> Store::result_cursor_after(std::int64_t sweep_id,
+                                                       const std::vector<ParameterFilter>& filters,
+                                                       std::int64_t cursor, std::int64_t count) {
+  return with_reader([&](Connection& db) -> std::optional<std::int64_t> {
+    require_sweep(db, sweep_id);
+    Statement next(db,
+                   "SELECT p.idx" + results_where(filters) + " ORDER BY p.idx LIMIT 1 OFFSET ?3");
+    next.bind(1, sweep_id).bind(2, cursor).bind(3, count);
+    bind_filters(next, filters);
+    if (!next.step()) return std::nullopt;
+    return next.int64(0);
   });
 }
 

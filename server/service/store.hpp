@@ -96,6 +96,23 @@ struct Claim {
   std::int64_t attempts = 0;
 };
 
+/// A point's outcome computed outside the queue: a result, or a failure reason.
+struct DirectOutcome {
+  std::int64_t index = 0;
+  std::optional<std::string> result;
+  std::string reason;  ///< when `result` is empty
+  double seconds = 0;
+  std::string worker = "cli";
+};
+
+/// The outcome of a claim: a result (JSON text) or a failure reason.
+struct Completion {
+  Claim claim;
+  std::optional<std::string> result;
+  std::string reason;
+  double seconds = 0;
+};
+
 struct PointRow {
   std::int64_t index = 0;
   std::string hash;
@@ -164,9 +181,21 @@ class Store {
   /// computed by another worker waits, so that it can reuse that result.
   std::optional<Claim> claim(const std::string& worker);
 
+  /// Up to `max_points` claims in one transaction (fewer if the queue runs dry).
+  std::vector<Claim> claim_batch(const std::string& worker, int max_points);
+
   /// Completes a claim. False (and nothing written) if the claim is no longer this one's.
   bool complete(const Claim& claim, const std::string& result, double seconds);
   bool fail(const Claim& claim, const std::string& reason);
+  /// Completes many claims in one transaction; each lands only if it is still its own.
+  /// Returns the number that landed.
+  std::int64_t complete_batch(const std::vector<Completion>& completions);
+  /// Gives claims back to the queue untouched (a stopping worker's unstarted points).
+  void release(const std::vector<Claim>& claims);
+
+  /// Outcomes computed outside the queue (the CLI's `sphbim sweep --out FILE.db`), written
+  /// in one transaction. Only queued points change; returns the number changed.
+  std::int64_t record(std::int64_t sweep_id, const std::vector<DirectOutcome>& outcomes);
 
   /// Queued points become cancelled at once; running ones finish. Returns points cancelled.
   std::int64_t cancel(std::int64_t sweep_id);
@@ -186,7 +215,11 @@ class Store {
                         std::int64_t limit);
   Page<ResultRow> results(std::int64_t sweep_id, const std::vector<ParameterFilter>& filters,
                           std::int64_t cursor, std::int64_t limit);
-  /// The scene and result of one point hash, for reproduction.
+  /// The cursor of the page after `count` matching results from `cursor`, if there is one.
+  std::optional<std::int64_t> result_cursor_after(std::int64_t sweep_id,
+                                                  const std::vector<ParameterFilter>& filters,
+                                                  std::int64_t cursor, std::int64_t count);
+  /// The canonical scene stored for a point hash.
   std::optional<std::string> scene(const std::string& hash);
 
  private:

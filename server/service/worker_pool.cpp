@@ -1,5 +1,6 @@
 #include "service/worker_pool.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -83,6 +84,11 @@ bool WorkerPool::stop(std::chrono::milliseconds grace) {
   return all;
 }
 
+bool WorkerPool::stopping() {
+  std::lock_guard lock(mutex_);
+  return stopping_;
+}
+
 void WorkerPool::run(int worker) {
   const std::string name = options_.name_prefix + "-" + std::to_string(worker);
   ComputeFn compute;
@@ -91,6 +97,7 @@ void WorkerPool::run(int worker) {
   } catch (const std::exception& e) {
     std::cerr << name << ": cannot start: " << e.what() << '\n';
   }
+  double seconds_per_point = 0;  // running mean of this worker's computations
   while (compute) {
     std::uint64_t seen = 0;
     {
@@ -98,64 +105,92 @@ void WorkerPool::run(int worker) {
       if (stopping_) break;
       seen = generation_;
     }
-    std::optional<Claim> claim;
+    // 1. Claim a batch sized from the measured cost of a point.
+    const double target = std::chrono::duration<double>(options_.batch_target).count();
+    const int batch = seconds_per_point <= 0
+                          ? 1
+                          : static_cast<int>(std::clamp(target / seconds_per_point, 1.0,
+                                                        static_cast<double>(options_.max_batch)));
+    std::vector<Claim> claims;
     try {
-      claim = store_.claim(name);
+      claims = store_.claim_batch(name, batch);
     } catch (const std::exception& e) {
       std::cerr << name << ": claim failed: " << e.what() << '\n';
       std::unique_lock lock(mutex_);
       wake_.wait_for(lock, kErrorBackoff, [this] { return stopping_; });
       continue;
     }
-    if (!claim) {
+    if (claims.empty()) {
       std::unique_lock lock(mutex_);
       wake_.wait_for(lock, options_.idle_poll,
                      [this, seen] { return stopping_ || generation_ != seen; });
       continue;
     }
+    // 2. Compute with no transaction open.
     ++busy_;
-    process(compute, *claim);
+    const auto started = std::chrono::steady_clock::now();
+    std::vector<Completion> completions = compute_batch(compute, claims);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     --busy_;
+    if (!completions.empty()) {
+      const double per_point = elapsed / static_cast<double>(completions.size());
+      seconds_per_point =
+          seconds_per_point <= 0 ? per_point : 0.7 * seconds_per_point + 0.3 * per_point;
+    }
+    // 3. Complete in one transaction; give back what a stop left uncomputed.
+    complete(completions);
+    if (completions.size() < claims.size()) {
+      try {
+        store_.release(
+            {claims.begin() + static_cast<std::ptrdiff_t>(completions.size()), claims.end()});
+      } catch (const std::exception& e) {
+        std::cerr << name << ": release failed: " << e.what() << '\n';
+      }
+    }
   }
   std::lock_guard lock(mutex_);
   --running_threads_;
   exited_.notify_all();
 }
 
-void WorkerPool::process(const ComputeFn& compute, const Claim& claim) {
-  // 1. Compute, with no transaction open.
-  std::optional<std::string> result;
-  std::string reason;
-  const auto started = std::chrono::steady_clock::now();
-  try {
-    const Json output = compute(Json::parse(claim.scene));
-    if (auto where = find_non_finite(output)) {
-      reason = "non-finite value in the result at " + *where;
-    } else {
-      result = output.dump();
+std::vector<Completion> WorkerPool::compute_batch(const ComputeFn& compute,
+                                                  const std::vector<Claim>& claims) {
+  std::vector<Completion> completions;
+  for (const Claim& claim : claims) {
+    if (!completions.empty() && stopping()) break;
+    Completion c{claim, std::nullopt, {}, 0};
+    const auto started = std::chrono::steady_clock::now();
+    try {
+      const Json output = compute(Json::parse(claim.scene));
+      if (auto where = find_non_finite(output)) {
+        c.reason = "non-finite value in the result at " + *where;
+      } else {
+        c.result = output.dump();
+      }
+    } catch (const std::exception& e) {
+      c.reason = e.what();
+      if (c.reason.empty()) c.reason = "the computation threw an exception without a message";
+    } catch (...) {
+      c.reason = "the computation threw an unknown exception";
     }
-  } catch (const std::exception& e) {
-    reason = e.what();
-    if (reason.empty()) reason = "the computation threw an exception without a message";
-  } catch (...) {
-    reason = "the computation threw an unknown exception";
+    c.reason = shorten(std::move(c.reason));
+    c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    completions.push_back(std::move(c));
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  // 2. Complete in its own transaction, if the claim is still ours. A database error is
-  //    retried a few times; if it persists the point stays running, and recovery at the next
-  //    start requeues it.
+  return completions;
+}
+
+void WorkerPool::complete(const std::vector<Completion>& completions) {
+  // A database error is retried a few times; if it persists the points stay running, and
+  // recovery at the next start requeues them.
   for (int attempt = 1;; ++attempt) {
     try {
-      if (result) {
-        if (store_.complete(claim, *result, seconds)) ++computed_;
-      } else {
-        if (store_.fail(claim, shorten(reason))) ++failed_;
-      }
+      store_.complete_batch(completions);
+      for (const Completion& c : completions) ++(c.result ? computed_ : failed_);
       return;
     } catch (const std::exception& e) {
-      std::cerr << "completing point " << claim.index << " of sweep " << claim.sweep_id
-                << " failed: " << e.what() << '\n';
+      std::cerr << "completing " << completions.size() << " point(s) failed: " << e.what() << '\n';
       if (attempt == kCompletionAttempts) return;
       std::this_thread::sleep_for(kErrorBackoff);
     }

@@ -36,6 +36,10 @@ struct WorkerPoolOptions {
   /// it (another process may have written to the database).
   std::chrono::milliseconds idle_poll{250};
   std::string name_prefix = "worker";
+  /// Points are claimed and completed in batches sized so that a batch computes in about
+  /// this long (one transaction per batch instead of per point); a slow point goes alone.
+  std::chrono::milliseconds batch_target{50};
+  int max_batch = 64;
 };
 
 class WorkerPool {
@@ -59,7 +63,11 @@ class WorkerPool {
 
  private:
   void run(int worker);
-  void process(const ComputeFn& compute, const Claim& claim);
+  /// Computes the claims in order; stops early when asked to stop. Returns the completions
+  /// of the points computed.
+  std::vector<Completion> compute_batch(const ComputeFn& compute, const std::vector<Claim>& claims);
+  bool stopping();
+  void complete(const std::vector<Completion>& completions);
 
   Store& store_;
   ComputeFactory factory_;
