@@ -1,0 +1,23 @@
+# Store and queue against a real SQLite file; reliability against the real sphbim-server.
+
+# Store and queue only: this target also builds (and must pass) under ThreadSanitizer.
+add_executable(service_queue_test
+  store_test.cpp
+  queue_test.cpp)
+target_link_libraries(service_queue_test
+  PRIVATE sphbim::service_core GTest::gtest_main sphbim::warnings)
+gtest_discover_tests(service_queue_test DISCOVERY_MODE PRE_TEST)
+
+if(TARGET sphbim-server)
+  add_executable(service_api_test
+    api_test.cpp
+    reliability_test.cpp
+    hostile_input_test.cpp
+    sweep_database_test.cpp)
+  target_link_libraries(service_api_test
+    PRIVATE sphbim::service sphbim::service_tools GTest::gtest_main sphbim::warnings)
+  target_compile_definitions(service_api_test
+    PRIVATE SPHBIM_SERVER_BINARY="$<TARGET_FILE:sphbim-server>")
+  add_dependencies(service_api_test sphbim-server)
+  gtest_discover_tests(service_api_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 60)
+endif()
