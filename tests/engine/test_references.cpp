@@ -128,18 +128,6 @@ TEST_P(ReferenceTest, TermsMatchAnIndependentQuadrature) {
   }
 }
 
-TEST_P(ReferenceTest, SmoothingErrorOfANonAffineFieldIsNonZeroAndFinite) {
-  if (std::holds_alternative<AffineField>(GetParam().field)) GTEST_SKIP() << "affine: zero";
-  Scene scene;
-  scene.field = GetParam().field;
-  scene.probes_d_over_R = {0.0, 0.5};
-  for (const ProbeResult& p : evaluate(scene).probes) {
-    ASSERT_TRUE(p.E_smooth.value.has_value());
-    EXPECT_TRUE(std::isfinite(*p.E_smooth.value));
-    EXPECT_GT(std::abs(*p.E_smooth.value), 1e-6) << "d/R = " << p.d_over_R;
-  }
-}
-
 INSTANTIATE_TEST_SUITE_P(
     AllFieldTypes, ReferenceTest,
     ::testing::Values(FieldCase{"affine", AffineField{-0.5, Vec3Param(1.3, 0.6, 0)}},
@@ -155,6 +143,22 @@ double first_moment(double delta) {
   const RefKernel k{KernelType::wendland_c2, 1.0, 2};
   return ref_fluid_integral(
       delta, 1.0, [&](double x, double y) { return (x - delta) * k.W(std::hypot(x - delta, y)); });
+}
+
+TEST(SmoothingError, IsNonZeroAndFiniteForNonAffineFields) {
+  const Field fields[] = {quadratic_field(), SineField{1.5, Vec3Param(2.0, -1.0, 0), 0.3},
+                          ExponentialField{0.7, Vec3Param(-3.0, 0.5, 0)}};
+  for (const Field& field : fields) {
+    Scene scene;
+    scene.field = field;
+    scene.probes_d_over_R = {0.0, 0.5};
+    for (const ProbeResult& p : evaluate(scene).probes) {
+      ASSERT_TRUE(p.E_smooth.value.has_value());
+      EXPECT_TRUE(std::isfinite(*p.E_smooth.value));
+      EXPECT_GT(std::abs(*p.E_smooth.value), 1e-6)
+          << field_type_name(field) << ", d/R = " << p.d_over_R;
+    }
+  }
 }
 
 TEST(SmoothingError, QuadraticFieldHasTheFirstMomentError) {
