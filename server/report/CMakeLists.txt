@@ -1,0 +1,80 @@
+# sphbim::report — what each discretization costs, and the paper's figures, from a sweep's
+# results: cost model, Pareto fronts, cheapest point for a target error, Table I matches,
+# observed orders, figure data; the JSON report, the static HTML file and the `report`
+# subcommand. sphbim::report_routes adds GET /, the page's files and GET /v1/sweeps/{id}/report
+# to the service. Includes read "report/report.hpp".
+pkg_check_modules(SPHBIM_REPORT_SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+
+# --- the page's files: web/ plus Plotly.js from npm, staged in the build tree ------------
+# `npm ci` installs the version pinned by web/package-lock.json; the minified Plotly is never
+# committed. The executables find the staged folder through SPHBIM_DEFAULT_WEB_ROOT
+# (--web-root overrides it).
+set(SPHBIM_WEB_SOURCE "${PROJECT_SOURCE_DIR}/web")
+set(SPHBIM_WEB_ROOT "${CMAKE_BINARY_DIR}/web" CACHE PATH "Where the build stages the web page")
+find_program(SPHBIM_NPM npm)
+set(web_files index.html app.js figures.js style.css)
+set(staged_files)
+foreach(file IN LISTS web_files)
+  add_custom_command(
+    OUTPUT "${SPHBIM_WEB_ROOT}/${file}"
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different "${SPHBIM_WEB_SOURCE}/${file}"
+            "${SPHBIM_WEB_ROOT}/${file}"
+    DEPENDS "${SPHBIM_WEB_SOURCE}/${file}"
+    COMMENT "Staging web/${file}")
+  list(APPEND staged_files "${SPHBIM_WEB_ROOT}/${file}")
+endforeach()
+if(SPHBIM_NPM)
+  set(npm_dir "${CMAKE_BINARY_DIR}/web-npm")
+  set(plotly_installed "${npm_dir}/node_modules/plotly.js-dist-min/plotly.min.js")
+  add_custom_command(
+    OUTPUT "${plotly_installed}"
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${npm_dir}"
+    COMMAND ${CMAKE_COMMAND} -E copy "${SPHBIM_WEB_SOURCE}/package.json"
+            "${SPHBIM_WEB_SOURCE}/package-lock.json" "${npm_dir}/"
+    COMMAND ${SPHBIM_NPM} ci --no-audit --no-fund --loglevel=error
+    COMMAND ${CMAKE_COMMAND} -E touch "${plotly_installed}"
+    WORKING_DIRECTORY "${npm_dir}"
+    DEPENDS "${SPHBIM_WEB_SOURCE}/package.json" "${SPHBIM_WEB_SOURCE}/package-lock.json"
+    COMMENT "npm ci: Plotly.js as pinned by web/package-lock.json")
+  add_custom_command(
+    OUTPUT "${SPHBIM_WEB_ROOT}/vendor/plotly.min.js"
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different "${plotly_installed}"
+            "${SPHBIM_WEB_ROOT}/vendor/plotly.min.js"
+    DEPENDS "${plotly_installed}")
+  list(APPEND staged_files "${SPHBIM_WEB_ROOT}/vendor/plotly.min.js")
+else()
+  message(WARNING "npm not found: the web page and `sphbim report --html` need Plotly.js; "
+                  "install npm (Debian package) or run scripts/setup-web and pass --web-root")
+endif()
+add_custom_target(sphbim_web ALL DEPENDS ${staged_files})
+
+# --- the report library ---------------------------------------------------------------
+add_library(sphbim_report
+  sweep_rows.cpp
+  sweep_source.cpp
+  cost_model.cpp
+  pareto.cpp
+  convergence.cpp
+  report.cpp
+  web_assets.cpp
+  html.cpp
+  summary.cpp
+  report_command.cpp)
+add_library(sphbim::report ALIAS sphbim_report)
+target_include_directories(sphbim_report PUBLIC ${PROJECT_SOURCE_DIR}/server)
+target_link_libraries(sphbim_report
+  PUBLIC sphbim::engine sphbim::io nlohmann_json::nlohmann_json CLI11::CLI11
+  PRIVATE PkgConfig::SPHBIM_REPORT_SQLITE sphbim::warnings)
+target_compile_definitions(sphbim_report PRIVATE SPHBIM_DEFAULT_WEB_ROOT="${SPHBIM_WEB_ROOT}")
+add_dependencies(sphbim_report sphbim_web)
+
+# --- the service's page and report routes (needs the service) --------------------------
+if(SPHBIM_BUILD_SERVICE)
+  pkg_check_modules(SPHBIM_REPORT_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+  add_library(sphbim_report_routes report_routes.cpp)
+  add_library(sphbim::report_routes ALIAS sphbim_report_routes)
+  # sphbim::service is defined later (server/service); CMake resolves the name at generation.
+  target_link_libraries(sphbim_report_routes
+    PUBLIC sphbim::report sphbim::service PkgConfig::SPHBIM_REPORT_HTTPLIB
+    PRIVATE sphbim::warnings)
+endif()
