@@ -4,6 +4,7 @@ add_library(sphbim_engine
   src/field.cpp
   src/scene.cpp
   src/wall.cpp
+  src/polygon_wall.cpp
   src/quadrature.cpp
   src/lattice.cpp
   src/references.cpp
