@@ -232,10 +232,13 @@ Json cheapest_section(const SweepRows& sweep, const std::vector<PointSummary>& s
 std::map<std::pair<double, std::string>, std::vector<std::size_t>> groups_by_R_over_dl(
     const SweepRows& sweep) {
   std::map<std::pair<double, std::string>, std::vector<std::size_t>> groups;
+  std::string others;
   for (std::size_t p = 0; p < sweep.points.size(); ++p) {
-    Json others = sweep.points[p].parameters;
-    others.erase("faces.R_over_dl");
-    groups[{sweep.points[p].R_over_dx, others.dump()}].push_back(p);
+    others.clear();
+    for (const auto& [key, value] : sweep.points[p].parameters.items()) {
+      if (key != "faces.R_over_dl") others += key + '=' + value.dump() + ';';
+    }
+    groups[{sweep.points[p].R_over_dx, others}].push_back(p);
   }
   return groups;
 }

@@ -91,6 +91,12 @@ double cell_number(const std::string& cell) {
 /// An axis cell as the JSON value it was written from (see io::csv_row).
 Json cell_value(const std::string& cell) {
   if (cell.empty()) return nullptr;
+  std::int64_t integer = 0;
+  const char* end = cell.data() + cell.size();
+  if (const auto [ptr, ec] = std::from_chars(cell.data(), end, integer);
+      ec == std::errc() && ptr == end) {
+    return integer;  // written from an integer (a double with an integral value reads back so)
+  }
   if (const double number = cell_number(cell); !std::isnan(number)) return number;
   if (cell == "true" || cell == "false") return cell == "true";
   if (cell.front() == '[' || cell.front() == '{') {
