@@ -3,6 +3,7 @@ add_executable(engine_tests
   test_kernel.cpp
   test_quadrature.cpp
   test_wall.cpp
+  test_polygon_wall.cpp
   test_field.cpp
   test_references.cpp
   test_discrete_sums.cpp
