@@ -12,4 +12,10 @@ add_executable(sphbim
   table1_command.cpp
   eval_command.cpp
   sweep_command.cpp)
-target_link_libraries(sphbim PRIVATE sphbim::cli_core sphbim::warnings)
+target_link_libraries(sphbim PRIVATE sphbim::cli_core sphbim::report sphbim::warnings)
+
+# `sphbim sweep --out FILE.db` writes the service's SQLite schema.
+if(SPHBIM_BUILD_SERVICE)
+  target_link_libraries(sphbim_cli_core PUBLIC sphbim::service)
+  target_compile_definitions(sphbim_cli_core PUBLIC SPHBIM_WITH_DATABASE)
+endif()

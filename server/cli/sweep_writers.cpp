@@ -9,6 +9,9 @@
 
 #include "io/result_table.hpp"
 #include "io/scene_json.hpp"
+#ifdef SPHBIM_WITH_DATABASE
+#include "service/sweep_database.hpp"
+#endif
 
 namespace sphbim::cli {
 namespace {
@@ -97,6 +100,24 @@ class JsonWriter final : public SweepWriter {
   bool first_ = true;
 };
 
+#ifdef SPHBIM_WITH_DATABASE
+/// The service's SQLite schema. Written in place, not renamed: SQLite's transactions already
+/// keep the file whole, an interrupted sweep leaves its remaining points queued for
+/// `sphbim-server --db FILE` to finish, and an existing database gets one more sweep.
+class DatabaseWriter final : public SweepWriter {
+ public:
+  DatabaseWriter(const fs::path& target, const SweepOutputContext& context)
+      : writer_(target.string(), context.spec_json, context.spec) {}
+  void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) override {
+    writer_.add(point, scene, result);
+  }
+  void commit() override { writer_.finish(); }
+
+ private:
+  service::SweepDatabaseWriter writer_;
+};
+#endif
+
 template <class W>
 std::unique_ptr<SweepWriter> make(const fs::path& target, const SweepOutputContext& context) {
   return std::make_unique<W>(target, context);
@@ -107,11 +128,14 @@ struct Format {
   std::unique_ptr<SweepWriter> (*make)(const fs::path&, const SweepOutputContext&);
 };
 
-// The output formats. A new one (".db") is a writer class above and a row here.
-constexpr std::array<Format, 2> kFormats = {{
-    {".csv", &make<CsvWriter>},
-    {".json", &make<JsonWriter>},
-}};
+// The output formats. A new one is a writer class above and a row here.
+constexpr std::array kFormats = {
+    Format{".csv", &make<CsvWriter>},
+    Format{".json", &make<JsonWriter>},
+#ifdef SPHBIM_WITH_DATABASE
+    Format{".db", &make<DatabaseWriter>},
+#endif
+};
 
 }  // namespace
 
