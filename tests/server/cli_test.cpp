@@ -20,17 +20,21 @@ struct RunOutput {
   std::string out, err;
 };
 
-/// Runs `sphbim <args>` through the shell, stdout and stderr captured in files of `dir`.
-RunOutput run_sphbim(const TempDir& dir, const std::string& args) {
+/// Runs a shell command, stdout and stderr captured in files of `dir`.
+RunOutput run_command(const TempDir& dir, const std::string& shell_command) {
   const auto out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
-  const std::string command = std::string("'") + SPHBIM_BINARY + "' " + args + " >'" +
-                              out.string() + "' 2>'" + err.string() + "'";
+  const std::string command = shell_command + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int raw = std::system(command.c_str());
   RunOutput run;
   run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   run.out = read_file(out);
   run.err = read_file(err);
   return run;
+}
+
+/// Runs `sphbim <args>`.
+RunOutput run_sphbim(const TempDir& dir, const std::string& args) {
+  return run_command(dir, std::string("'") + SPHBIM_BINARY + "' " + args);
 }
 
 class Cli : public ::testing::Test {
@@ -191,6 +195,22 @@ TEST_F(Cli, SweepWritesJsonWithHashes) {
   EXPECT_NE(j["points"][0]["hash"], j["points"][1]["hash"]);
   EXPECT_EQ(j["points"][0]["result"]["probes"].size(), 2u);
   EXPECT_NE(run.err.find("6/6"), std::string::npos) << run.err;  // the bar was drawn
+}
+
+TEST_F(Cli, SweepWritesTheServiceDatabase) {
+  // The .db output is the service's SQLite schema: every point done, one result per hash.
+  const auto spec = dir_.write("spec.json", kSpec);
+  const auto out = dir_.path() / "sweep.db";
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(read_file(out).rfind("SQLite format 3", 0), 0u);
+  const RunOutput query =
+      run_command(dir_, "sqlite3 '" + out.string() +
+                            "' \"select state, count(*) from points group by state;"
+                            " select count(*) from results;\"");
+  ASSERT_EQ(query.status, 0) << query.err;
+  EXPECT_EQ(query.out, "done|6\n6\n");
 }
 
 TEST_F(Cli, SweepRefusesAnUnsupportedExtensionBeforeWork) {
