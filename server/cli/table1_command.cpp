@@ -1,4 +1,5 @@
-// sphbim table1 [--json] [--rdx 2,2.5,...]: the paper's Table I beside our values.
+// sphbim table1 [--json] [--rdx 2,2.5,...] [--scene SCENE.json]: the paper's Table I beside
+// our values, for the default scene or any scene of the paper's kind (e.g. with disorder).
 
 #include <chrono>
 #include <cmath>
@@ -7,7 +8,9 @@
 #include <memory>
 #include <optional>
 
+#include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
+#include "io/scene_json.hpp"
 #include "sphbim/table1.hpp"
 
 namespace sphbim::cli {
@@ -16,6 +19,7 @@ namespace {
 struct Table1Options {
   bool json = false;
   std::vector<double> R_over_dx = {2.0, 2.5, 3.0, 3.5, 4.0};
+  std::string scene_path;  ///< empty: the default scene
 };
 
 std::optional<PaperTable1Entry> paper_entry(Scalar R_over_dx) {
@@ -40,8 +44,9 @@ io::Json rows_json(const std::vector<Table1Row>& rows) {
   return array;
 }
 
-void print_table(const std::vector<Table1Row>& rows, double seconds) {
-  std::printf("Table I: the R/dl where |eps_dl| = |eps_dx| at the wall (default scene)\n\n");
+void print_table(const std::vector<Table1Row>& rows, double seconds, const std::string& scene) {
+  std::printf("Table I: the R/dl where |eps_dl| = |eps_dx| at the wall (%s)\n\n",
+              scene.empty() ? "default scene" : scene.c_str());
   std::printf("%6s | %11s | %12s | %12s | %13s | %10s\n", "R/dx", "R/dl (ours)", "R/dl (paper)",
               "dl/dx (ours)", "dl/dx (paper)", "difference");
   std::printf("-------+-------------+--------------+--------------+---------------+-----------\n");
@@ -64,13 +69,18 @@ int run_table1(const Table1Options& options) {
   for (const double x : options.R_over_dx) {
     if (!std::isfinite(x) || x <= 0) throw io::InputError("--rdx", "values must be positive");
   }
+  // The base scene's R/dx and probes are replaced by the solver; the rest (kernel, field,
+  // lattice placement, disorder, faces offset) is the user's.
+  const Scene base = options.scene_path.empty()
+                         ? Scene{}
+                         : io::scene_from_json(io::parse_json_text(read_input(options.scene_path)));
   const auto start = std::chrono::steady_clock::now();
-  const auto rows = solve_table1(Scene{}, options.R_over_dx);
+  const auto rows = solve_table1(base, options.R_over_dx);
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
   if (options.json) {
     std::cout << rows_json(rows).dump(2) << '\n';
   } else {
-    print_table(rows, elapsed.count());
+    print_table(rows, elapsed.count(), options.scene_path);
   }
   return kExitOk;
 }
@@ -84,6 +94,8 @@ Command add_table1_command(CLI::App& app) {
   sub->add_option("--rdx", options->R_over_dx, "R/dx values, comma separated")
       ->delimiter(',')
       ->capture_default_str();
+  sub->add_option("--scene", options->scene_path,
+                  "Base scene (JSON file or -): its kernel, field, lattice, disorder and faces");
   return {sub, [options] { return run_table1(*options); }};
 }
 

@@ -271,6 +271,24 @@ TEST_F(Cli, Table1JsonHasThePapersFiveRows) {
   EXPECT_EQ(rows[4]["R_over_dx"], 4.0);
 }
 
+TEST_F(Cli, Table1TakesABaseSceneWithDisorder) {
+  // Disorder raises the particle error, so the matching faces may be coarser (smaller R/dl).
+  const auto scene = dir_.write(
+      "scene.json", R"({"particles": {"disorder": {"sigma": 0.05, "realizations": 100}}})");
+  const RunOutput ordered = run_sphbim(dir_, "table1 --json --rdx 4");
+  const RunOutput disordered =
+      run_sphbim(dir_, "table1 --json --rdx 4 --scene '" + scene.string() + "'");
+  ASSERT_EQ(ordered.status, 0) << ordered.err;
+  ASSERT_EQ(disordered.status, 0) << disordered.err;
+  const double ordered_rdl = Json::parse(ordered.out)[0]["R_over_dl"];
+  const double disordered_rdl = Json::parse(disordered.out)[0]["R_over_dl"];
+  EXPECT_LT(disordered_rdl, ordered_rdl - 0.05);
+  const auto bad = dir_.write("bad.json", R"({"particles": {"disorder": {"sigmaa": 0.05}}})");
+  const RunOutput refused = run_sphbim(dir_, "table1 --scene '" + bad.string() + "'");
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("particles.disorder.sigmaa"), std::string::npos) << refused.err;
+}
+
 TEST_F(Cli, Table1ChosenRdxNotInThePaperHasNullPaperValue) {
   const RunOutput run = run_sphbim(dir_, "table1 --json --rdx 2,5");
   ASSERT_EQ(run.status, 0) << run.err;
