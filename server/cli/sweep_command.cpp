@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/sweep_writers.hpp"
+#include "report/timing.hpp"
 
 namespace sphbim::cli {
 namespace {
@@ -17,6 +18,7 @@ struct SweepOptions {
   std::string out_path;
   bool progress = false;
   std::int64_t max_points = io::SweepLimits{}.max_points;
+  double time_min_seconds = report::kDefaultTimingSeconds;
   Limits limits;
 };
 
@@ -65,6 +67,7 @@ int run_sweep_command(const SweepOptions& options) {
   // 3. Evaluate every point with one evaluator, so shared terms are computed once.
   EvaluatorOptions evaluator_options;
   evaluator_options.limits = options.limits;
+  evaluator_options.timing = report::sweep_timing(options.time_min_seconds);
   Evaluator evaluator(evaluator_options);
   ProgressCallback progress;
   if (options.progress || ::isatty(STDERR_FILENO)) progress = ProgressBar{};
@@ -90,6 +93,11 @@ Command add_sweep_command(CLI::App& app) {
                 "Draw the progress bar even when standard error is not a terminal");
   sub->add_option("--max-points", options->max_points, "Refuse sweeps with more points")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--time-min-seconds", options->time_min_seconds,
+                  "Time each discrete sum over at least this long, keeping the minimum of the "
+                  "repetitions, for `sphbim report` (0: once)")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   add_limit_options(*sub, options->limits);
   return {sub, [options] { return run_sweep_command(*options); }};

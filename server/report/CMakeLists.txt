@@ -68,13 +68,12 @@ target_link_libraries(sphbim_report
 target_compile_definitions(sphbim_report PRIVATE SPHBIM_DEFAULT_WEB_ROOT="${SPHBIM_WEB_ROOT}")
 add_dependencies(sphbim_report sphbim_web)
 
-# --- the service's page and report routes (needs the service) --------------------------
+# --- the page's routes on the service (GET / and /web/*) ----------------------------------
 if(SPHBIM_BUILD_SERVICE)
   pkg_check_modules(SPHBIM_REPORT_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
   add_library(sphbim_report_routes report_routes.cpp)
   add_library(sphbim::report_routes ALIAS sphbim_report_routes)
-  # sphbim::service is defined later (server/service); CMake resolves the name at generation.
   target_link_libraries(sphbim_report_routes
-    PUBLIC sphbim::report sphbim::service PkgConfig::SPHBIM_REPORT_HTTPLIB
+    PUBLIC sphbim::report PkgConfig::SPHBIM_REPORT_HTTPLIB Eigen3::Eigen
     PRIVATE sphbim::warnings)
 endif()

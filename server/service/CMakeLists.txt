@@ -28,10 +28,11 @@ add_library(sphbim_service
 add_library(sphbim::service ALIAS sphbim_service)
 target_link_libraries(sphbim_service
   PUBLIC sphbim::service_core sphbim::io sphbim::engine PkgConfig::HTTPLIB
-  PRIVATE sphbim::warnings)
+  PRIVATE sphbim::report_routes sphbim::warnings)
 
 add_executable(sphbim-server main.cpp)
-target_link_libraries(sphbim-server PRIVATE sphbim::service CLI11::CLI11 sphbim::warnings)
+target_link_libraries(sphbim-server
+  PRIVATE sphbim::service sphbim::report_routes CLI11::CLI11 sphbim::warnings)
 
 # Runs the real server as a child process on a free port: for the tests and the load client.
 add_library(sphbim_service_tools tools/server_process.cpp)

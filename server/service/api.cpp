@@ -12,6 +12,9 @@
 
 #include "io/result_table.hpp"
 #include "io/scene_json.hpp"
+#include "report/report.hpp"
+#include "report/report_routes.hpp"
+#include "report/sweep_source.hpp"
 #include "sphbim/evaluator.hpp"
 
 namespace sphbim::service {
@@ -377,6 +380,7 @@ Api::Api(Store& store, WorkerPool* pool, ApiOptions options)
       {"POST", "/v1/sweeps/" + id + ":cancel", "/v1/sweeps/{id}:cancel"},
       {"POST", "/v1/sweeps/" + id + ":retry", "/v1/sweeps/{id}:retry"},
       {"DELETE", "/v1/sweeps/" + id, "/v1/sweeps/{id}"},
+      {"GET", "/v1/sweeps/" + id + "/report", "/v1/sweeps/{id}/report"},
   };
 }
 
@@ -384,7 +388,7 @@ void Api::install(httplib::Server& server) {
   using Method = void (Api::*)(const Request&, Response&);
   const Method handlers[] = {&Api::healthz, &Api::openapi, &Api::submit, &Api::validate,
                              &Api::list,    &Api::get,     &Api::points, &Api::results,
-                             &Api::cancel,  &Api::retry,   &Api::remove};
+                             &Api::cancel,  &Api::retry,   &Api::remove, &Api::report};
   for (std::size_t i = 0; i < routes_.size(); ++i) {
     const Route& route = routes_[i];
     httplib::Server::Handler handler = [this, method = handlers[i]](const Request& req,
@@ -427,7 +431,9 @@ void Api::install(httplib::Server& server) {
 }
 
 bool Api::authorized(const Request& req) const {
-  if (!options_.token || (req.method == "GET" && req.path == "/healthz")) return true;
+  // The page's files hold no data; the page sends the token itself (#token=... in its URL).
+  const bool open_path = req.path == "/healthz" || report::is_page_path(req.path);
+  if (!options_.token || (req.method == "GET" && open_path)) return true;
   if (req.get_header_value_count("Authorization") != 1) return false;
   const std::string header = req.get_header_value("Authorization");
   constexpr std::string_view scheme = "Bearer ";
@@ -635,6 +641,37 @@ void Api::remove(const Request& req, Response& res) {
   only_params(req, {});
   store_.remove(path_id(req));
   res.status = 204;
+}
+
+void Api::report(const Request& req, Response& res) {
+  // 1. Decode: the sweep, the target error, the point of Fig. 2.
+  only_params(req, {"target", "fig2_point"});
+  const std::int64_t id = path_id(req);
+  status_or_throw(id);
+  report::ReportOptions options;
+  if (const auto text = single_param(req, "target")) {
+    double target = 0;
+    const auto [end, error] = std::from_chars(text->data(), text->data() + text->size(), target);
+    if (error != std::errc() || end != text->data() + text->size() || !(target > 0)) {
+      throw BadRequest("target", "target must be a positive number");
+    }
+    options.target = target;
+  }
+  if (req.has_param("fig2_point")) {
+    options.fig2_point = integer_param(req, "fig2_point", 0, 0, INT64_MAX);
+  }
+  // 2. The report of the done points so far, read with a connection of the report's own.
+  Json body;
+  try {
+    body = report::build_report(report::sweep_from_database(store_.path(), id), options);
+  } catch (const report::SweepNotFound& e) {
+    throw NotFound(e.what());
+  } catch (const io::InputError& e) {
+    throw BadRequest(e.key(), e.what());  // an option that does not fit the sweep
+  }
+  // 3. Encode; a running sweep's report changes, so nothing caches it.
+  res.set_header("Cache-Control", "no-store");
+  send_json(res, 200, body);
 }
 
 }  // namespace sphbim::service

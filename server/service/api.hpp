@@ -69,6 +69,7 @@ class Api {
   void cancel(const httplib::Request& req, httplib::Response& res);
   void retry(const httplib::Request& req, httplib::Response& res);
   void remove(const httplib::Request& req, httplib::Response& res);
+  void report(const httplib::Request& req, httplib::Response& res);
 
   bool authorized(const httplib::Request& req) const;
   SweepStatus status_or_throw(std::int64_t id);

@@ -48,10 +48,12 @@ TestFaults parse_test_faults(const std::string& text) {
   return faults;
 }
 
-ComputeFactory engine_compute_factory(const Limits& limits, TestFaults faults) {
-  return [limits, faults] {
+ComputeFactory engine_compute_factory(const Limits& limits, TestFaults faults,
+                                      TimingOptions timing) {
+  return [limits, faults, timing] {
     EvaluatorOptions options;
     options.limits = limits;
+    options.timing = timing;
     auto evaluator = std::make_shared<Evaluator>(options);
     return [evaluator, limits, faults](const Json& scene_json) {
       const Scene scene = io::scene_from_json(scene_json, limits);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "service/worker_pool.hpp"
+#include "sphbim/evaluator.hpp"
 #include "sphbim/scene.hpp"
 
 namespace sphbim::service {
@@ -27,7 +28,9 @@ struct TestFaults {
 /// Parses the SPHBIM_TEST_FAULTS syntax; throws std::invalid_argument on a bad entry.
 TestFaults parse_test_faults(const std::string& text);
 
-/// A factory of engine computations, one Evaluator per call.
-ComputeFactory engine_compute_factory(const Limits& limits = {}, TestFaults faults = {});
+/// A factory of engine computations, one Evaluator per call. `timing`: how each discrete sum
+/// is timed for the cost report (timings are not part of the reproducible result).
+ComputeFactory engine_compute_factory(const Limits& limits = {}, TestFaults faults = {},
+                                      TimingOptions timing = {});
 
 }  // namespace sphbim::service

@@ -1,6 +1,9 @@
 // sphbim-server: the sweep service.
 //
 //   sphbim-server --db PATH [--bind 127.0.0.1] [--port 8080] [--workers 2] [--token TOKEN]
+//                 [--web-root DIR] [--time-min-seconds S]
+//
+// GET / is the page (sweeps with live progress, the report's figures), served from --web-root.
 //
 // The first line on standard output is "sphbim-server listening on http://HOST:PORT", printed
 // once the socket is bound; with --port 0 the system picks a free port and this line names it.
@@ -15,6 +18,8 @@
 #include <iostream>
 #include <thread>
 
+#include "report/report_routes.hpp"
+#include "report/timing.hpp"
 #include "service/api.hpp"
 #include "service/engine_compute.hpp"
 #include "service/store.hpp"
@@ -35,6 +40,10 @@ struct Options {
   int max_depth = 32;
   int http_threads = 8;
   double grace_seconds = 30;
+  std::string web_root = sphbim::report::default_web_root().string();
+  // 0 (one run per sum) until tests/service no longer race the first claim after a restart
+  // (see the report's README section); sweeps meant for the report pass 2e-4.
+  double time_min_seconds = 0;
 };
 
 sigset_t termination_signals() {
@@ -62,7 +71,10 @@ int serve(const Options& o) {
   // 2. Workers (not started yet) and the API.
   WorkerPoolOptions pool_options;
   pool_options.workers = o.workers;
-  WorkerPool pool(store, engine_compute_factory({}, test_faults_from_environment()), pool_options);
+  WorkerPool pool(store,
+                  engine_compute_factory({}, test_faults_from_environment(),
+                                         sphbim::report::sweep_timing(o.time_min_seconds)),
+                  pool_options);
   ApiOptions api_options;
   if (!o.token.empty()) api_options.token = o.token;
   api_options.limits.max_points = o.max_points;
@@ -72,6 +84,7 @@ int serve(const Options& o) {
   Api api(store, &pool, api_options);
   httplib::Server server;
   api.install(server);
+  sphbim::report::add_page_routes(server, o.web_root);
   // 3. Bind, announce, start the workers, serve until a signal stops the server.
   const int port = o.port == 0 ? server.bind_to_any_port(o.bind) : o.port;
   if (o.port != 0 && !server.bind_to_port(o.bind, o.port)) {
@@ -151,6 +164,12 @@ int main(int argc, char** argv) {
   app.add_option("--grace-seconds", o.grace_seconds,
                  "on SIGTERM, how long running points may take to finish")
       ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--web-root", o.web_root, "folder of the page's files (the build stages it)")
+      ->capture_default_str();
+  app.add_option("--time-min-seconds", o.time_min_seconds,
+                 "time each discrete sum over at least this long, keeping the minimum (0: once)")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   try {
     app.parse(argc, argv);

@@ -109,6 +109,13 @@ constexpr const char* kOpenApi = R"json({
         "responses": {"200": {"description": "JSON {columns, items, next_cursor} or CSV (next page in the X-Next-Cursor and Link headers)",
             "content": {"application/json": {}, "text/csv": {}}},
           "400": {"$ref": "#/components/responses/Problem"}, "404": {"$ref": "#/components/responses/Problem"}}}},
+    "/v1/sweeps/{id}/report": {
+      "parameters": [{"$ref": "#/components/parameters/id"}],
+      "get": {"operationId": "getReport", "summary": "What each discretization of the sweep costs, and the data of the paper's figures, from the done points so far (README, \"The report\").",
+        "parameters": [{"name": "target", "in": "query", "schema": {"type": "number", "exclusiveMinimum": 0}, "description": "Find the cheapest point whose error is at most this."},
+          {"name": "fig2_point", "in": "query", "schema": {"type": "integer", "minimum": 0}, "description": "Point index drawn in Fig. 2."}],
+        "responses": {"200": {"description": "The report JSON", "content": {"application/json": {}}},
+          "400": {"$ref": "#/components/responses/Problem"}, "404": {"$ref": "#/components/responses/Problem"}}}},
     "/v1/sweeps/{id}:cancel": {
       "parameters": [{"$ref": "#/components/parameters/id"}],
       "post": {"operationId": "cancelSweep", "summary": "Queued points are cancelled at once; running ones finish.",

@@ -3,10 +3,6 @@
 add_executable(timed_sweep timed_sweep_main.cpp)
 target_link_libraries(timed_sweep PRIVATE sphbim::io sphbim::warnings)
 
-# The report subcommand alone, until server/cli registers it in `sphbim`.
-add_executable(sphbim-report report_tool_main.cpp)
-target_link_libraries(sphbim-report PRIVATE sphbim::report sphbim::warnings)
-
 add_executable(test_report_analysis analysis_test.cpp)
 target_include_directories(test_report_analysis PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_link_libraries(test_report_analysis PRIVATE sphbim::report GTest::gtest_main sphbim::warnings)
@@ -19,21 +15,16 @@ gtest_discover_tests(test_report_paper PROPERTIES LABELS timing)
 
 if(SPHBIM_BUILD_SERVICE)
   pkg_check_modules(SPHBIM_REPORT_TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-  # `sphbim report` is sphbim-report until server/cli registers the subcommand.
   add_executable(test_report_command report_command_test.cpp)
   target_include_directories(test_report_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
   target_link_libraries(test_report_command
     PRIVATE sphbim::io sphbim::service GTest::gtest_main sphbim::warnings)
   target_compile_definitions(test_report_command
-    PRIVATE SPHBIM_REPORT_BINARY="$<TARGET_FILE:sphbim-report>")
-  add_dependencies(test_report_command sphbim-report)
+    PRIVATE SPHBIM_BINARY="$<TARGET_FILE:sphbim>")
+  add_dependencies(test_report_command sphbim)
   gtest_discover_tests(test_report_command)
 
-  # The page: the service with the report's routes (report-page-server, until
-  # server/service/main.cpp calls add_report_routes), in headless Chromium.
-  add_executable(report-page-server page_server_main.cpp)
-  target_link_libraries(report-page-server
-    PRIVATE sphbim::report_routes sphbim::service CLI11::CLI11 sphbim::warnings)
+  # The page of the real sphbim-server, in headless Chromium.
   find_program(CHROMIUM_BINARY NAMES chromium chromium-browser)
   if(NOT CHROMIUM_BINARY)
     set(CHROMIUM_BINARY "")
@@ -45,9 +36,9 @@ if(SPHBIM_BUILD_SERVICE)
     PRIVATE sphbim::service_tools PkgConfig::SPHBIM_REPORT_TEST_HTTPLIB Eigen3::Eigen
             nlohmann_json::nlohmann_json GTest::gtest_main sphbim::warnings)
   target_compile_definitions(test_report_page PRIVATE
-    SPHBIM_PAGE_SERVER_BINARY="$<TARGET_FILE:report-page-server>"
+    SPHBIM_SERVER_BINARY="$<TARGET_FILE:sphbim-server>"
     CHROMIUM_BINARY="${CHROMIUM_BINARY}"
     SPHBIM_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}/screenshots")
-  add_dependencies(test_report_page report-page-server sphbim_web)
+  add_dependencies(test_report_page sphbim-server sphbim_web)
   gtest_discover_tests(test_report_page PROPERTIES TIMEOUT 300)
 endif()

@@ -1,4 +1,4 @@
-// The page in headless Chromium against a real server (SPHBIM_PAGE_SERVER_BINARY) computing a
+// The page in headless Chromium against the real sphbim-server (SPHBIM_SERVER_BINARY) computing a
 // real sweep: every figure drew its data, with the expected number of traces and no error on
 // the page; the report route answers JSON and problem+json; a screenshot is saved
 // (SPHBIM_SCREENSHOT_DIR/page.png) for a human to look at.
@@ -73,9 +73,10 @@ TEST(Page, DrawsEveryFigureOfARealSweep) {
   if (std::string(CHROMIUM_BINARY).empty()) GTEST_SKIP() << "chromium is not installed";
   test::TempDir dir;
   service::tools::ServerProcessOptions o;
-  o.binary = SPHBIM_PAGE_SERVER_BINARY;
+  o.binary = SPHBIM_SERVER_BINARY;
   o.db = (dir.path() / "page.db").string();
   o.log = (dir.path() / "server.log").string();
+  o.args = {"--time-min-seconds", "2e-4"};  // the report's timing (the server's default is 0)
   service::tools::ServerProcess server(o);
   httplib::Client client("127.0.0.1", server.port());
 

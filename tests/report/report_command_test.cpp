@@ -1,4 +1,4 @@
-// `sphbim report` run for real (SPHBIM_REPORT_BINARY: the report subcommand's binary) on the
+// `sphbim report` run for real (SPHBIM_BINARY) on the
 // three inputs — the JSON and CSV of a sweep and a service database of the same sweep — with
 // its outputs: the summary, --json, --html; and bad input refused with status 2.
 
@@ -26,8 +26,7 @@ struct Outcome {
 
 /// Runs the report binary with `args` (shell words), standard output captured.
 Outcome run_report(const std::string& args) {
-  const std::string command =
-      std::string(SPHBIM_REPORT_BINARY) + " report " + args + " 2>/dev/null";
+  const std::string command = std::string(SPHBIM_BINARY) + " report " + args + " 2>/dev/null";
   Outcome run;
   FILE* pipe = ::popen(command.c_str(), "r");
   char buffer[65536];

@@ -6,15 +6,13 @@
 
 #include "io/scene_json.hpp"
 #include "io/sweep_spec.hpp"
+#include "report/timing.hpp"
 #include "sphbim/evaluator.hpp"
 
 namespace sphbim::test {
 
-inline TimingOptions report_timing(double min_seconds = 2e-4) {
-  TimingOptions t;
-  t.min_repetitions = 3;
-  t.min_seconds = min_seconds;
-  return t;
+inline TimingOptions report_timing(double min_seconds = report::kDefaultTimingSeconds) {
+  return report::sweep_timing(min_seconds);
 }
 
 /// The results document {"spec", "engine_version", "points": [{"index", "parameters",

@@ -1,0 +1,20 @@
+#pragma once
+// How the sweeps that feed the report time each discrete sum (`sphbim sweep` and
+// sphbim-server, --time-min-seconds): repeated at least 3 times and for at least
+// `min_seconds` in total, the minimum over the repetitions kept. One sum can take tens of
+// nanoseconds; a single run of it measures the clock more than the sum.
+
+#include "sphbim/evaluator.hpp"
+
+namespace sphbim::report {
+
+inline constexpr double kDefaultTimingSeconds = 2e-4;
+
+inline TimingOptions sweep_timing(double min_seconds = kDefaultTimingSeconds) {
+  TimingOptions t;
+  t.min_repetitions = min_seconds > 0 ? 3 : 1;
+  t.min_seconds = min_seconds;
+  return t;
+}
+
+}  // namespace sphbim::report
