@@ -404,6 +404,9 @@ void Api::install(httplib::Server& server) {
     }
   }
   server.set_payload_max_length(options_.limits.parse.max_bytes);
+  // Small answers go out at once: with Nagle's algorithm a response written in two parts
+  // waits for the client's delayed ACK, 40 ms on Linux.
+  server.set_tcp_nodelay(true);
   server.new_task_queue = [threads = options_.http_threads, queued = options_.http_queue] {
     return new BoundedThreadPool(threads, queued);
   };
@@ -469,11 +472,13 @@ void Api::submit(const Request& req, Response& res) {
   DecodedSubmission decoded = decode_submission(req.body, options_.limits, 0);
   decoded.sweep.idempotency_key = std::move(key);
   const CreateOutcome outcome = store_.create_sweep(decoded.sweep);
+  // The body shows the sweep as accepted: read before the workers are woken to compute it.
+  const SweepStatus accepted = status_or_throw(outcome.sweep_id);
   if (pool_ != nullptr) pool_->notify();
   const std::string location = "/v1/sweeps/" + std::to_string(outcome.sweep_id);
   res.set_header("Location", location);
   if (!outcome.created) res.set_header("Idempotent-Replayed", "true");
-  send_json(res, 202, status_json(status_or_throw(outcome.sweep_id)));
+  send_json(res, 202, status_json(accepted));
 }
 
 void Api::validate(const Request& req, Response& res) {
