@@ -65,10 +65,84 @@ CREATE TABLE results (
 ) STRICT;
 )sql";
 
+// Migration 2: counts of a sweep's points per state, kept on the sweep's row by triggers, so
+// a status is one row read instead of a count over the points (15-40 ms at 90 000 points).
+// The triggers run inside the statement that changes a point, so the counts change in the
+// very transaction that changes the states: they always sum to `total`, also after a crash
+// (a rolled-back transaction rolls back both). `attempted` counts the points claimed or
+// finished here (running, done or failed, not reused): it tells a pending sweep from a
+// running one. Existing sweeps are counted once, here.
+constexpr std::string_view kMigration2 = R"sql(
+ALTER TABLE sweeps ADD COLUMN queued    INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sweeps ADD COLUMN running   INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sweeps ADD COLUMN done      INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sweeps ADD COLUMN failed    INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sweeps ADD COLUMN cancelled INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sweeps ADD COLUMN reused    INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sweeps ADD COLUMN attempted INTEGER NOT NULL DEFAULT 0;
+
+UPDATE sweeps SET
+  queued    = (SELECT count(*) FROM points WHERE sweep_id = sweeps.id AND state = 'queued'),
+  running   = (SELECT count(*) FROM points WHERE sweep_id = sweeps.id AND state = 'running'),
+  done      = (SELECT count(*) FROM points WHERE sweep_id = sweeps.id AND state = 'done'),
+  failed    = (SELECT count(*) FROM points WHERE sweep_id = sweeps.id AND state = 'failed'),
+  cancelled = (SELECT count(*) FROM points WHERE sweep_id = sweeps.id AND state = 'cancelled'),
+  reused    = (SELECT count(*) FROM points WHERE sweep_id = sweeps.id AND reused = 1),
+  attempted = (SELECT count(*) FROM points WHERE sweep_id = sweeps.id
+                 AND state IN ('running', 'done', 'failed') AND reused = 0);
+
+CREATE TRIGGER points_counted_insert AFTER INSERT ON points BEGIN
+  UPDATE sweeps SET
+    queued    = queued    + (NEW.state = 'queued'),
+    running   = running   + (NEW.state = 'running'),
+    done      = done      + (NEW.state = 'done'),
+    failed    = failed    + (NEW.state = 'failed'),
+    cancelled = cancelled + (NEW.state = 'cancelled'),
+    reused    = reused    + (NEW.reused = 1),
+    attempted = attempted + (NEW.state IN ('running', 'done', 'failed') AND NEW.reused = 0)
+  WHERE id = NEW.sweep_id;
+END;
+
+CREATE TRIGGER points_counted_update AFTER UPDATE OF state, reused ON points
+WHEN OLD.state IS NOT NEW.state OR OLD.reused IS NOT NEW.reused
+BEGIN
+  UPDATE sweeps SET
+    queued    = queued    + (NEW.state = 'queued')    - (OLD.state = 'queued'),
+    running   = running   + (NEW.state = 'running')   - (OLD.state = 'running'),
+    done      = done      + (NEW.state = 'done')      - (OLD.state = 'done'),
+    failed    = failed    + (NEW.state = 'failed')    - (OLD.state = 'failed'),
+    cancelled = cancelled + (NEW.state = 'cancelled') - (OLD.state = 'cancelled'),
+    reused    = reused    + (NEW.reused = 1)          - (OLD.reused = 1),
+    attempted = attempted
+                + (NEW.state IN ('running', 'done', 'failed') AND NEW.reused = 0)
+                - (OLD.state IN ('running', 'done', 'failed') AND OLD.reused = 0)
+  WHERE id = NEW.sweep_id;
+END;
+
+-- A point never moves to another sweep.
+CREATE TRIGGER points_stay_in_their_sweep BEFORE UPDATE OF sweep_id ON points
+WHEN OLD.sweep_id IS NOT NEW.sweep_id
+BEGIN
+  SELECT RAISE(ABORT, 'a point cannot move to another sweep');
+END;
+
+CREATE TRIGGER points_counted_delete AFTER DELETE ON points BEGIN
+  UPDATE sweeps SET
+    queued    = queued    - (OLD.state = 'queued'),
+    running   = running   - (OLD.state = 'running'),
+    done      = done      - (OLD.state = 'done'),
+    failed    = failed    - (OLD.state = 'failed'),
+    cancelled = cancelled - (OLD.state = 'cancelled'),
+    reused    = reused    - (OLD.reused = 1),
+    attempted = attempted - (OLD.state IN ('running', 'done', 'failed') AND OLD.reused = 0)
+  WHERE id = OLD.sweep_id;
+END;
+)sql";
+
 }  // namespace
 
 const std::vector<std::string_view>& schema_migrations() {
-  static const std::vector<std::string_view> migrations = {kMigration1};
+  static const std::vector<std::string_view> migrations = {kMigration1, kMigration2};
   return migrations;
 }
 

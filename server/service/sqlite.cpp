@@ -4,6 +4,10 @@ namespace sphbim::service {
 
 namespace {
 
+/// Prepared statements kept per connection at most (the results queries vary with their
+/// filters; the rest is a fixed set).
+constexpr std::size_t kMaxPreparedStatements = 64;
+
 [[noreturn]] void throw_error(sqlite3* db, int code, std::string_view what) {
   std::string message(what);
   message += ": ";
@@ -41,7 +45,33 @@ Connection::Connection(const std::string& path, OpenMode mode, int busy_timeout_
 }
 
 Connection::~Connection() {
+  for (auto& [sql, stmt] : prepared_) sqlite3_finalize(stmt);
   sqlite3_close(db_);
+}
+
+void Connection::set_durability(Durability durability) {
+  if (durability == durability_) return;
+  exec(durability == Durability::full ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
+  durability_ = durability;
+}
+
+sqlite3_stmt* Connection::take_prepared(std::string_view sql) {
+  const auto it = prepared_.find(std::string(sql));
+  if (it == prepared_.end()) return nullptr;
+  sqlite3_stmt* stmt = it->second;
+  prepared_.erase(it);
+  return stmt;
+}
+
+void Connection::give_back_prepared(std::string_view sql, sqlite3_stmt* stmt) {
+  sqlite3_reset(stmt);
+  sqlite3_clear_bindings(stmt);
+  if (prepared_.size() >= kMaxPreparedStatements) {
+    sqlite3_finalize(stmt);
+    return;
+  }
+  const auto [it, inserted] = prepared_.try_emplace(std::string(sql), stmt);
+  if (!inserted) sqlite3_finalize(stmt);  // another Statement of this text was alive too
 }
 
 void Connection::exec(const std::string& sql) {
@@ -58,15 +88,18 @@ std::int64_t Connection::changes() const {
   return sqlite3_changes64(db_);
 }
 
-Statement::Statement(Connection& connection, std::string_view sql) : connection_(connection) {
+Statement::Statement(Connection& connection, std::string_view sql)
+    : connection_(connection), sql_(sql) {
+  stmt_ = connection.take_prepared(sql);
+  if (stmt_ != nullptr) return;
   check(connection.handle(),
-        sqlite3_prepare_v2(connection.handle(), sql.data(), static_cast<int>(sql.size()), &stmt_,
-                           nullptr),
+        sqlite3_prepare_v3(connection.handle(), sql.data(), static_cast<int>(sql.size()),
+                           SQLITE_PREPARE_PERSISTENT, &stmt_, nullptr),
         "prepare");
 }
 
 Statement::~Statement() {
-  sqlite3_finalize(stmt_);
+  if (stmt_ != nullptr) connection_.give_back_prepared(sql_, stmt_);
 }
 
 Statement& Statement::bind(int index, std::int64_t value) {
@@ -133,7 +166,9 @@ std::optional<std::string> Statement::optional_text(int column) const {
   return text(column);
 }
 
-ImmediateTransaction::ImmediateTransaction(Connection& connection) : connection_(connection) {
+ImmediateTransaction::ImmediateTransaction(Connection& connection, Durability durability)
+    : connection_(connection) {
+  connection_.set_durability(durability);
   connection_.exec("BEGIN IMMEDIATE");
 }
 

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 
 namespace sphbim::service {
 
@@ -24,8 +25,19 @@ class SqliteError : public std::runtime_error {
 
 enum class OpenMode { read_write_create, read_only };
 
+/// How far a commit is pushed towards the disk (PRAGMA synchronous, in WAL mode):
+///   full     the WAL is fsynced at every commit: the transaction survives a power loss;
+///   relaxed  (NORMAL) the WAL is written at every commit and fsynced at checkpoints: the
+///            transaction survives a crash or kill -9 of the process (the OS has the pages),
+///            and a power loss can only lose a suffix of the latest relaxed transactions,
+///            never corrupt the file or reorder them (a later full commit fsyncs them too).
+enum class Durability { full, relaxed };
+
 /// One connection, configured the way the service promises: WAL, busy_timeout,
-/// foreign_keys=ON, synchronous=FULL.
+/// foreign_keys=ON, synchronous=FULL (ImmediateTransaction may relax one transaction).
+///
+/// Prepared statements are kept per connection: a Statement of the same SQL text reuses the
+/// compiled program of an earlier one instead of preparing it again.
 class Connection {
  public:
   Connection(const std::string& path, OpenMode mode, int busy_timeout_ms = 5000);
@@ -38,11 +50,24 @@ class Connection {
   std::int64_t changes() const;
   sqlite3* handle() const { return db_; }
 
+  /// Sets PRAGMA synchronous (FULL or NORMAL) if it is not set so already. Outside
+  /// transactions only.
+  void set_durability(Durability durability);
+
  private:
+  friend class Statement;
+  /// A prepared statement of this SQL text not in use, or null (the caller prepares one).
+  sqlite3_stmt* take_prepared(std::string_view sql);
+  /// Keeps a reset statement for the next Statement of the same text (or finalizes it).
+  void give_back_prepared(std::string_view sql, sqlite3_stmt* stmt);
+
   sqlite3* db_ = nullptr;
+  Durability durability_ = Durability::full;
+  std::unordered_map<std::string, sqlite3_stmt*> prepared_;
 };
 
 /// A prepared statement. Bind with 1-based indices, step, read columns with 0-based ones.
+/// Destruction resets it and hands it back to its connection for reuse.
 class Statement {
  public:
   Statement(Connection& connection, std::string_view sql);
@@ -74,14 +99,16 @@ class Statement {
 
  private:
   Connection& connection_;
+  std::string sql_;
   sqlite3_stmt* stmt_ = nullptr;
 };
 
 /// BEGIN IMMEDIATE on construction, ROLLBACK on destruction unless committed: every write of
 /// the service goes through one of these, so a write never waits to upgrade a read lock.
+/// `durability` applies to its commit (see Durability); full unless the caller says why not.
 class ImmediateTransaction {
  public:
-  explicit ImmediateTransaction(Connection& connection);
+  explicit ImmediateTransaction(Connection& connection, Durability durability = Durability::full);
   ~ImmediateTransaction();
   ImmediateTransaction(const ImmediateTransaction&) = delete;
   ImmediateTransaction& operator=(const ImmediateTransaction&) = delete;

@@ -1,8 +1,11 @@
 #include "service/store.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <string_view>
+#include <unordered_set>
 #include <utility>
 
 #include "service/schema.hpp"
@@ -72,6 +75,13 @@ double unix_now() {
 Store::Store(std::string path, StoreOptions options) : path_(std::move(path)), options_(options) {
   writer_ =
       std::make_unique<Connection>(path_, OpenMode::read_write_create, options_.busy_timeout_ms);
+  // A submission of 10^5 points changes tens of MB of pages in one transaction: with the
+  // default 2 MB page cache they spill into the WAL mid-transaction and are written twice.
+  writer_->exec("PRAGMA cache_size = -65536");
+  // Every insert or update that fires a trigger (migration 2) keeps a statement journal, to
+  // undo that one statement; on a temp file that is a pwrite per changed page (10^5 for one
+  // submission). In memory it is a memcpy; it only ever holds one statement's pages.
+  writer_->exec("PRAGMA temp_store = MEMORY");
   migrate(*writer_);
   // Claim tokens only need to differ between claims of one point; a random start keeps them
   // distinct across restarts too.
@@ -193,60 +203,92 @@ std::optional<Claim> Store::claim(const std::string& worker) {
   return std::move(claims.front());
 }
 
+// The queue's transactions (claim, complete, release) commit with Durability::relaxed
+// (synchronous=NORMAL in WAL mode). A kill -9 or a crash of the server loses none of them: the
+// WAL pages are in the OS before COMMIT returns. A power loss may lose a suffix of the latest
+// ones, and only that: a lost claim leaves its point queued, a lost completion leaves it
+// running (requeued by recover() at the next start) with no result, since the result and the
+// state change are in one transaction. Either way the point is computed again, never lost
+// and never done twice in the database. Submissions, cancel, retry and delete stay full: a
+// 202 (or 200) promises the change survives a power loss, and their fsync also makes every
+// earlier relaxed transaction durable.
+
 std::vector<Claim> Store::claim_batch(const std::string& worker, int max_points) {
+  max_points = std::max(max_points, 1);
   std::lock_guard lock(writer_mutex_);
   Connection& db = *writer_;
   std::vector<Claim> claims;
   for (;;) {
-    ImmediateTransaction tx(db);
+    ImmediateTransaction tx(db, Durability::relaxed);
+    bool exhausted = false;
+    int reused = 0;
+    while (!exhausted && static_cast<int>(claims.size()) < max_points &&
+           reused < kReusePerTransaction) {
+      const int want = max_points - static_cast<int>(claims.size());
+      exhausted = claim_some(db, worker, want, claims, reused) < want;
+    }
+    tx.commit();
+    if (exhausted || !claims.empty()) return claims;
+  }
+}
+
+int Store::claim_some(Connection& db, const std::string& worker, int want,
+                      std::vector<Claim>& claims, int& reused) {
+  struct Candidate {
+    std::int64_t rowid = 0, sweep_id = 0, index = 0;
+    std::string hash;
+    bool force = false, has_result = false;
+  };
+  // 1. The next queued points, oldest sweep first, whose hash nobody is computing now. All
+  //    are read before any changes: the query scans the rows the updates change.
+  std::vector<Candidate> candidates;
+  {
     Statement next(db,
                    "SELECT p.rowid, p.sweep_id, p.idx, p.hash, s.force,"
                    " EXISTS (SELECT 1 FROM results r WHERE r.hash = p.hash)"
                    " FROM points p JOIN sweeps s ON s.id = p.sweep_id"
                    " WHERE p.state = 'queued' AND NOT EXISTS (SELECT 1 FROM points q"
                    "   WHERE q.hash = p.hash AND q.state = 'running')"
-                   " ORDER BY p.sweep_id, p.idx LIMIT 1");
-    Statement reuse(db,
-                    "UPDATE points SET state = 'done', reused = 1, finished_at = ?2"
-                    " WHERE rowid = ?1");
-    Statement take(db,
-                   "UPDATE points SET state = 'running', worker = ?2, claim_token = ?3,"
-                   " claimed_at = ?4, attempts = attempts + 1, reason = NULL"
-                   " WHERE rowid = ?1 RETURNING attempts");
-    Statement scene(db, "SELECT scene FROM scenes WHERE hash = ?1");
-    bool exhausted = false;
-    for (int reused = 0; reused < kReusePerTransaction;) {
-      if (static_cast<int>(claims.size()) == max_points) break;
-      if (!next.step()) {
-        exhausted = true;
-        break;
-      }
-      const std::int64_t rowid = next.int64(0);
-      Claim claim{next.int64(1), next.int64(2), next.text(3), {}, 0, 0};
-      const bool force = next.int64(4) != 0;
-      const bool has_result = next.int64(5) != 0;
-      next.reset();
-      if (has_result && !force) {
-        // Computed meanwhile by another sweep (or an earlier point of this one).
-        reuse.bind(1, rowid).bind(2, unix_now()).run();
-        reuse.reset();
-        ++reused;
-        continue;
-      }
-      claim.token = ++next_token_;
-      take.bind(1, rowid).bind(2, worker).bind(3, claim.token).bind(4, unix_now());
-      take.step();
-      claim.attempts = take.int64(0);
-      take.run();
-      take.reset();
-      scene.bind(1, claim.hash).step();
-      claim.scene = scene.text(0);
-      scene.reset();
-      claims.push_back(std::move(claim));
+                   " ORDER BY p.sweep_id, p.idx LIMIT ?1");
+    next.bind(1, want);
+    while (next.step()) {
+      candidates.push_back({next.int64(0), next.int64(1), next.int64(2), next.text(3),
+                            next.int64(4) != 0, next.int64(5) != 0});
     }
-    tx.commit();
-    if (exhausted || !claims.empty()) return claims;
   }
+  // 2. A point whose result exists is done on the way (reused); the others are claimed, each
+  //    hash once: a twin later in the batch stays queued and reuses this one's result.
+  Statement reuse(db,
+                  "UPDATE points SET state = 'done', reused = 1, finished_at = ?2"
+                  " WHERE rowid = ?1");
+  Statement take(db,
+                 "UPDATE points SET state = 'running', worker = ?2, claim_token = ?3,"
+                 " claimed_at = ?4, attempts = attempts + 1, reason = NULL"
+                 " WHERE rowid = ?1 RETURNING attempts");
+  Statement scene(db, "SELECT scene FROM scenes WHERE hash = ?1");
+  const double now = unix_now();
+  std::unordered_set<std::string_view> taken;
+  for (const Candidate& c : candidates) {
+    if (c.has_result && !c.force) {
+      // Computed meanwhile by another sweep (or an earlier point of this one).
+      reuse.bind(1, c.rowid).bind(2, now).run();
+      reuse.reset();
+      ++reused;
+      continue;
+    }
+    if (!taken.insert(c.hash).second) continue;
+    Claim claim{c.sweep_id, c.index, c.hash, {}, ++next_token_, 0};
+    take.bind(1, c.rowid).bind(2, worker).bind(3, claim.token).bind(4, now);
+    take.step();
+    claim.attempts = take.int64(0);
+    take.run();
+    take.reset();
+    scene.bind(1, claim.hash).step();
+    claim.scene = scene.text(0);
+    scene.reset();
+    claims.push_back(std::move(claim));
+  }
+  return static_cast<int>(candidates.size());
 }
 
 bool Store::complete(const Claim& claim, const std::string& result, double seconds) {
@@ -260,7 +302,7 @@ bool Store::fail(const Claim& claim, const std::string& reason) {
 std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
   std::lock_guard lock(writer_mutex_);
   Connection& db = *writer_;
-  ImmediateTransaction tx(db);
+  ImmediateTransaction tx(db, Durability::relaxed);
   const double now = unix_now();
   // Each completion lands only if its point is still running under this very claim.
   Statement finish(db,
@@ -279,6 +321,8 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
                  " SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes WHERE hash = ?1"
                  " ON CONFLICT (hash) DO NOTHING");
   std::int64_t landed = 0;
+  std::int64_t force_of = -1;  // the sweep whose `force` is in `forced`
+  bool forced = false;
   for (const Completion& c : completions) {
     finish.bind(1, c.claim.sweep_id).bind(2, c.claim.index).bind(3, c.claim.token);
     finish.bind(4, c.result ? "done" : "failed").bind(5, now);
@@ -292,9 +336,12 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
     if (db.changes() != 1) continue;
     ++landed;
     if (!c.result) continue;
-    force.bind(1, c.claim.sweep_id).step();
-    const bool forced = force.int64(0) != 0;
-    force.reset();
+    if (c.claim.sweep_id != force_of) {
+      force.bind(1, c.claim.sweep_id).step();
+      forced = force.int64(0) != 0;
+      force.reset();
+      force_of = c.claim.sweep_id;
+    }
     Statement& store = forced ? replace : keep;
     store.bind(1, c.claim.hash).bind(2, *c.result).bind(3, now).bind(4, c.seconds).run();
     store.reset();
@@ -307,7 +354,7 @@ void Store::release(const std::vector<Claim>& claims) {
   if (claims.empty()) return;
   std::lock_guard lock(writer_mutex_);
   Connection& db = *writer_;
-  ImmediateTransaction tx(db);
+  ImmediateTransaction tx(db, Durability::relaxed);
   Statement release(db,
                     "UPDATE points SET state = 'queued', claim_token = NULL, worker = NULL,"
                     " claimed_at = NULL, attempts = attempts - 1 WHERE sweep_id = ?1"
@@ -398,9 +445,7 @@ void Store::remove(std::int64_t sweep_id) {
   ImmediateTransaction tx(db);
   require_sweep(db, sweep_id);
   {
-    Statement active(db,
-                     "SELECT count(*) FROM points WHERE sweep_id = ?1"
-                     " AND state IN ('queued', 'running')");
+    Statement active(db, "SELECT queued + running FROM sweeps WHERE id = ?1");
     active.bind(1, sweep_id).step();
     if (active.int64(0) > 0) {
       throw Conflict("sweep " + std::to_string(sweep_id) +
@@ -415,10 +460,13 @@ void Store::remove(std::int64_t sweep_id) {
 SweepStatus Store::read_status(Connection& db, std::int64_t sweep_id) {
   SweepStatus status;
   status.id = sweep_id;
+  std::int64_t attempts = 0;
   {
+    // The counts are kept on the sweep's row by triggers (migration 2): one row, any size.
     Statement sweep(db,
                     "SELECT created_at, force, cancel_requested, engine_version, axis_keys,"
-                    " total FROM sweeps WHERE id = ?1");
+                    " total, queued, running, done, failed, cancelled, reused, attempted"
+                    " FROM sweeps WHERE id = ?1");
     if (!sweep.bind(1, sweep_id).step()) throw NotFound("no sweep " + std::to_string(sweep_id));
     status.created_at = sweep.real(0);
     status.force = sweep.int64(1) != 0;
@@ -426,46 +474,10 @@ SweepStatus Store::read_status(Connection& db, std::int64_t sweep_id) {
     status.engine_version = sweep.text(3);
     status.axis_keys = sweep.text(4);
     status.total = sweep.int64(5);
-  }
-  // Every query below is answered from an index, so a status stays cheap at 10^6 points.
-  {
-    Statement counts(db, "SELECT state, count(*) FROM points WHERE sweep_id = ?1 GROUP BY state");
-    counts.bind(1, sweep_id);
-    while (counts.step()) {
-      const auto state = point_state_from_string(counts.text(0));
-      const std::int64_t n = counts.int64(1);
-      switch (state.value_or(PointState::queued)) {
-        case PointState::queued:
-          status.counts.queued += n;
-          break;
-        case PointState::running:
-          status.counts.running += n;
-          break;
-        case PointState::done:
-          status.counts.done += n;
-          break;
-        case PointState::failed:
-          status.counts.failed += n;
-          break;
-        case PointState::cancelled:
-          status.counts.cancelled += n;
-          break;
-      }
-    }
-  }
-  {
-    Statement reused(db, "SELECT count(*) FROM points WHERE sweep_id = ?1 AND reused = 1");
-    reused.bind(1, sweep_id).step();
-    status.reused = reused.int64(0);
-  }
-  std::int64_t attempts = 0;
-  {
-    // Points are claimed in index order, so an attempted point, if any, is found at once.
-    Statement claimed(db,
-                      "SELECT EXISTS (SELECT 1 FROM points WHERE sweep_id = ?1"
-                      " AND state IN ('running', 'done', 'failed') AND reused = 0)");
-    claimed.bind(1, sweep_id).step();
-    attempts = claimed.int64(0);
+    status.counts = {sweep.int64(6), sweep.int64(7), sweep.int64(8), sweep.int64(9),
+                     sweep.int64(10)};
+    status.reused = sweep.int64(11);
+    attempts = sweep.int64(12);
   }
   status.state = derive_state(status.counts, attempts);
   {

@@ -227,6 +227,10 @@ class Store {
   template <class F>
   auto with_reader(F&& f);
   SweepStatus read_status(Connection& db, std::int64_t sweep_id);
+  /// One step of claim_batch inside its transaction: looks at up to `want` queued points,
+  /// claims or reuses them. Returns the number looked at (fewer than `want`: queue dry).
+  int claim_some(Connection& db, const std::string& worker, int want, std::vector<Claim>& claims,
+                 int& reused);
 
   std::string path_;
   StoreOptions options_;

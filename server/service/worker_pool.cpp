@@ -14,6 +14,17 @@ constexpr std::size_t kMaxReasonLength = 1000;
 constexpr std::chrono::milliseconds kErrorBackoff{500};
 constexpr int kCompletionAttempts = 5;
 
+/// True if every number in `value` is finite: the common case, checked without building paths.
+bool all_finite(const Json& value) {
+  if (value.is_number_float()) return std::isfinite(value.get<double>());
+  if (value.is_structured()) {
+    for (const Json& item : value) {
+      if (!all_finite(item)) return false;
+    }
+  }
+  return true;
+}
+
 std::optional<std::string> find_non_finite_at(const Json& value, const std::string& path) {
   if (value.is_number_float()) {
     if (!std::isfinite(value.get<double>())) return path.empty() ? std::string("/") : path;
@@ -39,6 +50,7 @@ std::string shorten(std::string reason) {
 }  // namespace
 
 std::optional<std::string> find_non_finite(const Json& value) {
+  if (all_finite(value)) return std::nullopt;
   return find_non_finite_at(value, "");
 }
 
@@ -52,6 +64,7 @@ WorkerPool::~WorkerPool() {
 void WorkerPool::start() {
   std::lock_guard lock(mutex_);
   stopping_ = false;
+  start_generation_ = generation_;
   for (int i = 0; i < options_.workers; ++i) {
     ++running_threads_;
     threads_.emplace_back([this, i] { run(i); });
@@ -98,6 +111,11 @@ void WorkerPool::run(int worker) {
     std::cerr << name << ": cannot start: " << e.what() << '\n';
   }
   double seconds_per_point = 0;  // running mean of this worker's computations
+  {
+    std::unique_lock lock(mutex_);
+    wake_.wait_for(lock, options_.start_delay,
+                   [this] { return stopping_ || generation_ != start_generation_; });
+  }
   while (compute) {
     std::uint64_t seen = 0;
     {

@@ -35,11 +35,19 @@ struct WorkerPoolOptions {
   /// How long an idle worker waits before looking at the queue again when nobody notifies
   /// it (another process may have written to the database).
   std::chrono::milliseconds idle_poll{250};
+  /// After start() a worker waits this long (or until notify()) before its first claim, so
+  /// that the state recovery left behind can be read before the queue moves: the claims
+  /// commit in microseconds now (Durability::relaxed), and a restarted server would otherwise
+  /// show points running again before its first status request is answered.
+  std::chrono::milliseconds start_delay{250};
   std::string name_prefix = "worker";
   /// Points are claimed and completed in batches sized so that a batch computes in about
   /// this long (one transaction per batch instead of per point); a slow point goes alone.
+  /// The target also bounds how long a cancel waits for the points already claimed.
   std::chrono::milliseconds batch_target{50};
-  int max_batch = 64;
+  /// A cheap point (tens of microseconds) is bounded by this instead: one claim and one
+  /// completion transaction per this many points.
+  int max_batch = 1024;
 };
 
 class WorkerPool {
@@ -78,6 +86,7 @@ class WorkerPool {
   std::condition_variable exited_;
   bool stopping_ = false;
   std::uint64_t generation_ = 0;
+  std::uint64_t start_generation_ = 0;
   int running_threads_ = 0;
   std::atomic<std::int64_t> computed_{0};
   std::atomic<std::int64_t> failed_{0};

@@ -5,6 +5,7 @@
 
 #include <map>
 
+#include "point_counts.hpp"
 #include "server_harness.hpp"
 #include "service/store.hpp"
 
@@ -91,6 +92,30 @@ TEST(Reliability, KillMidSweepThenRestartFinishesEveryPointExactlyOnce) {
     Json a = row, b = expected.at(index);
     EXPECT_EQ(a, b) << "point " << index;
   }
+}
+
+TEST(Reliability, KeptCountsMatchThePointsAfterKillAndRecovery) {
+  ServerHarness h;
+  h.start(slow(15));
+  const std::int64_t id = h.submit(grid_spec(8));
+  ASSERT_TRUE(eventually([&] { return count(h.status(id), "done") >= 10; }));
+  h.process().kill9();
+  {
+    // The file as the kill left it: points running, and counts committed with them.
+    Store store(h.db());
+    expect_counts_match_the_points(store, id);
+    EXPECT_EQ(store.sweep(id)->counts.total(), 64);
+  }
+  h.start();
+  EXPECT_EQ(count(h.status(id), "running"), 0);
+  {
+    Store store(h.db());
+    expect_counts_match_the_points(store, id);
+  }
+  ASSERT_TRUE(eventually([&] { return h.terminal(id); }));
+  Store store(h.db());
+  expect_counts_match_the_points(store, id);
+  EXPECT_EQ(store.sweep(id)->counts.done, 64);
 }
 
 TEST(Reliability, FailingPointsAreMarkedWithTheirReasonAndRetryRecomputesOnlyThem) {

@@ -6,12 +6,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "point_counts.hpp"
 #include "service/schema.hpp"
 #include "temp_dir.hpp"
 
 namespace sphbim::service {
 namespace {
 
+using testing::expect_counts_match_the_points;
 using testing::TempDir;
 
 NewSweep make_sweep(int points, const std::string& prefix = "h", bool force = false) {
@@ -272,6 +274,159 @@ TEST(Store, SweepListIsNewestFirstWithStateFilterAndCursor) {
   const auto cancelled = store.sweeps(SweepState::cancelled, std::nullopt, 10);
   ASSERT_EQ(cancelled.rows.size(), 1u);
   EXPECT_EQ(cancelled.rows[0].id, 2);
+}
+
+TEST(Store, KeptCountsFollowEveryWritePath) {
+  TempDir dir;
+  Store store(dir.file("a.db"));
+  const auto a = store.create_sweep(make_sweep(40)).sweep_id;
+  expect_counts_match_the_points(store, a);
+  // Claims, completions, failures, a stale completion, a release.
+  auto batch = store.claim_batch("w", 10);
+  ASSERT_EQ(batch.size(), 10u);
+  expect_counts_match_the_points(store, a);
+  std::vector<Completion> completions;
+  for (std::size_t i = 0; i < 6; ++i) completions.push_back({batch[i], R"({"r":1})", {}, 0});
+  completions.push_back({batch[6], std::nullopt, "boom", 0});
+  Claim stale = batch[7];
+  stale.token += 1000;
+  completions.push_back({stale, R"({"r":1})", {}, 0});
+  EXPECT_EQ(store.complete_batch(completions), 7);
+  store.release({batch[8], batch[9]});
+  expect_counts_match_the_points(store, a);
+  EXPECT_EQ(store.sweep(a)->state, SweepState::running);
+  // A sweep reusing the finished results, and one forcing them.
+  NewSweep reuse = make_sweep(10);
+  reuse.request += "again";
+  const auto b = store.create_sweep(reuse).sweep_id;
+  expect_counts_match_the_points(store, b);
+  EXPECT_EQ(store.sweep(b)->reused, 6);
+  EXPECT_EQ(store.sweep(b)->state, SweepState::pending);
+  // Cancel, retry, recovery (requeue and give up), the CLI's direct outcomes.
+  store.claim_batch("w", 3);
+  EXPECT_GT(store.cancel(a), 0);
+  expect_counts_match_the_points(store, a);
+  EXPECT_GT(store.retry(a), 0);
+  expect_counts_match_the_points(store, a);
+  store.claim_batch("w", 5);
+  EXPECT_GT(store.recover(), 0);
+  expect_counts_match_the_points(store, a);
+  expect_counts_match_the_points(store, b);
+  const auto queued = store.points(b, PointState::queued, 0, 100);
+  std::vector<DirectOutcome> outcomes;
+  for (const auto& p : queued.rows) {
+    outcomes.push_back({p.index, p.index % 2 ? std::optional<std::string>("{}") : std::nullopt,
+                        "cli failure", 0, "cli"});
+  }
+  EXPECT_EQ(store.record(b, outcomes), static_cast<std::int64_t>(outcomes.size()));
+  expect_counts_match_the_points(store, b);
+  // Delete: the other sweep's counts are untouched.
+  while (!store.claim_batch("w", 100).empty()) {
+  }
+  store.recover();
+  store.cancel(a);
+  store.remove(a);
+  expect_counts_match_the_points(store, b);
+}
+
+TEST(Store, MigrationTwoCountsTheSweepsOfAnOlderFile) {
+  TempDir dir;
+  const std::string path = dir.file("v1.db");
+  {
+    // A file as the first release wrote it: migration 1 only, a sweep with points in every
+    // state, whose counts nothing kept.
+    Connection db(path, OpenMode::read_write_create);
+    db.exec(
+        "CREATE TABLE schema_migrations (version INTEGER PRIMARY KEY, applied_at REAL NOT NULL)"
+        " STRICT");
+    db.exec(std::string(schema_migrations().at(0)));
+    db.exec("INSERT INTO schema_migrations VALUES (1, 0)");
+    db.exec(
+        "INSERT INTO sweeps (id, created_at, request, spec, axis_keys, engine_version, total)"
+        " VALUES (1, 0, '{}', '{}', '[]', 'test', 6)");
+    const char* states[] = {"queued", "queued", "running", "done", "failed", "cancelled"};
+    for (int i = 0; i < 6; ++i) {
+      db.exec("INSERT INTO scenes VALUES ('h" + std::to_string(i) + "', 'test', '{}')");
+      db.exec("INSERT INTO points (sweep_id, idx, hash, parameters, state, reused) VALUES (1, " +
+              std::to_string(i) + ", 'h" + std::to_string(i) + "', '{}', '" + states[i] +
+              "', " + (i == 3 ? "1" : "0") + ")");
+    }
+  }
+  Store store(path);
+  EXPECT_EQ(store.schema_version(), static_cast<int>(schema_migrations().size()));
+  const auto status = store.sweep(1);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->counts.queued, 2);
+  EXPECT_EQ(status->counts.running, 1);
+  EXPECT_EQ(status->counts.done, 1);
+  EXPECT_EQ(status->counts.failed, 1);
+  EXPECT_EQ(status->counts.cancelled, 1);
+  EXPECT_EQ(status->reused, 1);
+  EXPECT_EQ(status->state, SweepState::running);
+  expect_counts_match_the_points(store, 1);
+}
+
+TEST(Store, ClaimsTakeEachHashOncePerBatchAndReuseTheRest) {
+  TempDir dir;
+  Store store(dir.file("a.db"));
+  NewSweep sweep = make_sweep(6);
+  sweep.points[3].hash = sweep.points[1].hash;  // a twin inside the batch
+  const auto id = store.create_sweep(sweep).sweep_id;
+  const auto batch = store.claim_batch("w", 6);
+  ASSERT_EQ(batch.size(), 5u);
+  for (const Claim& c : batch) EXPECT_NE(c.index, 3);
+  std::vector<Completion> completions;
+  for (const Claim& c : batch) completions.push_back({c, "{}", {}, 0});
+  EXPECT_EQ(store.complete_batch(completions), 5);
+  EXPECT_TRUE(store.claim_batch("w", 6).empty());  // the twin is done on the way, reused
+  const auto status = store.sweep(id);
+  EXPECT_EQ(status->counts.done, 6);
+  EXPECT_EQ(status->reused, 1);
+  expect_counts_match_the_points(store, id);
+}
+
+TEST(Connection, StatementsOfTheSameTextReuseAPreparedOneAndMayOverlap) {
+  TempDir dir;
+  Connection db(dir.file("c.db"), OpenMode::read_write_create);
+  db.exec("CREATE TABLE t (x INTEGER)");
+  db.exec("INSERT INTO t VALUES (1), (2)");
+  for (int round = 0; round < 3; ++round) {
+    Statement outer(db, "SELECT x FROM t ORDER BY x");
+    ASSERT_TRUE(outer.step());
+    EXPECT_EQ(outer.int64(0), 1);
+    {
+      Statement inner(db, "SELECT x FROM t ORDER BY x");  // the same text, still in use above
+      ASSERT_TRUE(inner.step());
+      EXPECT_EQ(inner.int64(0), 1);
+    }
+    ASSERT_TRUE(outer.step());
+    EXPECT_EQ(outer.int64(0), 2);
+    EXPECT_FALSE(outer.step());
+  }
+  Statement bound(db, "SELECT ?1");
+  EXPECT_TRUE(bound.bind(1, 7).step());
+  EXPECT_EQ(bound.int64(0), 7);
+}
+
+TEST(Connection, DurabilityIsSetPerTransactionAndFullByDefault) {
+  TempDir dir;
+  Connection db(dir.file("d.db"), OpenMode::read_write_create);
+  const auto synchronous = [&] {
+    Statement q(db, "PRAGMA synchronous");
+    q.step();
+    return q.int64(0);
+  };
+  EXPECT_EQ(synchronous(), 2);  // FULL
+  {
+    ImmediateTransaction tx(db, Durability::relaxed);
+    EXPECT_EQ(synchronous(), 1);  // NORMAL
+    tx.commit();
+  }
+  {
+    ImmediateTransaction tx(db);
+    EXPECT_EQ(synchronous(), 2);
+    tx.commit();
+  }
 }
 
 }  // namespace
