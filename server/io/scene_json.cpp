@@ -393,6 +393,18 @@ Json scene_to_json(const Scene& s) {
   };
 }
 
+Scalar* number_member(Scene& s, std::string_view key) {
+  // Each one is read in scene_from_json by one read_number into this member and written by
+  // scene_to_json from it; keep the list in step with both (a test compares the two paths).
+  if (key == "kernel.R") return &s.kernel.R;
+  if (key == "particles.R_over_dx") return &s.particles.R_over_dx;
+  if (key == "particles.disorder.sigma") return &s.particles.disorder.sigma;
+  if (key == "faces.R_over_dl") return &s.faces.R_over_dl;
+  if (key == "faces.offset") return &s.faces.offset;
+  if (key == "origin_along_wall") return &s.origin_along_wall;
+  return nullptr;
+}
+
 Json result_to_json(const Scene& scene, const SceneResult& result) {
   Json probes = Json::array();
   for (const ProbeResult& p : result.probes) probes.push_back(probe_json(p, scene.outputs));

@@ -16,6 +16,13 @@ Scene scene_from_json(const Json& j, const Limits& limits = {});
 /// equal text (the basis of the point hash).
 Json scene_to_json(const Scene& scene);
 
+/// The member a dotted scene key sets, when the key names one number that scene_from_json
+/// reads alone (read_number, whatever the other keys hold) and scene_to_json writes back as
+/// that number: setting the member of a parsed scene is then the same as setting the key in
+/// its JSON and parsing again. Null for every other key (the dimension, the field's
+/// parameters, names, integers, lists), which only the full parse handles.
+Scalar* number_member(Scene& scene, std::string_view key);
+
 /// The result of `sphbim eval`: {"engine_version", "scene", "probes": [...]}.
 Json result_to_json(const Scene& scene, const SceneResult& result);
 

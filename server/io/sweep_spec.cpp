@@ -2,6 +2,7 @@
 
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -302,7 +303,13 @@ Scene scene_of_point(const SweepPoint& point, const Limits& limits) {
 }
 
 std::string point_hash(const Scene& scene) {
-  const std::string text = scene_to_json(scene).dump() + engine_version();
+  return point_hash_of_text(scene_to_json(scene).dump());
+}
+
+std::string point_hash_of_text(std::string_view canonical_scene) {
+  std::string text;
+  text.reserve(canonical_scene.size() + 32);
+  text.append(canonical_scene).append(engine_version());
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
   if (EVP_Digest(text.data(), text.size(), digest, &length, EVP_sha256(), nullptr) != 1) {
@@ -310,11 +317,125 @@ std::string point_hash(const Scene& scene) {
   }
   static constexpr char hex[] = "0123456789abcdef";
   std::string out;
+  out.reserve(2 * length);
   for (unsigned int i = 0; i < length; ++i) {
     out += hex[digest[i] >> 4];
     out += hex[digest[i] & 0xf];
   }
   return out;
+}
+
+namespace {
+
+/// A marker no canonical scene can hold (its only strings are the names of closed sets).
+std::string marker_of(std::size_t axis) {
+  return "@sphbim-axis-" + std::to_string(axis) + "@";
+}
+
+/// Cuts `text` at the quoted markers of `count` axes: the pieces between them, and which
+/// axis comes at each cut. False unless each marker is there exactly once.
+bool cut_at_markers(const std::string& text, std::size_t count, std::vector<std::string>& pieces,
+                    std::vector<std::size_t>& order) {
+  struct Cut {
+    std::size_t at, length, axis;
+  };
+  std::vector<Cut> cuts;
+  for (std::size_t a = 0; a < count; ++a) {
+    const std::string quoted = "\"" + marker_of(a) + "\"";
+    const std::size_t at = text.find(quoted);
+    if (at == std::string::npos || text.find(quoted, at + 1) != std::string::npos) return false;
+    cuts.push_back({at, quoted.size(), a});
+  }
+  std::sort(cuts.begin(), cuts.end(), [](const Cut& x, const Cut& y) { return x.at < y.at; });
+  std::size_t from = 0;
+  for (const Cut& c : cuts) {
+    pieces.push_back(text.substr(from, c.at - from));
+    order.push_back(c.axis);
+    from = c.at + c.length;
+  }
+  pieces.push_back(text.substr(from));
+  return true;
+}
+
+}  // namespace
+
+std::optional<PointTexts> PointTexts::make(const SweepSpec& spec, const Limits& limits) {
+  PointTexts t;
+  t.combine_ = spec.combine;
+  t.limits_ = limits;
+  // 1. The base as a scene, and every axis a number member with its values converted once.
+  try {
+    t.base_ = scene_from_json(spec.base, limits);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+  for (const SweepAxis& axis : spec.axes) {
+    if (number_member(t.base_, axis.key) == nullptr) return std::nullopt;
+    Axis a;
+    a.key = axis.key;
+    for (const Json& value : axis.values) {
+      if (!value.is_number()) return std::nullopt;
+      const double x = value.get<double>();
+      if (!std::isfinite(x)) return std::nullopt;
+      a.numbers.push_back(x);
+      a.scene_text.push_back(Json(x).dump());
+      a.parameter_text.push_back(value.dump());
+    }
+    t.axes_.push_back(std::move(a));
+  }
+  // 2. The canonical base with a marker at each axis key, cut there.
+  Json marked = scene_to_json(t.base_);
+  Json parameters = Json::object();
+  for (std::size_t a = 0; a < t.axes_.size(); ++a) {
+    Json* node = &marked;
+    for (const std::string& part : split_key(t.axes_[a].key)) {
+      if (!node->is_object() || !node->contains(part)) return std::nullopt;
+      node = &(*node)[part];
+    }
+    if (!node->is_number_float()) return std::nullopt;
+    *node = marker_of(a);
+    parameters[t.axes_[a].key] = marker_of(a);
+  }
+  if (!cut_at_markers(marked.dump(), t.axes_.size(), t.scene_pieces_, t.scene_order_) ||
+      !cut_at_markers(parameters.dump(), t.axes_.size(), t.parameter_pieces_,
+                      t.parameter_order_)) {
+    return std::nullopt;
+  }
+  return t;
+}
+
+bool PointTexts::write(std::int64_t index, std::string& scene, std::string& parameters) const {
+  // The digits as point_at takes them: mixed radix, the last axis the fastest; a zip uses
+  // the same index on every axis.
+  std::vector<std::size_t> digits(axes_.size());
+  std::int64_t rest = index;
+  Scene s = base_;
+  for (std::size_t a = axes_.size(); a-- > 0;) {
+    const auto n = static_cast<std::int64_t>(axes_[a].numbers.size());
+    digits[a] = static_cast<std::size_t>(combine_ == Combine::zip ? index : rest % n);
+    rest /= n;
+    *number_member(s, axes_[a].key) = axes_[a].numbers[digits[a]];
+  }
+  try {
+    validate(s, limits_);
+  } catch (const std::exception&) {
+    return false;
+  }
+  // The pieces of the base text, and at each cut the text of that axis's value.
+  const auto join = [&](std::string& out, const std::vector<std::string>& pieces,
+                        const std::vector<std::size_t>& order,
+                        std::vector<std::string> Axis::*texts) {
+    out.clear();
+    out += pieces[0];
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const std::size_t a = order[k];
+      out += (axes_[a].*texts)[digits[a]];
+      out += pieces[k + 1];
+    }
+  };
+  join(scene, scene_pieces_, scene_order_, &Axis::scene_text);
+  join(parameters, parameter_pieces_, parameter_order_, &Axis::parameter_text);
+  return true;
 }
 
 }  // namespace sphbim::io

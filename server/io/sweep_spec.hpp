@@ -9,7 +9,9 @@
 //             {"key": "...", "geometric": {"start": 2, "ratio": 2, "count": 6}}]} (x0 r^k)
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/json_input.hpp"
@@ -60,5 +62,42 @@ Scene scene_of_point(const SweepPoint& point, const Limits& limits = {});
 
 /// Stable identity of a point: SHA-256 (hex) of the canonical scene JSON and the engine version.
 std::string point_hash(const Scene& scene);
+/// point_hash from the canonical scene text itself (scene_to_json(scene).dump()).
+std::string point_hash_of_text(std::string_view canonical_scene);
+
+/// The canonical texts of a sweep's points without a parse of each point, for sweeps whose
+/// axis keys are all number_member keys (the common R/dx, R/dl refinement sweeps):
+///   scene       the canonical base text with each axis value, as scene_to_json writes that
+///               number, at its key: the text scene_to_json(scene_of_point(point)).dump()
+///               gives, since parsing the point sets exactly those members of the base scene;
+///   parameters  point.parameters.dump(), the keys in their sorted order;
+/// each point's scene is still checked by sphbim::validate. make() gives nothing when an axis
+/// key needs the full parse; write() returns false for a point that does not validate (ask
+/// scene_of_point for its error).
+class PointTexts {
+ public:
+  static std::optional<PointTexts> make(const SweepSpec& spec, const Limits& limits = {});
+  bool write(std::int64_t index, std::string& scene, std::string& parameters) const;
+
+ private:
+  struct Axis {
+    std::string key;
+    std::vector<Scalar> numbers;             ///< the values as the scene holds them
+    std::vector<std::string> scene_text;     ///< ... as scene_to_json writes them
+    std::vector<std::string> parameter_text; ///< ... as the user wrote them (Json::dump)
+  };
+  PointTexts() = default;
+
+  Combine combine_ = Combine::product;
+  Limits limits_;
+  Scene base_;
+  std::vector<Axis> axes_;
+  /// The canonical base text cut where the axis values go: pieces_[0], value of
+  /// order_[0], pieces_[1], ...
+  std::vector<std::string> scene_pieces_;
+  std::vector<std::size_t> scene_order_;
+  std::vector<std::string> parameter_pieces_;
+  std::vector<std::size_t> parameter_order_;
+};
 
 }  // namespace sphbim::io

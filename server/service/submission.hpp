@@ -41,4 +41,9 @@ DecodedSubmission decode_submission(std::string_view body, const SubmissionLimit
 /// The canonical scene text and hash of one expanded point (throws InputError for a bad one).
 NewPoint canonical_point(const io::SweepPoint& point, const Limits& limits);
 
+/// canonical_point of every point of the spec, in order; the texts of sweeps over number
+/// keys are cut from the canonical base instead of parsing each point (io::PointTexts),
+/// with the same text, hash and refusals.
+std::vector<NewPoint> canonical_points(const io::SweepSpec& spec, const Limits& limits);
+
 }  // namespace sphbim::service

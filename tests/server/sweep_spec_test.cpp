@@ -257,5 +257,62 @@ TEST(PointHash, ChangesWithAnyValue) {
   EXPECT_NE(point_hash(s), base);
 }
 
+/// PointTexts against the full path (point_at, scene_of_point, scene_to_json, dump) on
+/// every point: the same scene text, parameters text and hash.
+void expect_texts_match_the_full_parse(const char* text) {
+  const SweepSpec spec = spec_of(text);
+  const auto texts = PointTexts::make(spec);
+  ASSERT_TRUE(texts) << text;
+  std::string scene, parameters;
+  for (std::int64_t i = 0; i < point_count(spec); ++i) {
+    const SweepPoint point = point_at(spec, i);
+    const Scene parsed = scene_of_point(point);
+    ASSERT_TRUE(texts->write(i, scene, parameters)) << text << " point " << i;
+    EXPECT_EQ(scene, scene_to_json(parsed).dump()) << text << " point " << i;
+    EXPECT_EQ(parameters, point.parameters.dump()) << text << " point " << i;
+    EXPECT_EQ(point_hash_of_text(scene), point_hash(parsed)) << text << " point " << i;
+  }
+}
+
+TEST(PointTexts, EqualTheFullParseOnEveryNumberKey) {
+  // Integers, fractions, powers and negative values; a base with other keys set.
+  expect_texts_match_the_full_parse(
+      R"({"axes": [{"key": "particles.R_over_dx", "list": [2, 3.5, 4, 1e1]},
+                   {"key": "faces.R_over_dl", "linspace": {"start": 1, "stop": 7, "count": 7}}]})");
+  expect_texts_match_the_full_parse(
+      R"({"base": {"dimension": 2, "field": {"type": "quadratic", "c": 2},
+                   "particles": {"disorder": {"sigma": 0.1, "realizations": 2}}},
+          "combine": "zip",
+          "axes": [{"key": "kernel.R", "logspace": {"start": -1, "stop": 1, "count": 5}},
+                   {"key": "particles.disorder.sigma", "list": [0, 0.01, 0.02, 0.3, 1]},
+                   {"key": "origin_along_wall", "list": [-1e6, -2.5, 0, 1e-300, 123456789]}]})");
+  expect_texts_match_the_full_parse(
+      R"({"base": {"faces": {"points_per_face": 3}, "probes": {"d_over_R": [0, 0.5]}},
+          "axes": [{"key": "faces.offset", "geometric": {"start": 0.001, "ratio": 3, "count": 6}},
+                   {"key": "faces.R_over_dl", "list": [0.5, 16]}]})");
+  expect_texts_match_the_full_parse(R"({"base": {"kernel": {"R": 2}}})");  // no axes: the base
+}
+
+TEST(PointTexts, KeysThatNeedTheFullParseAreLeftToIt) {
+  EXPECT_FALSE(PointTexts::make(spec_of(R"({"axes": [{"key": "dimension", "list": [2]}]})")));
+  EXPECT_FALSE(PointTexts::make(spec_of(
+      R"({"axes": [{"key": "particles.R_over_dx", "list": [2]},
+                   {"key": "particles.disorder.seed", "list": [1, 2]}]})")));
+  EXPECT_FALSE(PointTexts::make(spec_of(R"({"axes": [{"key": "field.c", "list": [1, 2]}]})")));
+}
+
+TEST(PointTexts, APointThatDoesNotValidateIsLeftToTheFullParse) {
+  Limits limits;
+  limits.max_particles = 2000;  // R/dx = 64 needs more particles than that
+  const SweepSpec spec =
+      spec_of(R"({"axes": [{"key": "particles.R_over_dx", "list": [2, 64]}]})");
+  const auto texts = PointTexts::make(spec, limits);
+  ASSERT_TRUE(texts);
+  std::string scene, parameters;
+  EXPECT_TRUE(texts->write(0, scene, parameters));
+  EXPECT_FALSE(texts->write(1, scene, parameters));
+  EXPECT_THROW(scene_of_point(point_at(spec, 1), limits), InputError);
+}
+
 }  // namespace
 }  // namespace sphbim::io
