@@ -309,20 +309,22 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
                    "UPDATE points SET state = ?4, finished_at = ?5, claim_token = NULL,"
                    " reason = ?6 WHERE sweep_id = ?1 AND idx = ?2 AND state = 'running'"
                    " AND claim_token = ?3");
-  Statement force(db, "SELECT force FROM sweeps WHERE id = ?1");
+  // The sweep's engine version is its points' (their hashes include it), so a result is
+  // stored without reading its scene row back.
+  Statement sweep(db, "SELECT force, engine_version FROM sweeps WHERE id = ?1");
   // A forced recomputation replaces the stored result; otherwise the first result stands.
   Statement replace(db,
                     "INSERT INTO results (hash, engine_version, result, computed_at, seconds)"
-                    " SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes WHERE hash = ?1"
+                    " VALUES (?1, ?5, ?2, ?3, ?4)"
                     " ON CONFLICT (hash) DO UPDATE SET result = excluded.result,"
                     " computed_at = excluded.computed_at, seconds = excluded.seconds");
   Statement keep(db,
                  "INSERT INTO results (hash, engine_version, result, computed_at, seconds)"
-                 " SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes WHERE hash = ?1"
-                 " ON CONFLICT (hash) DO NOTHING");
+                 " VALUES (?1, ?5, ?2, ?3, ?4) ON CONFLICT (hash) DO NOTHING");
   std::int64_t landed = 0;
-  std::int64_t force_of = -1;  // the sweep whose `force` is in `forced`
+  std::int64_t sweep_of = -1;  // the sweep whose `force` and engine version are below
   bool forced = false;
+  std::string engine_version;
   for (const Completion& c : completions) {
     finish.bind(1, c.claim.sweep_id).bind(2, c.claim.index).bind(3, c.claim.token);
     finish.bind(4, c.result ? "done" : "failed").bind(5, now);
@@ -336,14 +338,16 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
     if (db.changes() != 1) continue;
     ++landed;
     if (!c.result) continue;
-    if (c.claim.sweep_id != force_of) {
-      force.bind(1, c.claim.sweep_id).step();
-      forced = force.int64(0) != 0;
-      force.reset();
-      force_of = c.claim.sweep_id;
+    if (c.claim.sweep_id != sweep_of) {
+      sweep.bind(1, c.claim.sweep_id).step();
+      forced = sweep.int64(0) != 0;
+      engine_version = sweep.text(1);
+      sweep.reset();
+      sweep_of = c.claim.sweep_id;
     }
     Statement& store = forced ? replace : keep;
-    store.bind(1, c.claim.hash).bind(2, *c.result).bind(3, now).bind(4, c.seconds).run();
+    store.bind(1, c.claim.hash).bind(2, *c.result).bind(3, now).bind(4, c.seconds);
+    store.bind(5, engine_version).run();
     store.reset();
   }
   tx.commit();
