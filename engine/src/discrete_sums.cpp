@@ -1,5 +1,6 @@
 #include "discrete_sums.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "dispatch.hpp"
@@ -73,24 +74,34 @@ void fluid_disordered(const K& kernel, const F& field, const LatticeGeometry& la
     for (std::size_t p = 0; p < d.size(); ++p) {
       const Scalar dp = d[p];
       const Scalar phi_i = field.value(dp, 0.0);
+      // The columns within reach of this probe are one contiguous run of particles (columns
+      // are stored in increasing x): one long SIMD loop instead of many short ones.
+      const auto& sx = cloud.site_x;
+      const std::size_t c_first =
+          static_cast<std::size_t>(std::lower_bound(sx.begin(), sx.end(), dp - reach) - sx.begin());
+      const std::size_t c_last =
+          static_cast<std::size_t>(std::upper_bound(sx.begin(), sx.end(), dp + reach) - sx.begin());
+      const auto j_first = static_cast<std::int64_t>(cloud.column_start[c_first]);
+      const auto j_end = static_cast<std::int64_t>(cloud.column_start[c_last]);
+      const Scalar* xs = cloud.x.data();
+      const Scalar* ys = cloud.y.data();
+      const Scalar* phis = phi.data();
+      // Blocks summed in SIMD lanes, the blocks with compensation (as the ordered columns).
       CompensatedSum<Scalar> total;
       std::int64_t count = 0;
-      for (std::size_t c = 0; c + 1 < cloud.column_start.size(); ++c) {
-        if (std::abs(cloud.site_x[c] - dp) >= reach) continue;
-        Scalar column = 0;
+      constexpr std::int64_t kBlock = 2048;
+      for (std::int64_t jb = j_first; jb < j_end; jb += kBlock) {
+        const std::int64_t jb_end = std::min(jb + kBlock, j_end);
+        Scalar block = 0;
         std::int64_t inside = 0;
-        const Scalar* xs = cloud.x.data();
-        const Scalar* ys = cloud.y.data();
-        const Scalar* phis = phi.data();
-        const auto j_end = static_cast<std::int64_t>(cloud.column_start[c + 1]);
-#pragma omp simd reduction(+ : column, inside)
-        for (auto j = static_cast<std::int64_t>(cloud.column_start[c]); j < j_end; ++j) {
+#pragma omp simd reduction(+ : block, inside)
+        for (std::int64_t j = jb; j < jb_end; ++j) {
           const Scalar rx = dp - xs[j], y = ys[j];
           const Scalar r2 = rx * rx + y * y;
-          column += C::apply(phis[j], phi_i) * kernel.grad_factor(std::sqrt(r2)) * rx;
+          block += C::apply(phis[j], phi_i) * kernel.grad_factor(std::sqrt(r2)) * rx;
           inside += r2 < R2 ? 1 : 0;
         }
-        total.add(column);
+        total.add(block);
         count += inside;
       }
       out[static_cast<std::size_t>(r) * d.size() + p] = {total.value() * lattice.dx * lattice.dx,

@@ -51,7 +51,7 @@ class TermKey {
   }
 
  private:
-  std::array<std::uint64_t, 40> words_{};
+  std::array<std::uint64_t, 32> words_{};  // the largest key (quadratic field, disorder) has 26
   std::size_t size_ = 0;
 };
 
@@ -205,6 +205,10 @@ struct Evaluator::Impl {
   detail::ParticleCloud cloud;  // scratch, reused across realizations and scenes
   std::vector<detail::DiscreteSample> samples;
   std::vector<std::optional<Scalar>> error_samples;
+  std::vector<TermKey> keys;
+  std::vector<Found<FluidEntry>> fluid_entries;
+  std::vector<std::size_t> missing;
+  std::vector<FluidEntry*> slots;
 
   // Bounded memory for long sweeps: past this many entries, start afresh.
   static constexpr std::size_t kMaxEntries = 1'000'000;
@@ -238,12 +242,14 @@ struct Evaluator::Impl {
 
   /// Fluid sums of every probe; those not yet known are computed, a disordered realization
   /// once for all of them.
-  std::vector<Found<FluidEntry>> fluid_terms(const Scene& s, const Kernel& kernel,
-                                             const std::vector<TermKey>& probe_keys) {
+  /// Fills `entries` (one per probe). Scratch vectors are members: a sweep calls this per
+  /// point, and allocation would be most of its cost.
+  void fluid_terms(const Scene& s, const Kernel& kernel, const std::vector<TermKey>& probe_keys,
+                   std::vector<Found<FluidEntry>>& entries) {
     const auto& probes = s.probes_d_over_R;
-    std::vector<Found<FluidEntry>> entries(probes.size());
-    std::vector<std::size_t> missing;
-    std::vector<FluidEntry*> slots;
+    entries.assign(probes.size(), {});
+    missing.clear();
+    slots.clear();
     for (std::size_t p = 0; p < probes.size(); ++p) {
       FluidEntry& entry = fluid[fluid_key(probe_keys[p], s)];
       const bool reused = !entry.values.empty();  // empty: new, or an earlier attempt threw
@@ -255,7 +261,7 @@ struct Evaluator::Impl {
         slots.push_back(&entry);
       }
     }
-    if (missing.empty()) return entries;
+    if (missing.empty()) return;
     const auto lattice = detail::lattice_of(s);
     if (!detail::is_disordered(s)) {
       for (std::size_t m = 0; m < missing.size(); ++m) {
@@ -268,7 +274,7 @@ struct Evaluator::Impl {
         counters.particles_generated += sample.points;
         ++counters.fluid_discrete;
       }
-      return entries;
+      return;
     }
     std::vector<Scalar> d;
     for (const std::size_t p : missing) d.push_back(probes[p] * s.kernel.R);
@@ -299,7 +305,6 @@ struct Evaluator::Impl {
       e.repetitions = t.repetitions;
       ++counters.fluid_discrete;
     }
-    return entries;
   }
 
   Found<BoundaryEntry> boundary_term(const Scene& s, const Kernel& kernel, const TermKey& key,
@@ -382,11 +387,11 @@ struct Evaluator::Impl {
     if (references.size() + fluid.size() + boundary.size() > kMaxEntries) forget_all();
     const Kernel kernel = detail::kernel_of(scene);
     const auto& want = scene.outputs;
-    std::vector<TermKey> keys;
+    keys.clear();
     for (const Scalar d : scene.probes_d_over_R) keys.push_back(probe_key(scene, d));
     // 2. The discrete fluid terms (all probes at once: they share a disordered realization).
-    std::vector<Found<FluidEntry>> fluid_entries(keys.size());
-    if (want.needs_fluid_discrete()) fluid_entries = fluid_terms(scene, kernel, keys);
+    fluid_entries.assign(keys.size(), {});
+    if (want.needs_fluid_discrete()) fluid_terms(scene, kernel, keys, fluid_entries);
     // 3. References, boundary sums and the errors, probe by probe.
     SceneResult result;
     result.probes.reserve(keys.size());
