@@ -32,6 +32,11 @@ struct RadialKernelBase {
   Scalar alpha() const { return alpha_; }
   /// alpha_n / R^n, the factor of w in W.
   Scalar norm() const { return norm_; }
+  /// e = 1 - r/R clamped at 0: the kernels are polynomials in e, exact near the edge.
+  Scalar gap(Scalar r) const {
+    const Scalar e = 1.0 - r * inv_R_;
+    return e > 0.0 ? e : 0.0;
+  }
 
  protected:
   Scalar R_, inv_R_;
@@ -56,10 +61,6 @@ class WendlandC2 : public detail::RadialKernelBase {
     const Scalar e = gap(r);
     return -20.0 * norm_ * inv_R_ * inv_R_ * e * e * e;
   }
-  Scalar gap(Scalar r) const {
-    const Scalar e = 1.0 - r * inv_R_;
-    return e > 0.0 ? e : 0.0;
-  }
 };
 
 /// Wendland C4: w(u) = (1-u)^6 (1+6u+35u^2/3), w'(u) = -(56/3) u (1+5u) (1-u)^5.
@@ -78,10 +79,6 @@ class WendlandC4 : public detail::RadialKernelBase {
     const Scalar e = gap(r), u = 1.0 - e, e2 = e * e;
     return -56.0 / 3.0 * norm_ * inv_R_ * inv_R_ * (1.0 + 5.0 * u) * e2 * e2 * e;
   }
-  Scalar gap(Scalar r) const {
-    const Scalar e = 1.0 - r * inv_R_;
-    return e > 0.0 ? e : 0.0;
-  }
 };
 
 /// Wendland C6: w(u) = (1-u)^8 (1+8u+25u^2+32u^3), w'(u) = -22 u (1+7u+16u^2) (1-u)^7.
@@ -99,10 +96,6 @@ class WendlandC6 : public detail::RadialKernelBase {
   Scalar grad_factor(Scalar r) const {
     const Scalar e = gap(r), u = 1.0 - e, e2 = e * e, e4 = e2 * e2;
     return -22.0 * norm_ * inv_R_ * inv_R_ * (1.0 + u * (7.0 + 16.0 * u)) * e4 * e2 * e;
-  }
-  Scalar gap(Scalar r) const {
-    const Scalar e = 1.0 - r * inv_R_;
-    return e > 0.0 ? e : 0.0;
   }
 };
 
