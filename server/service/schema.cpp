@@ -139,10 +139,21 @@ CREATE TRIGGER points_counted_delete AFTER DELETE ON points BEGIN
 END;
 )sql";
 
+// Migration 3: the counts of migration 2 are kept by the store (Store::CountChanges: one
+// UPDATE of the sweep's row per write transaction, in that transaction), no longer by
+// triggers, which cost 7-10 us per changed point per statement. The counts themselves, and
+// the trigger that keeps a point in its sweep, stay.
+constexpr std::string_view kMigration3 = R"sql(
+DROP TRIGGER points_counted_insert;
+DROP TRIGGER points_counted_update;
+DROP TRIGGER points_counted_delete;
+)sql";
+
 }  // namespace
 
 const std::vector<std::string_view>& schema_migrations() {
-  static const std::vector<std::string_view> migrations = {kMigration1, kMigration2};
+  static const std::vector<std::string_view> migrations = {kMigration1, kMigration2,
+                                                                   kMigration3};
   return migrations;
 }
 

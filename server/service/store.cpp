@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string_view>
@@ -42,6 +43,41 @@ void require_sweep(Connection& db, std::int64_t sweep_id) {
 
 }  // namespace
 
+// The counts on a sweep's row (migration 2) are kept here, not by triggers (dropped by
+// migration 3: 7-10 us per changed row per statement): every write transaction that changes
+// points' states adds up its changes per sweep and applies them with one UPDATE per sweep
+// before it commits. They change in the very transaction that changes the states, so they
+// always sum to `total`, also after a crash (a rolled-back transaction rolls back both).
+// A queued, running or failed point is never reused (only a done one is), which the deltas
+// below rely on for `attempted` (running, done or failed, not reused).
+struct Store::CountChanges {
+  struct Delta {
+    std::int64_t queued = 0, running = 0, done = 0, failed = 0, cancelled = 0, reused = 0,
+                 attempted = 0;
+  };
+  std::map<std::int64_t, Delta> by_sweep;
+
+  Delta& operator[](std::int64_t sweep_id) { return by_sweep[sweep_id]; }
+
+  void apply(Connection& db) const {
+    if (by_sweep.empty()) return;
+    Statement update(db,
+                     "UPDATE sweeps SET queued = queued + ?2, running = running + ?3,"
+                     " done = done + ?4, failed = failed + ?5, cancelled = cancelled + ?6,"
+                     " reused = reused + ?7, attempted = attempted + ?8 WHERE id = ?1");
+    for (const auto& [sweep_id, d] : by_sweep) {
+      if (d.queued == 0 && d.running == 0 && d.done == 0 && d.failed == 0 && d.cancelled == 0 &&
+          d.reused == 0 && d.attempted == 0) {
+        continue;
+      }
+      update.bind(1, sweep_id).bind(2, d.queued).bind(3, d.running).bind(4, d.done);
+      update.bind(5, d.failed).bind(6, d.cancelled).bind(7, d.reused).bind(8, d.attempted);
+      update.run();
+      update.reset();
+    }
+  }
+};
+
 const char* to_string(PointState state) {
   return kPointStates[static_cast<int>(state)];
 }
@@ -78,9 +114,9 @@ Store::Store(std::string path, StoreOptions options) : path_(std::move(path)), o
   // A submission of 10^5 points changes tens of MB of pages in one transaction: with the
   // default 2 MB page cache they spill into the WAL mid-transaction and are written twice.
   writer_->exec("PRAGMA cache_size = -65536");
-  // Every insert or update that fires a trigger (migration 2) keeps a statement journal, to
-  // undo that one statement; on a temp file that is a pwrite per changed page (10^5 for one
-  // submission). In memory it is a memcpy; it only ever holds one statement's pages.
+  // A statement that may have to be undone alone (a multi-row update, an upsert) keeps a
+  // statement journal; on a temp file that is a pwrite per changed page. In memory it is a
+  // memcpy; it only ever holds one statement's pages.
   writer_->exec("PRAGMA temp_store = MEMORY");
   migrate(*writer_);
   // Claim tokens only need to differ between claims of one point; a random start keeps them
@@ -167,14 +203,25 @@ CreateOutcome Store::create_sweep(const NewSweep& sweep) {
                   " finished_at) SELECT ?1, ?2, ?3, ?4,"
                   " CASE WHEN r.hash IS NULL THEN 'queued' ELSE 'done' END,"
                   " r.hash IS NOT NULL, CASE WHEN r.hash IS NULL THEN NULL ELSE ?6 END"
-                  " FROM (SELECT 1) LEFT JOIN results r ON r.hash = ?3 AND ?5 = 0");
+                  " FROM (SELECT 1) LEFT JOIN results r ON r.hash = ?3 AND ?5 = 0"
+                  " RETURNING reused");
+  std::int64_t reused = 0;
   for (const NewPoint& p : sweep.points) {
     scene.bind(1, p.hash).bind(2, sweep.engine_version).bind(3, p.scene).run();
     scene.reset();
     point.bind(1, sweep_id).bind(2, p.index).bind(3, p.hash).bind(4, p.parameters);
-    point.bind(5, sweep.force ? 1 : 0).bind(6, now).run();
+    point.bind(5, sweep.force ? 1 : 0).bind(6, now);
+    point.step();
+    reused += point.int64(0) != 0 ? 1 : 0;
+    point.run();
     point.reset();
   }
+  CountChanges counts;
+  CountChanges::Delta& d = counts[sweep_id];
+  d.queued = static_cast<std::int64_t>(sweep.points.size()) - reused;
+  d.done = reused;
+  d.reused = reused;
+  counts.apply(db);
   tx.commit();
   return {sweep_id, true};
 }
@@ -186,13 +233,27 @@ std::int64_t Store::recover() {
   Statement give_up(db,
                     "UPDATE points SET state = 'failed', claim_token = NULL, finished_at = ?2,"
                     " reason = 'interrupted ' || attempts || ' times: the server stopped while"
-                    " computing this point' WHERE state = 'running' AND attempts >= ?1");
-  give_up.bind(1, options_.max_attempts).bind(2, unix_now()).run();
+                    " computing this point' WHERE state = 'running' AND attempts >= ?1"
+                    " RETURNING sweep_id");
+  CountChanges counts;
+  give_up.bind(1, options_.max_attempts).bind(2, unix_now());
+  while (give_up.step()) {
+    CountChanges::Delta& d = counts[give_up.int64(0)];
+    --d.running;
+    ++d.failed;
+  }
   Statement requeue(db,
                     "UPDATE points SET state = 'queued', claim_token = NULL, worker = NULL"
-                    " WHERE state = 'running'");
-  requeue.run();
-  const std::int64_t requeued = db.changes();
+                    " WHERE state = 'running' RETURNING sweep_id");
+  std::int64_t requeued = 0;
+  while (requeue.step()) {
+    CountChanges::Delta& d = counts[requeue.int64(0)];
+    --d.running;
+    ++d.queued;
+    --d.attempted;
+    ++requeued;
+  }
+  counts.apply(db);
   tx.commit();
   return requeued;
 }
@@ -222,18 +283,20 @@ std::vector<Claim> Store::claim_batch(const std::string& worker, int max_points)
     ImmediateTransaction tx(db, Durability::relaxed);
     bool exhausted = false;
     int reused = 0;
+    CountChanges counts;
     while (!exhausted && static_cast<int>(claims.size()) < max_points &&
            reused < kReusePerTransaction) {
       const int want = max_points - static_cast<int>(claims.size());
-      exhausted = claim_some(db, worker, want, claims, reused) < want;
+      exhausted = claim_some(db, worker, want, claims, reused, counts) < want;
     }
+    counts.apply(db);
     tx.commit();
     if (exhausted || !claims.empty()) return claims;
   }
 }
 
 int Store::claim_some(Connection& db, const std::string& worker, int want,
-                      std::vector<Claim>& claims, int& reused) {
+                      std::vector<Claim>& claims, int& reused, CountChanges& counts) {
   struct Candidate {
     std::int64_t rowid = 0, sweep_id = 0, index = 0;
     std::string hash;
@@ -274,6 +337,10 @@ int Store::claim_some(Connection& db, const std::string& worker, int want,
       reuse.bind(1, c.rowid).bind(2, now).run();
       reuse.reset();
       ++reused;
+      CountChanges::Delta& d = counts[c.sweep_id];
+      --d.queued;
+      ++d.done;
+      ++d.reused;
       continue;
     }
     if (!taken.insert(c.hash).second) continue;
@@ -283,6 +350,10 @@ int Store::claim_some(Connection& db, const std::string& worker, int want,
     claim.attempts = take.int64(0);
     take.run();
     take.reset();
+    CountChanges::Delta& d = counts[c.sweep_id];
+    --d.queued;
+    ++d.running;
+    ++d.attempted;
     scene.bind(1, claim.hash).step();
     claim.scene = scene.text(0);
     scene.reset();
@@ -322,6 +393,7 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
                  "INSERT INTO results (hash, engine_version, result, computed_at, seconds)"
                  " VALUES (?1, ?5, ?2, ?3, ?4) ON CONFLICT (hash) DO NOTHING");
   std::int64_t landed = 0;
+  CountChanges counts;
   std::int64_t sweep_of = -1;  // the sweep whose `force` and engine version are below
   bool forced = false;
   std::string engine_version;
@@ -337,6 +409,9 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
     finish.reset();
     if (db.changes() != 1) continue;
     ++landed;
+    CountChanges::Delta& d = counts[c.claim.sweep_id];
+    --d.running;
+    ++(c.result ? d.done : d.failed);
     if (!c.result) continue;
     if (c.claim.sweep_id != sweep_of) {
       sweep.bind(1, c.claim.sweep_id).step();
@@ -350,6 +425,7 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
     store.bind(5, engine_version).run();
     store.reset();
   }
+  counts.apply(db);
   tx.commit();
   return landed;
 }
@@ -363,10 +439,17 @@ void Store::release(const std::vector<Claim>& claims) {
                     "UPDATE points SET state = 'queued', claim_token = NULL, worker = NULL,"
                     " claimed_at = NULL, attempts = attempts - 1 WHERE sweep_id = ?1"
                     " AND idx = ?2 AND state = 'running' AND claim_token = ?3");
+  CountChanges counts;
   for (const Claim& c : claims) {
     release.bind(1, c.sweep_id).bind(2, c.index).bind(3, c.token).run();
     release.reset();
+    if (db.changes() != 1) continue;
+    CountChanges::Delta& d = counts[c.sweep_id];
+    --d.running;
+    ++d.queued;
+    --d.attempted;
   }
+  counts.apply(db);
   tx.commit();
 }
 
@@ -388,6 +471,8 @@ std::int64_t Store::record(std::int64_t sweep_id, const std::vector<DirectOutcom
                    " SELECT hash, engine_version, ?2, ?3, ?4 FROM scenes WHERE hash = ?1"
                    " ON CONFLICT (hash) DO NOTHING");
   std::int64_t changed = 0;
+  CountChanges counts;
+  CountChanges::Delta& d = counts[sweep_id];
   const double now = unix_now();
   for (const DirectOutcome& o : outcomes) {
     if (o.result) {
@@ -398,15 +483,23 @@ std::int64_t Store::record(std::int64_t sweep_id, const std::vector<DirectOutcom
         result.bind(1, hash).bind(2, *o.result).bind(3, now).bind(4, o.seconds).run();
         result.reset();
         ++changed;
+        --d.queued;
+        ++d.done;
+        ++d.attempted;
       }
       done.reset();
     } else {
       failed.bind(1, sweep_id).bind(2, o.index).bind(3, o.worker).bind(4, now);
       failed.bind(5, o.reason).run();
-      changed += db.changes();
+      const std::int64_t n = db.changes();
+      changed += n;
+      d.queued -= n;
+      d.failed += n;
+      d.attempted += n;
       failed.reset();
     }
   }
+  counts.apply(db);
   tx.commit();
   return changed;
 }
@@ -423,6 +516,10 @@ std::int64_t Store::cancel(std::int64_t sweep_id) {
                  " WHERE sweep_id = ?1 AND state = 'queued'");
   stop.bind(1, sweep_id).bind(2, unix_now()).run();
   const std::int64_t cancelled = db.changes();
+  CountChanges counts;
+  counts[sweep_id].queued = -cancelled;
+  counts[sweep_id].cancelled = cancelled;
+  counts.apply(db);
   tx.commit();
   return cancelled;
 }
@@ -434,11 +531,24 @@ std::int64_t Store::retry(std::int64_t sweep_id) {
   require_sweep(db, sweep_id);
   Statement flag(db, "UPDATE sweeps SET cancel_requested = 0 WHERE id = ?1");
   flag.bind(1, sweep_id).run();
+  // Failed points were attempted, cancelled ones were not: one statement per state.
   Statement requeue(db,
                     "UPDATE points SET state = 'queued', reason = NULL, finished_at = NULL"
-                    " WHERE sweep_id = ?1 AND state IN ('failed', 'cancelled')");
-  requeue.bind(1, sweep_id).run();
-  const std::int64_t requeued = db.changes();
+                    " WHERE sweep_id = ?1 AND state = ?2");
+  requeue.bind(1, sweep_id).bind(2, "failed").run();
+  const std::int64_t failed = db.changes();
+  requeue.reset();
+  requeue.bind(1, sweep_id).bind(2, "cancelled").run();
+  const std::int64_t cancelled = db.changes();
+  requeue.reset();
+  CountChanges counts;
+  CountChanges::Delta& d = counts[sweep_id];
+  d.failed = -failed;
+  d.cancelled = -cancelled;
+  d.attempted = -failed;
+  d.queued = failed + cancelled;
+  counts.apply(db);
+  const std::int64_t requeued = failed + cancelled;
   tx.commit();
   return requeued;
 }
@@ -466,7 +576,7 @@ SweepStatus Store::read_status(Connection& db, std::int64_t sweep_id) {
   status.id = sweep_id;
   std::int64_t attempts = 0;
   {
-    // The counts are kept on the sweep's row by triggers (migration 2): one row, any size.
+    // The counts are kept on the sweep's row (migration 2; see CountChanges): one row, any size.
     Statement sweep(db,
                     "SELECT created_at, force, cancel_requested, engine_version, axis_keys,"
                     " total, queued, running, done, failed, cancelled, reused, attempted"

@@ -223,14 +223,18 @@ class Store {
   std::optional<std::string> scene(const std::string& hash);
 
  private:
+  /// Per-sweep changes of the state counts on the sweeps' rows, made by one write transaction
+  /// and applied in it (one UPDATE per sweep) before it commits.
+  struct CountChanges;
   /// Runs `f(Connection&)` on an idle reader connection (opening one if none is idle).
   template <class F>
   auto with_reader(F&& f);
   SweepStatus read_status(Connection& db, std::int64_t sweep_id);
   /// One step of claim_batch inside its transaction: looks at up to `want` queued points,
   /// claims or reuses them. Returns the number looked at (fewer than `want`: queue dry).
+  /// The state changes it makes (claims and reuses) are added to `counts`, per sweep.
   int claim_some(Connection& db, const std::string& worker, int want, std::vector<Claim>& claims,
-                 int& reused);
+                 int& reused, CountChanges& counts);
 
   std::string path_;
   StoreOptions options_;
