@@ -4,20 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 namespace sphbim::io {
 namespace {
 
-/// The InputError that `f` throws (fails the test if none).
-template <class F>
-InputError error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("<none>", "");
-}
+using test::error_of;
 
 TEST(ParseJsonText, ParsesAnObject) {
   const Json j = parse_json_text(R"({"a": [1, 2.5, "x"], "b": {"c": null}})");

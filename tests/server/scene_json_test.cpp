@@ -8,20 +8,12 @@
 #include <limits>
 
 #include "sphbim/evaluator.hpp"
+#include "test_support.hpp"
 
 namespace sphbim::io {
 namespace {
 
-template <class F>
-InputError error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("<none>", "");
-}
+using test::error_of;
 
 Json canonical(const Json& j) {
   return scene_to_json(scene_from_json(j));

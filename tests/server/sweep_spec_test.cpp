@@ -15,16 +15,7 @@ namespace {
 using test::kFewUlps;
 using test::near;
 
-template <class F>
-InputError error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return InputError("<none>", "");
-}
+using test::error_of;
 
 SweepSpec spec_of(const char* text, const SweepLimits& limits = {}) {
   return sweep_from_json(Json::parse(text), limits);
@@ -304,8 +295,7 @@ TEST(PointTexts, KeysThatNeedTheFullParseAreLeftToIt) {
 TEST(PointTexts, APointThatDoesNotValidateIsLeftToTheFullParse) {
   Limits limits;
   limits.max_particles = 2000;  // R/dx = 64 needs more particles than that
-  const SweepSpec spec =
-      spec_of(R"({"axes": [{"key": "particles.R_over_dx", "list": [2, 64]}]})");
+  const SweepSpec spec = spec_of(R"({"axes": [{"key": "particles.R_over_dx", "list": [2, 64]}]})");
   const auto texts = PointTexts::make(spec, limits);
   ASSERT_TRUE(texts);
   std::string scene, parameters;

@@ -1,5 +1,6 @@
 #pragma once
-// Shared by the edge tests: one tolerance helper, and a real temporary folder per test.
+// Shared by the edge tests: one tolerance helper, a real temporary folder per test, and the
+// InputError a piece of code throws.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "io/json_input.hpp"
 
 namespace sphbim::test {
 
@@ -57,6 +60,18 @@ inline std::string read_file(const std::filesystem::path& file) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+/// The io::InputError that `f` throws (fails the test if none).
+template <class F>
+io::InputError error_of(F&& f) {
+  try {
+    f();
+  } catch (const io::InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return io::InputError("<none>", "");
 }
 
 }  // namespace sphbim::test
