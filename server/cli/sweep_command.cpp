@@ -82,7 +82,8 @@ int run_sweep_command(const SweepOptions& options) {
 
 Command add_sweep_command(CLI::App& app) {
   auto options = std::make_shared<SweepOptions>();
-  CLI::App* sub = app.add_subcommand("sweep", "Run a parameter sweep and write CSV or JSON");
+  CLI::App* sub = app.add_subcommand(
+      "sweep", "Run a parameter sweep and write CSV, JSON or the service's SQLite file");
   sub->add_option("spec", options->spec_path, "Sweep spec JSON file, or - for standard input")
       ->required();
   sub->add_option(

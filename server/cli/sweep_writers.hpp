@@ -1,8 +1,8 @@
 #pragma once
 // Output files of `sphbim sweep`, chosen by extension. Each writes to a temporary file beside
 // the target and renames it over the target in commit(), so a crash never leaves half a file.
-// Adding a format (the SQLite `.db` of the service) is one class and one row in the table of
-// sweep_writers.cpp.
+// The `.db` writer (the service's SQLite schema) writes in place instead: SQLite's transactions
+// keep that file whole. Adding a format is one class and one row in sweep_writers.cpp.
 
 #include <filesystem>
 #include <memory>

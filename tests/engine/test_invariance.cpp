@@ -73,6 +73,22 @@ Scene base_scene(const InvarianceCase& c) {
   return scene;
 }
 
+/// 1e-10 of the scene's gradient scale: the bound for absolute (signed) errors and terms.
+Tolerance gradient_tolerance(const ProbeResult& p) {
+  const double g = std::abs(p.exact_gradient) + std::abs(p.fluid.exact);
+  return Tolerance{1e-10 * g, 1e-10};
+}
+
+/// q is p's scene with every length multiplied by `scale`: relative errors are unchanged, and
+/// absolute ones (gradients) scale as 1/scale.
+void expect_same_errors(const ProbeResult& p, const ProbeResult& q, double scale) {
+  EXPECT_WITHIN(central(q.E_dx), central(p.E_dx), tol::kInvariance);
+  EXPECT_WITHIN(central(q.E_dl), central(p.E_dl), tol::kInvariance);
+  const Tolerance t = gradient_tolerance(p);
+  EXPECT_WITHIN(scale * central(q.E_discr), central(p.E_discr), t);
+  EXPECT_WITHIN(scale * central(q.E_smooth), central(p.E_smooth), t);
+}
+
 class InvarianceTest : public ::testing::TestWithParam<InvarianceCase> {};
 
 TEST_P(InvarianceTest, ScalingEveryLengthLeavesRelativeErrorsUnchanged) {
@@ -88,13 +104,8 @@ TEST_P(InvarianceTest, ScalingEveryLengthLeavesRelativeErrorsUnchanged) {
     for (std::size_t i = 0; i < a.probes.size(); ++i) {
       const ProbeResult &p = a.probes[i], &q = b.probes[i];
       SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
-      EXPECT_WITHIN(central(q.E_dx), central(p.E_dx), tol::kInvariance);
-      EXPECT_WITHIN(central(q.E_dl), central(p.E_dl), tol::kInvariance);
-      // Gradients scale as 1/s: the errors relative to the gradient scale are invariant.
-      const double g = std::abs(p.exact_gradient) + std::abs(p.fluid.exact);
-      const Tolerance t{1e-10 * g, 1e-10};
-      EXPECT_WITHIN(s * central(q.E_discr), central(p.E_discr), t);
-      EXPECT_WITHIN(s * central(q.E_smooth), central(p.E_smooth), t);
+      expect_same_errors(p, q, s);
+      const Tolerance t = gradient_tolerance(p);
       EXPECT_WITHIN(s * q.fluid.discrete, p.fluid.discrete, t);
       EXPECT_WITHIN(s * q.boundary.discrete, p.boundary.discrete, t);
       EXPECT_WITHIN(q.gamma, p.gamma, tol::kRoundOff);
@@ -114,12 +125,8 @@ TEST_P(InvarianceTest, TranslatingAlongTheWallLeavesRelativeErrorsUnchanged) {
   for (std::size_t i = 0; i < a.probes.size(); ++i) {
     const ProbeResult &p = a.probes[i], &q = b.probes[i];
     SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
-    EXPECT_WITHIN(central(q.E_dx), central(p.E_dx), tol::kInvariance);
-    EXPECT_WITHIN(central(q.E_dl), central(p.E_dl), tol::kInvariance);
-    const double g = std::abs(p.exact_gradient) + std::abs(p.fluid.exact);
-    const Tolerance t{1e-10 * g, 1e-10};
-    EXPECT_WITHIN(central(q.E_discr), central(p.E_discr), t);
-    EXPECT_WITHIN(central(q.E_smooth), central(p.E_smooth), t);
+    expect_same_errors(p, q, 1.0);
+    const Tolerance t = gradient_tolerance(p);
     EXPECT_WITHIN(q.fluid.exact, p.fluid.exact, t);
     EXPECT_WITHIN(q.boundary.exact, p.boundary.exact, t);
   }
