@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -119,13 +120,58 @@ Store::Store(std::string path, StoreOptions options) : path_(std::move(path)), o
   // memcpy; it only ever holds one statement's pages.
   writer_->exec("PRAGMA temp_store = MEMORY");
   migrate(*writer_);
+  // Commits no longer checkpoint themselves (sqlite3_wal_hook replaces the autocheckpoint):
+  // a checkpoint of a 10^4-point submission copies megabytes, and the commit that crossed the
+  // threshold did it holding the writer lock, before its 202 or while both workers waited.
+  checkpointer_ =
+      std::make_unique<Connection>(path_, OpenMode::read_write_create, options_.busy_timeout_ms);
+  sqlite3_wal_hook(writer_->handle(), &Store::on_wal_commit, this);
+  checkpoint_thread_ = std::thread([this] { checkpoint_loop(); });
   // Claim tokens only need to differ between claims of one point; a random start keeps them
   // distinct across restarts too.
   std::random_device seed;
   next_token_ = static_cast<std::int64_t>((std::uint64_t{seed()} << 20) & 0x7fffffffffffULL);
 }
 
-Store::~Store() = default;
+Store::~Store() {
+  {
+    std::lock_guard lock(checkpoint_mutex_);
+    checkpoint_stop_ = true;
+  }
+  checkpoint_wanted_.notify_all();
+  checkpoint_thread_.join();
+  // Closing the last connection checkpoints what is left and removes the WAL.
+}
+
+int Store::on_wal_commit(void* store, sqlite3*, const char*, int pages) {
+  auto& self = *static_cast<Store*>(store);
+  if (pages >= self.options_.checkpoint_pages) {
+    {
+      std::lock_guard lock(self.checkpoint_mutex_);
+      self.checkpoint_pending_ = true;
+    }
+    self.checkpoint_wanted_.notify_one();
+  }
+  return SQLITE_OK;
+}
+
+void Store::checkpoint_loop() {
+  for (;;) {
+    {
+      std::unique_lock lock(checkpoint_mutex_);
+      checkpoint_wanted_.wait(lock, [this] { return checkpoint_pending_ || checkpoint_stop_; });
+      if (checkpoint_stop_) return;
+      checkpoint_pending_ = false;
+    }
+    // PASSIVE: copies what no reader still needs, never waits for (or blocks) the writer; a
+    // frame it could not copy is copied by the next one.
+    const int code = sqlite3_wal_checkpoint_v2(checkpointer_->handle(), nullptr,
+                                               SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+    if (code != SQLITE_OK && code != SQLITE_BUSY) {
+      std::cerr << "checkpoint of " << path_ << " failed: " << sqlite3_errstr(code) << '\n';
+    }
+  }
+}
 
 template <class F>
 auto Store::with_reader(F&& f) {
@@ -198,23 +244,31 @@ CreateOutcome Store::create_sweep(const NewSweep& sweep) {
                   "INSERT INTO scenes (hash, engine_version, scene) VALUES (?1, ?2, ?3)"
                   " ON CONFLICT (hash) DO NOTHING");
   // A point whose hash already has a result is born done (reused), unless the sweep forces.
+  // Looked up by its own statement: an INSERT ... RETURNING would open and close a temporary
+  // table per point.
+  Statement has_result(db, "SELECT 1 FROM results WHERE hash = ?1");
   Statement point(db,
                   "INSERT INTO points (sweep_id, idx, hash, parameters, state, reused,"
-                  " finished_at) SELECT ?1, ?2, ?3, ?4,"
-                  " CASE WHEN r.hash IS NULL THEN 'queued' ELSE 'done' END,"
-                  " r.hash IS NOT NULL, CASE WHEN r.hash IS NULL THEN NULL ELSE ?6 END"
-                  " FROM (SELECT 1) LEFT JOIN results r ON r.hash = ?3 AND ?5 = 0"
-                  " RETURNING reused");
+                  " finished_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
   std::int64_t reused = 0;
   for (const NewPoint& p : sweep.points) {
     scene.bind(1, p.hash).bind(2, sweep.engine_version).bind(3, p.scene).run();
     scene.reset();
+    bool done = false;
+    if (!sweep.force) {
+      done = has_result.bind(1, p.hash).step();
+      has_result.reset();
+    }
     point.bind(1, sweep_id).bind(2, p.index).bind(3, p.hash).bind(4, p.parameters);
-    point.bind(5, sweep.force ? 1 : 0).bind(6, now);
-    point.step();
-    reused += point.int64(0) != 0 ? 1 : 0;
+    point.bind(5, done ? "done" : "queued").bind(6, done ? 1 : 0);
+    if (done) {
+      point.bind(7, now);
+    } else {
+      point.bind_null(7);
+    }
     point.run();
     point.reset();
+    reused += done ? 1 : 0;
   }
   CountChanges counts;
   CountChanges::Delta& d = counts[sweep_id];
@@ -298,7 +352,7 @@ std::vector<Claim> Store::claim_batch(const std::string& worker, int max_points)
 int Store::claim_some(Connection& db, const std::string& worker, int want,
                       std::vector<Claim>& claims, int& reused, CountChanges& counts) {
   struct Candidate {
-    std::int64_t rowid = 0, sweep_id = 0, index = 0;
+    std::int64_t rowid = 0, sweep_id = 0, index = 0, attempts = 0;
     std::string hash;
     bool force = false, has_result = false;
   };
@@ -308,15 +362,15 @@ int Store::claim_some(Connection& db, const std::string& worker, int want,
   {
     Statement next(db,
                    "SELECT p.rowid, p.sweep_id, p.idx, p.hash, s.force,"
-                   " EXISTS (SELECT 1 FROM results r WHERE r.hash = p.hash)"
+                   " EXISTS (SELECT 1 FROM results r WHERE r.hash = p.hash), p.attempts"
                    " FROM points p JOIN sweeps s ON s.id = p.sweep_id"
                    " WHERE p.state = 'queued' AND NOT EXISTS (SELECT 1 FROM points q"
                    "   WHERE q.hash = p.hash AND q.state = 'running')"
                    " ORDER BY p.sweep_id, p.idx LIMIT ?1");
     next.bind(1, want);
     while (next.step()) {
-      candidates.push_back({next.int64(0), next.int64(1), next.int64(2), next.text(3),
-                            next.int64(4) != 0, next.int64(5) != 0});
+      candidates.push_back({next.int64(0), next.int64(1), next.int64(2), next.int64(6),
+                            next.text(3), next.int64(4) != 0, next.int64(5) != 0});
     }
   }
   // 2. A point whose result exists is done on the way (reused); the others are claimed, each
@@ -326,8 +380,7 @@ int Store::claim_some(Connection& db, const std::string& worker, int want,
                   " WHERE rowid = ?1");
   Statement take(db,
                  "UPDATE points SET state = 'running', worker = ?2, claim_token = ?3,"
-                 " claimed_at = ?4, attempts = attempts + 1, reason = NULL"
-                 " WHERE rowid = ?1 RETURNING attempts");
+                 " claimed_at = ?4, attempts = ?5, reason = NULL WHERE rowid = ?1");
   Statement scene(db, "SELECT scene FROM scenes WHERE hash = ?1");
   const double now = unix_now();
   std::unordered_set<std::string_view> taken;
@@ -344,11 +397,9 @@ int Store::claim_some(Connection& db, const std::string& worker, int want,
       continue;
     }
     if (!taken.insert(c.hash).second) continue;
-    Claim claim{c.sweep_id, c.index, c.hash, {}, ++next_token_, 0};
+    Claim claim{c.sweep_id, c.index, c.hash, {}, ++next_token_, c.attempts + 1};
     take.bind(1, c.rowid).bind(2, worker).bind(3, claim.token).bind(4, now);
-    take.step();
-    claim.attempts = take.int64(0);
-    take.run();
+    take.bind(5, claim.attempts).run();
     take.reset();
     CountChanges::Delta& d = counts[c.sweep_id];
     --d.queued;

@@ -7,12 +7,14 @@
 // keyed by it, so a point computed once, in any sweep, is reused by every later sweep that
 // contains it, unless the sweep asks `force`.
 
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "service/sqlite.hpp"
@@ -152,6 +154,10 @@ struct StoreOptions {
   /// A point found running at startup this many times is failed instead of requeued: it
   /// has brought the server down repeatedly.
   std::int64_t max_attempts = 3;
+  /// The WAL is checkpointed (copied into the database file) by a thread of the store's own
+  /// once it holds this many pages, instead of by whichever commit crosses the threshold
+  /// while holding the writer lock.
+  int checkpoint_pages = 1000;
 };
 
 class Store {
@@ -236,8 +242,20 @@ class Store {
   int claim_some(Connection& db, const std::string& worker, int want, std::vector<Claim>& claims,
                  int& reused, CountChanges& counts);
 
+  /// The checkpointer thread: waits for the writer's commits to grow the WAL past
+  /// `checkpoint_pages`, then runs a PASSIVE checkpoint on its own connection, which copies
+  /// pages while the writer goes on committing.
+  void checkpoint_loop();
+  static int on_wal_commit(void* store, sqlite3* db, const char* name, int pages);
+
   std::string path_;
   StoreOptions options_;
+  std::mutex checkpoint_mutex_;
+  std::condition_variable checkpoint_wanted_;
+  bool checkpoint_pending_ = false;
+  bool checkpoint_stop_ = false;
+  std::unique_ptr<Connection> checkpointer_;
+  std::thread checkpoint_thread_;
   std::mutex writer_mutex_;
   std::unique_ptr<Connection> writer_;
   std::mutex readers_mutex_;
