@@ -405,12 +405,16 @@ Scalar* number_member(Scene& s, std::string_view key) {
   return nullptr;
 }
 
-Json result_to_json(const Scene& scene, const SceneResult& result) {
+Json stored_result_to_json(const Scene& scene, const SceneResult& result) {
   Json probes = Json::array();
   for (const ProbeResult& p : result.probes) probes.push_back(probe_json(p, scene.outputs));
-  return {{"engine_version", engine_version()},
-          {"scene", scene_to_json(scene)},
-          {"probes", std::move(probes)}};
+  return {{"engine_version", engine_version()}, {"probes", std::move(probes)}};
+}
+
+Json result_to_json(const Scene& scene, const SceneResult& result) {
+  Json j = stored_result_to_json(scene, result);
+  j["scene"] = scene_to_json(scene);
+  return j;
 }
 
 }  // namespace sphbim::io

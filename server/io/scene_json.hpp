@@ -26,4 +26,9 @@ Scalar* number_member(Scene& scene, std::string_view key);
 /// The result of `sphbim eval`: {"engine_version", "scene", "probes": [...]}.
 Json result_to_json(const Scene& scene, const SceneResult& result);
 
+/// The result as a sweep database stores it: {"engine_version", "probes": [...]}, the
+/// result_to_json without its scene, which the database holds once per point hash (table
+/// `scenes`) and joins back when it is read.
+Json stored_result_to_json(const Scene& scene, const SceneResult& result);
+
 }  // namespace sphbim::io

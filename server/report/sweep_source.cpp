@@ -37,11 +37,17 @@ void take_spec(SweepRows& sweep, const Json& spec) {
   }
 }
 
-/// Adds one point from its parameters and its result (the JSON of io::result_to_json).
+/// Adds one point from its parameters, its result (the JSON of io::result_to_json or of
+/// io::stored_result_to_json) and its scene (null if unknown).
+void add_result(SweepRows& sweep, std::int64_t index, const Json& parameters, const Json& result,
+                const Json& scene) {
+  add_point(sweep, index, parameters, io::flatten_result(parameters, result), scene);
+}
+
+/// ... a result of `sphbim sweep --out FILE.json`, which carries its scene.
 void add_result(SweepRows& sweep, std::int64_t index, const Json& parameters, const Json& result) {
   const auto scene = result.find("scene");
-  add_point(sweep, index, parameters, io::flatten_result(parameters, result),
-            scene != result.end() ? *scene : Json(nullptr));
+  add_result(sweep, index, parameters, result, scene != result.end() ? *scene : Json(nullptr));
 }
 
 // --- CSV (RFC 4180) ------------------------------------------------------------------------
@@ -290,12 +296,15 @@ SweepRows sweep_from_database(const std::filesystem::path& db_path,
   read_sweep_header(db, sweep_id, sweep, id);
   sweep.source = db_path.filename().string() + ", sweep " + std::to_string(id);
   Query q(db,
-          "SELECT p.idx, p.parameters, r.result FROM points p JOIN results r ON r.hash = p.hash "
-          "WHERE p.sweep_id = ?1 AND p.state = 'done' ORDER BY p.idx");
+          "SELECT p.idx, p.parameters, r.result, s.scene FROM points p"
+          " JOIN results r ON r.hash = p.hash JOIN scenes s ON s.hash = p.hash"
+          " WHERE p.sweep_id = ?1 AND p.state = 'done' ORDER BY p.idx");
   q.bind(1, id);
   while (q.step()) {
+    // The stored result has no scene (io::stored_result_to_json): it is the point's row in
+    // `scenes`.
     add_result(sweep, q.integer(0), Json::parse(q.text(1), nullptr, false),
-               Json::parse(q.text(2), nullptr, false));
+               Json::parse(q.text(2), nullptr, false), Json::parse(q.text(3), nullptr, false));
   }
   sqlite3_exec(db.handle(), "COMMIT", nullptr, nullptr, nullptr);
   return sweep;

@@ -64,12 +64,12 @@ ComputeFactory engine_compute_factory(const Limits& limits, TestFaults faults,
           throw std::runtime_error("test fault: refused point " + hash.substr(0, 12));
         }
         if (starts_with_any(hash, faults.nan_prefixes)) {
-          Json result = io::result_to_json(scene, evaluator->evaluate(scene));
+          Json result = io::stored_result_to_json(scene, evaluator->evaluate(scene));
           result["test_fault"] = std::numeric_limits<double>::quiet_NaN();
           return result;
         }
       }
-      return io::result_to_json(scene, evaluator->evaluate(scene));
+      return io::stored_result_to_json(scene, evaluator->evaluate(scene));
     };
   };
 }

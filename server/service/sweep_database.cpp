@@ -74,7 +74,7 @@ void SweepDatabaseWriter::add(const io::SweepPoint& point, const Scene& scene,
   for (const ProbeResult& probe : result.probes) {
     seconds += probe.cost.fluid_seconds + probe.cost.boundary_seconds;
   }
-  add_json(point.index, io::result_to_json(scene, result), seconds);
+  add_json(point.index, io::stored_result_to_json(scene, result), seconds);
 }
 
 void SweepDatabaseWriter::add_json(std::int64_t index, const io::Json& result, double seconds) {
