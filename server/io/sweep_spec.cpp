@@ -404,7 +404,8 @@ std::optional<PointTexts> PointTexts::make(const SweepSpec& spec, const Limits& 
   return t;
 }
 
-bool PointTexts::write(std::int64_t index, std::string& scene, std::string& parameters) const {
+bool PointTexts::write(std::int64_t index, std::string& scene, std::string& parameters,
+                       Scene* parsed) const {
   // The digits as point_at takes them: mixed radix, the last axis the fastest; a zip uses
   // the same index on every axis.
   std::vector<std::size_t> digits(axes_.size());
@@ -435,6 +436,7 @@ bool PointTexts::write(std::int64_t index, std::string& scene, std::string& para
   };
   join(scene, scene_pieces_, scene_order_, &Axis::scene_text);
   join(parameters, parameter_pieces_, parameter_order_, &Axis::parameter_text);
+  if (parsed != nullptr) *parsed = std::move(s);
   return true;
 }
 

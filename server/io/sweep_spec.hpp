@@ -77,7 +77,9 @@ std::string point_hash_of_text(std::string_view canonical_scene);
 class PointTexts {
  public:
   static std::optional<PointTexts> make(const SweepSpec& spec, const Limits& limits = {});
-  bool write(std::int64_t index, std::string& scene, std::string& parameters) const;
+  /// `parsed`, if given, receives the point's scene itself (what parsing `scene` gives).
+  bool write(std::int64_t index, std::string& scene, std::string& parameters,
+             Scene* parsed = nullptr) const;
 
  private:
   struct Axis {

@@ -48,15 +48,51 @@ TestFaults parse_test_faults(const std::string& text) {
   return faults;
 }
 
-ComputeFactory engine_compute_factory(const Limits& limits, TestFaults faults,
-                                      TimingOptions timing) {
-  return [limits, faults, timing] {
+namespace {
+
+/// The texts of the points of the sweep a worker computes now (the claims of a batch come
+/// oldest sweep first, so one cached sweep is enough).
+struct SweepTexts {
+  std::int64_t sweep_id = -1;
+  std::optional<io::PointTexts> texts;
+  std::string scene, parameters;  // scratch, reused from point to point
+};
+
+/// The claim's scene: from the sweep's spec when it gives the claim's text exactly (equal
+/// canonical texts are equal scenes), else parsed from the text, which is what is stored.
+Scene scene_of(const Claim& point, SweepTexts& sweep, const SpecSource& spec_of,
+               const Limits& limits) {
+  if (spec_of && point.sweep_id != sweep.sweep_id) {
+    sweep.sweep_id = point.sweep_id;
+    sweep.texts.reset();
+    try {
+      if (const auto spec = spec_of(point.sweep_id)) {
+        sweep.texts = io::PointTexts::make(io::sweep_from_json(Json::parse(*spec)), limits);
+      }
+    } catch (const std::exception&) {
+      // A spec this build cannot expand: every point of the sweep is parsed from its text.
+    }
+  }
+  Scene scene;
+  if (sweep.texts && sweep.texts->write(point.index, sweep.scene, sweep.parameters, &scene) &&
+      sweep.scene == point.scene) {
+    return scene;
+  }
+  return io::scene_from_json(Json::parse(point.scene), limits);
+}
+
+}  // namespace
+
+ComputeFactory engine_compute_factory(const Limits& limits, TestFaults faults, TimingOptions timing,
+                                      SpecSource spec_of) {
+  return [limits, faults, timing, spec_of] {
     EvaluatorOptions options;
     options.limits = limits;
     options.timing = timing;
     auto evaluator = std::make_shared<Evaluator>(options);
-    return [evaluator, limits, faults](const Json& scene_json) {
-      const Scene scene = io::scene_from_json(scene_json, limits);
+    auto sweep = std::make_shared<SweepTexts>();
+    return [evaluator, sweep, limits, faults, spec_of](const Claim& point) {
+      const Scene scene = scene_of(point, *sweep, spec_of, limits);
       if (faults.any()) {
         std::this_thread::sleep_for(faults.delay);
         const std::string hash = io::point_hash(scene);

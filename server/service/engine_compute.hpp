@@ -1,8 +1,14 @@
 #pragma once
-// The production computation of a point: canonical scene JSON -> io::scene_from_json ->
-// Evaluator::evaluate -> io::result_to_json. Each worker gets its own Evaluator.
+// The production computation of a point: its scene -> Evaluator::evaluate ->
+// io::stored_result_to_json. Each worker gets its own Evaluator.
+//
+// The scene is the claim's canonical text, parsed; or, when the point's sweep spec gives that
+// very text for the point's index (io::PointTexts), the scene the spec gives, without
+// parsing JSON: a sweep of cheap points spent more time parsing scenes than evaluating them.
 
 #include <chrono>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,9 +34,13 @@ struct TestFaults {
 /// Parses the SPHBIM_TEST_FAULTS syntax; throws std::invalid_argument on a bad entry.
 TestFaults parse_test_faults(const std::string& text);
 
+/// The spec (JSON text) of a sweep, if known (Store::spec).
+using SpecSource = std::function<std::optional<std::string>(std::int64_t sweep_id)>;
+
 /// A factory of engine computations, one Evaluator per call. `timing`: how each discrete sum
-/// is timed for the cost report (timings are not part of the reproducible result).
+/// is timed for the cost report (timings are not part of the reproducible result). Without a
+/// `spec_of`, every scene is parsed from its text.
 ComputeFactory engine_compute_factory(const Limits& limits = {}, TestFaults faults = {},
-                                      TimingOptions timing = {});
+                                      TimingOptions timing = {}, SpecSource spec_of = {});
 
 }  // namespace sphbim::service

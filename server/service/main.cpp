@@ -73,7 +73,8 @@ int serve(const Options& o) {
   pool_options.workers = o.workers;
   WorkerPool pool(store,
                   engine_compute_factory({}, test_faults_from_environment(),
-                                         sphbim::report::sweep_timing(o.time_min_seconds)),
+                                         sphbim::report::sweep_timing(o.time_min_seconds),
+                                         [&store](std::int64_t id) { return store.spec(id); }),
                   pool_options);
   ApiOptions api_options;
   if (!o.token.empty()) api_options.token = o.token;

@@ -169,8 +169,8 @@ CREATE INDEX points_finished ON points (sweep_id, finished_at) WHERE finished_at
 }  // namespace
 
 const std::vector<std::string_view>& schema_migrations() {
-  static const std::vector<std::string_view> migrations = {kMigration1, kMigration2,
-                                                                   kMigration3, kMigration4};
+  static const std::vector<std::string_view> migrations = {kMigration1, kMigration2, kMigration3,
+                                                           kMigration4};
   return migrations;
 }
 

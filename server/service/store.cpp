@@ -807,4 +807,12 @@ std::optional<std::string> Store::scene(const std::string& hash) {
   });
 }
 
+std::optional<std::string> Store::spec(std::int64_t sweep_id) {
+  return with_reader([&](Connection& db) -> std::optional<std::string> {
+    Statement spec(db, "SELECT spec FROM sweeps WHERE id = ?1");
+    if (!spec.bind(1, sweep_id).step()) return std::nullopt;
+    return spec.text(0);
+  });
+}
+
 }  // namespace sphbim::service

@@ -227,6 +227,8 @@ class Store {
                                                   std::int64_t cursor, std::int64_t count);
   /// The canonical scene stored for a point hash.
   std::optional<std::string> scene(const std::string& hash);
+  /// The spec a sweep was submitted with (JSON text), if the sweep exists.
+  std::optional<std::string> spec(std::int64_t sweep_id);
 
  private:
   /// Per-sweep changes of the state counts on the sweeps' rows, made by one write transaction

@@ -180,7 +180,7 @@ std::vector<Completion> WorkerPool::compute_batch(const ComputeFn& compute,
     Completion c{claim, std::nullopt, {}, 0};
     const auto started = std::chrono::steady_clock::now();
     try {
-      const Json output = compute(Json::parse(claim.scene));
+      const Json output = compute(claim);
       if (auto where = find_non_finite(output)) {
         c.reason = "non-finite value in the result at " + *where;
       } else {

@@ -21,10 +21,10 @@ namespace sphbim::service {
 
 using Json = nlohmann::json;
 
-/// Computes one point: its canonical scene JSON in, its result JSON out; throws on failure.
-/// Called by one thread only: each worker gets its own from the factory (and so its own
-/// sphbim::Evaluator in production).
-using ComputeFn = std::function<Json(const Json& scene)>;
+/// Computes one point: its claim in (sweep, index, hash and canonical scene text), its result
+/// JSON out; throws on failure. Called by one thread only: each worker gets its own from the
+/// factory (and so its own sphbim::Evaluator in production).
+using ComputeFn = std::function<Json(const Claim& point)>;
 using ComputeFactory = std::function<ComputeFn()>;
 
 /// The path of the first non-finite number in `value` ("probes/0/errors/E_dx"), if any.

@@ -11,6 +11,7 @@ gtest_discover_tests(service_queue_test DISCOVERY_MODE PRE_TEST)
 if(TARGET sphbim-server)
   add_executable(service_api_test
     api_test.cpp
+    engine_compute_test.cpp
     reliability_test.cpp
     hostile_input_test.cpp
     sweep_database_test.cpp)

@@ -77,7 +77,8 @@ TEST(WorkerPool, EveryPointIsComputedExactlyOnceByConcurrentWorkers) {
   WorkerPool pool(
       store,
       [&log] {
-        return [&log](const Json& scene) {
+        return [&log](const Claim& point) {
+          const Json scene = Json::parse(point.scene);
           const int x = scene.at("x").get<int>();
           log.record(x);
           return Json{{"square", x * x}};
@@ -105,7 +106,8 @@ TEST(WorkerPool, AThrowingOrNonFinitePointFailsWithItsReasonAndTheRestCompletes)
   Store store(dir.file("q.db"));
   const auto id = store.create_sweep(make_sweep(30)).sweep_id;
   WorkerPool pool(store, [] {
-    return [](const Json& scene) {
+    return [](const Claim& point) {
+      const Json scene = Json::parse(point.scene);
       const int x = scene.at("x").get<int>();
       if (x == 3) throw std::runtime_error("the engine refused x = 3");
       if (x == 7) return Json{{"value", std::numeric_limits<double>::quiet_NaN()}};
@@ -135,7 +137,8 @@ TEST(WorkerPool, RetryRecomputesOnlyTheFailedPoints) {
   std::atomic<bool> broken{true};
   CallLog log;
   WorkerPool pool(store, [&] {
-    return [&](const Json& scene) {
+    return [&](const Claim& point) {
+      const Json scene = Json::parse(point.scene);
       const int x = scene.at("x").get<int>();
       log.record(x);
       if (broken && x % 5 == 0) throw std::runtime_error("broken");
@@ -159,7 +162,8 @@ TEST(WorkerPool, CancelStopsQueuedPointsPromptly) {
   const auto id = store.create_sweep(make_sweep(500)).sweep_id;
   std::atomic<int> started{0};
   WorkerPool pool(store, [&] {
-    return [&](const Json& scene) {
+    return [&](const Claim& point) {
+      const Json scene = Json::parse(point.scene);
       ++started;
       std::this_thread::sleep_for(2ms);
       return Json{{"value", scene.at("x")}};
@@ -190,7 +194,8 @@ TEST(WorkerPool, StopLetsTheRunningPointFinish) {
   WorkerPool pool(
       store,
       [&] {
-        return [&](const Json& scene) {
+        return [&](const Claim& point) {
+          const Json scene = Json::parse(point.scene);
           inside = true;
           std::this_thread::sleep_for(100ms);
           return Json{{"value", scene.at("x")}};
@@ -213,9 +218,13 @@ TEST(WorkerPool, StatusCountsAlwaysSumToTheTotalWhileWorkersRun) {
   WorkerPoolOptions options;
   options.workers = 3;
   WorkerPool pool(
-      store, [] { return [](const Json& scene) {
-                    return Json{{"value", scene.at("x")}};
-                  }; },
+      store,
+      [] {
+        return [](const Claim& point) {
+          const Json scene = Json::parse(point.scene);
+          return Json{{"value", scene.at("x")}};
+        };
+      },
       options);
   pool.start();
   for (;;) {
@@ -237,7 +246,8 @@ TEST(WorkerPool, TwoSweepsSharingPointsComputeEachHashOnce) {
   const auto b = store.create_sweep(second).sweep_id;
   CallLog log;
   WorkerPool pool(store, [&] {
-    return [&](const Json& scene) {
+    return [&](const Claim& point) {
+      const Json scene = Json::parse(point.scene);
       log.record(scene.at("x").get<int>());
       return Json{{"value", scene.at("x")}};
     };
