@@ -11,13 +11,18 @@
 namespace sphbim::detail {
 
 /// phi_j and phi_i combined as each operator weighs a neighbour.
+/// `uses_phi_i`: whether the combination carries the round-off of phi_i (eps |phi_i| per term),
+/// a floor that no refinement of a quadrature removes.
 struct PlainCombine {
+  static constexpr bool uses_phi_i = false;
   static Scalar apply(Scalar phi_j, Scalar) { return phi_j; }
 };
 struct DifferenceCombine {
+  static constexpr bool uses_phi_i = true;
   static Scalar apply(Scalar phi_j, Scalar phi_i) { return phi_j - phi_i; }
 };
 struct SymmetricCombine {
+  static constexpr bool uses_phi_i = true;
   static Scalar apply(Scalar phi_j, Scalar phi_i) { return phi_j + phi_i; }
 };
 

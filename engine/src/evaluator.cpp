@@ -129,6 +129,7 @@ struct ReferenceEntry {
   WallFactor wall;
   Scalar exact_gradient = 0;
   std::optional<detail::ReferenceValue> fluid, boundary;
+  std::optional<detail::ReferenceValue> smoothed;  ///< int W grad phi, for E_smooth
 };
 
 struct FluidEntry {
@@ -237,6 +238,8 @@ struct Evaluator::Impl {
       e.boundary = detail::boundary_reference(kernel, s.field, s.op, d);
       ++counters.boundary_exact;
     }
+    if (s.outputs.E_smooth && !e.smoothed)
+      e.smoothed = detail::smoothed_gradient_reference(kernel, s.field, d);
     return e;
   }
 
@@ -376,8 +379,10 @@ struct Evaluator::Impl {
       out.E_discr = error_over(
           fl->values, g, [&](Scalar v) -> std::optional<Scalar> { return (F + B) - (v + Bd); });
     }
-    if (want.E_smooth && ref.fluid && ref.boundary)
-      out.E_smooth = single(ref.exact_gradient - (F + B));
+    // The smoothed gradient integrated directly, not as F + B: those two are of size |phi|/R
+    // and cancel, which would put their round-off into E_smooth.
+    if (want.E_smooth && ref.smoothed)
+      out.E_smooth = single(ref.exact_gradient - ref.smoothed->value / g);
     return out;
   }
 

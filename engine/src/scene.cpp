@@ -1,5 +1,6 @@
 #include "sphbim/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -82,6 +83,47 @@ void validate_faces(const Scene& s, const Limits& limits) {
                        "needs more faces than the limit of " + std::to_string(limits.max_faces));
 }
 
+/// log of a bound of |phi| over the box [0, x_max] x [-y_max, y_max] the sums reach.
+Scalar log_field_bound(const Field& field, Scalar x_max, Scalar y_max) {
+  struct Bound {
+    Scalar x, y;
+    Scalar operator()(const AffineField& f) const {
+      return std::log(std::abs(f.c) + std::abs(f.g[0]) * x + std::abs(f.g[1]) * y);
+    }
+    Scalar operator()(const QuadraticField& f) const {
+      return std::log(std::abs(f.c) + std::abs(f.g[0]) * x + std::abs(f.g[1]) * y +
+                      0.5 * (std::abs(f.H(0, 0)) * x * x + 2.0 * std::abs(f.H(0, 1)) * x * y +
+                             std::abs(f.H(1, 1)) * y * y));
+    }
+    Scalar operator()(const SineField& f) const { return std::log(std::abs(f.A)); }
+    Scalar operator()(const ExponentialField& f) const {  // in logs: exp(k.x) may overflow
+      return std::log(std::abs(f.A)) + std::max(0.0, f.k[0] * x) + std::abs(f.k[1]) * y;
+    }
+  };
+  return std::visit(Bound{x_max, y_max}, field);
+}
+
+/// The field must stay finite where the sums reach, and a sine must be resolvable.
+void validate_field_range(const Scene& s) {
+  const Scalar R = s.kernel.R;
+  const Scalar margin = detail::kDisorderReachInSigmas * detail::sigma_absolute(s);
+  const Scalar d_max = *std::max_element(s.probes_d_over_R.begin(), s.probes_d_over_R.end()) * R;
+  const Scalar log_bound = log_field_bound(s.field, d_max + R + margin, R + margin);
+  if (!(log_bound <= std::log(kMaxFieldMagnitude))) {
+    throw InvalidScene("field", "|phi| reaches about 1e" +
+                                    std::to_string(static_cast<long long>(log_bound / std::log(10.0))) +
+                                    " within the kernel supports, above the limit of 1e250 (the "
+                                    "sums would overflow)");
+  }
+  if (const auto* sine = std::get_if<SineField>(&s.field)) {
+    const Scalar kR = sine->k.head<2>().norm() * R;
+    if (kR > kMaxOscillationKR)
+      throw InvalidScene("field.k", "|k| R = " + std::to_string(kR) + " exceeds " +
+                                        std::to_string(static_cast<int>(kMaxOscillationKR)) +
+                                        ": too many oscillations in the support to resolve");
+  }
+}
+
 }  // namespace
 
 void validate(const Scene& s, const Limits& limits) {
@@ -100,6 +142,7 @@ void validate(const Scene& s, const Limits& limits) {
   }
   validate_particles(s, limits);
   validate_faces(s, limits);
+  validate_field_range(s);
 }
 
 std::int64_t particles_in_support(const Scene& scene, Scalar d_over_R) {

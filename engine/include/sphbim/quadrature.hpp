@@ -7,6 +7,7 @@
 // - `integrate_adaptive` bisects the interval with the largest estimated error (QUADPACK QAG
 //   strategy) until the total estimate is below tol * (integral of |f|), then reports it.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -93,42 +94,6 @@ GkSegment<T> gk15_segment(const F& f, Scalar a, Scalar b) {
 }
 }  // namespace detail
 
-/// Adaptive G7/K15 integration of f over [a, b]. f may return a Scalar or an Eigen vector.
-/// Stops when the summed error estimate is at most max(rel_tol * l1, abs_tol); `converged`
-/// says whether it got there within `max_intervals`.
-template <class F>
-auto integrate_adaptive(const F& f, Scalar a, Scalar b, Scalar rel_tol, Scalar abs_tol = 0,
-                        int max_intervals = 2000) {
-  using T = std::decay_t<decltype(f(a))>;
-  std::vector<detail::GkSegment<T>> segments;
-  segments.push_back(detail::gk15_segment<T>(f, a, b));
-  QuadratureResult<T> result;
-  for (;;) {
-    T total = detail::zero_like<T>();
-    Scalar error = 0, l1 = 0;
-    std::size_t worst = 0;
-    for (std::size_t s = 0; s < segments.size(); ++s) {
-      total += segments[s].value;
-      error += segments[s].error;
-      l1 += segments[s].l1;
-      if (segments[s].error > segments[worst].error) worst = s;
-    }
-    result = {total, error, l1, static_cast<int>(segments.size()), false};
-    // Round-off floor: the estimate cannot meaningfully go below ~50 eps of the scale.
-    const Scalar target = std::max({rel_tol * l1, abs_tol, 50.0 * 2.22e-16 * l1});
-    if (error <= target) {
-      result.converged = true;
-      return result;
-    }
-    if (static_cast<int>(segments.size()) >= max_intervals) return result;
-    const auto seg = segments[worst];
-    const Scalar mid = 0.5 * (seg.a + seg.b);
-    if (!(mid > seg.a && mid < seg.b)) return result;  // interval exhausted: cannot refine
-    segments[worst] = detail::gk15_segment<T>(f, seg.a, mid);
-    segments.push_back(detail::gk15_segment<T>(f, mid, seg.b));
-  }
-}
-
 /// Sum with Neumaier's compensation: the error stays O(eps) instead of O(n eps).
 template <class T>
 class CompensatedSum {
@@ -153,5 +118,88 @@ class CompensatedSum {
  private:
   T sum_, carry_;
 };
+
+/// Adaptive G7/K15 integration of f over the panels [breaks[0], breaks[1]], ...,
+/// [breaks[n-2], breaks[n-1]] (increasing). f may return a Scalar or an Eigen vector. The
+/// panel with the largest estimated error is bisected until the summed estimate is at most
+/// max(rel_tol * l1, abs_tol, round-off floor); `converged` says whether it got there within
+/// `max_intervals` (counted beyond the initial panels). Initial panels are how a caller
+/// resolves what a 15-point rule cannot see at first: a boundary layer, an oscillation.
+template <class F>
+auto integrate_adaptive_panels(const F& f, const std::vector<Scalar>& breaks, Scalar rel_tol,
+                               Scalar abs_tol = 0, int max_intervals = 2000) {
+  using T = std::decay_t<decltype(f(breaks.front()))>;
+  using Segment = detail::GkSegment<T>;
+  auto worse = [](const Segment& a, const Segment& b) { return a.error < b.error; };
+  std::vector<Segment> heap;  // max-heap on the error estimate
+  heap.reserve(breaks.size() + static_cast<std::size_t>(max_intervals));
+  for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
+    if (breaks[i + 1] > breaks[i]) heap.push_back(detail::gk15_segment<T>(f, breaks[i], breaks[i + 1]));
+  }
+  std::make_heap(heap.begin(), heap.end(), worse);
+  const int limit = static_cast<int>(heap.size()) + max_intervals;
+  QuadratureResult<T> result;
+  // Totals are recomputed from scratch (compensated) at every check: a running sum would
+  // drift by round-off, and the check is what decides convergence.
+  auto totals = [&] {
+    CompensatedSum<T> value;
+    CompensatedSum<Scalar> error, l1;
+    for (const Segment& s : heap) {
+      value.add(s.value);
+      error.add(s.error);
+      l1.add(s.l1);
+    }
+    result = {value.value(), error.value(), l1.value(), static_cast<int>(heap.size()), false};
+  };
+  // Round-off floor: the estimate cannot meaningfully go below ~50 eps of the scale.
+  auto target = [&] { return std::max({rel_tol * result.l1, abs_tol, 50.0 * 2.22e-16 * result.l1}); };
+  if (heap.empty()) {
+    result.value = detail::zero_like<T>();
+    result.converged = true;
+    return result;
+  }
+  totals();
+  // Between full checks the error total is updated incrementally; checks are spaced so the
+  // work stays O(n log n) for n intervals.
+  Scalar error = result.error_estimate;
+  int next_check = static_cast<int>(heap.size());
+  for (;;) {
+    if (error <= target() || static_cast<int>(heap.size()) >= next_check) {
+      totals();
+      error = result.error_estimate;
+      if (error <= target()) {
+        result.converged = true;
+        return result;
+      }
+      next_check = static_cast<int>(heap.size()) + std::max(1, static_cast<int>(heap.size()) / 8);
+    }
+    if (static_cast<int>(heap.size()) >= limit) break;
+    std::pop_heap(heap.begin(), heap.end(), worse);
+    const Segment seg = heap.back();
+    const Scalar mid = 0.5 * (seg.a + seg.b);
+    if (!(mid > seg.a && mid < seg.b)) {  // interval exhausted: cannot refine
+      std::push_heap(heap.begin(), heap.end(), worse);
+      break;
+    }
+    const Segment left = detail::gk15_segment<T>(f, seg.a, mid);
+    const Segment right = detail::gk15_segment<T>(f, mid, seg.b);
+    error += (left.error + right.error) - seg.error;
+    heap.back() = left;
+    std::push_heap(heap.begin(), heap.end(), worse);
+    heap.push_back(right);
+    std::push_heap(heap.begin(), heap.end(), worse);
+  }
+  totals();
+  result.converged = result.error_estimate <= target();
+  return result;
+}
+
+/// Adaptive G7/K15 integration of f over [a, b] (one initial panel).
+template <class F>
+auto integrate_adaptive(const F& f, Scalar a, Scalar b, Scalar rel_tol, Scalar abs_tol = 0,
+                        int max_intervals = 2000) {
+  return integrate_adaptive_panels(f, std::vector<Scalar>{a, b}, rel_tol, abs_tol,
+                                   std::max(0, max_intervals - 1));
+}
 
 }  // namespace sphbim

@@ -93,9 +93,17 @@ struct Limits {
   int max_realizations = 1'000'000;
 };
 
+/// Largest |k| R of a sine field: the references resolve every oscillation in the support, at a
+/// cost growing like (kR)^2 (about 0.1 s per probe at kR = 100).
+inline constexpr Scalar kMaxOscillationKR = 1000;
+/// Largest |phi| accepted where the sums and references reach (the supports of the probes):
+/// beyond it, phi times the kernel and its gradient could overflow to infinity.
+inline constexpr Scalar kMaxFieldMagnitude = 1e250;
+
 /// Throws InvalidScene naming the key of the first bad value: non-finite numbers, zero or
 /// negative spacings, probes outside [0, 1], an unsupported dimension or wall, a particle
-/// count above the cap.
+/// count above the cap, a field that overflows within the supports (|phi| > kMaxFieldMagnitude)
+/// or oscillates faster than the references resolve (|k| R > kMaxOscillationKR).
 void validate(const Scene& scene, const Limits& limits = {});
 
 /// Particles of the lattice whose site lies within the kernel support of the given probe
