@@ -10,7 +10,8 @@ add_library(sphbim_engine
   src/references.cpp
   src/discrete_sums.cpp
   src/evaluator.cpp
-  src/table1.cpp)
+  src/table1.cpp
+  src/stability.cpp)
 add_library(sphbim::engine ALIAS sphbim_engine)
 target_include_directories(sphbim_engine PUBLIC include PRIVATE src)
 target_link_libraries(sphbim_engine PUBLIC Eigen3::Eigen PRIVATE sphbim::warnings)

@@ -6,6 +6,7 @@
 #include "sphbim/quadrature.hpp"
 #include "sphbim/result.hpp"
 #include "sphbim/scene.hpp"
+#include "sphbim/stability.hpp"
 #include "sphbim/table1.hpp"
 #include "sphbim/types.hpp"
 #include "sphbim/wall.hpp"

@@ -1,0 +1,555 @@
+#include "sphbim/stability.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <optional>
+
+#include "discrete_sums.hpp"
+#include "scene_geometry.hpp"
+#include "sphbim/evaluator.hpp"
+#include "sphbim/quadrature.hpp"
+#include "sphbim/wall.hpp"
+
+namespace sphbim {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Helpers
+
+std::string format(const char* f, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char* f, ...) {
+  char buffer[512];
+  va_list args;
+  va_start(args, f);
+  std::vsnprintf(buffer, sizeof buffer, f, args);
+  va_end(args);
+  return buffer;
+}
+
+ProbeResult probe(Scene scene, Scalar d_over_R) {
+  scene.probes_d_over_R = {d_over_R};
+  return evaluate(scene).probes.at(0);
+}
+
+/// |a - b| / |b|, or |a - b| when b = 0.
+Scalar rel(Scalar a, Scalar b) {
+  return b == 0.0 ? std::abs(a - b) : std::abs(a - b) / std::abs(b);
+}
+
+/// The line integral of the 2D Wendland C2 kernel of support R along a line at distance s:
+/// |grad gamma| of a planar wall at that distance (formulas.md's closed form up to 3/4, a
+/// cancellation-free quadrature beyond).
+Scalar line_integral_c2(Scalar s, Scalar R) {
+  static const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
+  return plane_wall_factor(kernel, std::min(std::abs(s) / R, 1.0)).grad_gamma_normal / R;
+}
+
+/// int_Omega W grad phi . e_x for a field phi(x) of x alone, as a 1D integral: the kernel
+/// integrated along each line x = const is line_integral_c2, so the 2D reference reduces to
+/// int_0^{d+R} phi'(x) S(|x - d|) dx. Panels: at x = d (|s|^4 log|s| there), at x = 0 and on
+/// `scale` (a layer's thickness or an oscillation's 1/k), so each panel is smooth.
+template <class Dphi>
+Scalar smoothed_gradient_1d(const Dphi& dphi, Scalar d, Scalar R, Scalar scale, bool graded) {
+  std::vector<Scalar> breaks = {0.0};
+  const Scalar end = d + R;
+  if (graded) {
+    for (Scalar x = scale; x < end; x *= 2.0) breaks.push_back(x);
+  } else {
+    const auto n = static_cast<int>(std::ceil(end / scale));
+    for (int i = 1; i < n; ++i) breaks.push_back(end * i / n);
+  }
+  breaks.push_back(end);
+  if (d > 0.0) breaks.push_back(d);
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+  const auto res = integrate_adaptive_panels(
+      [&](Scalar x) { return dphi(x) * line_integral_c2(x - d, R); }, breaks, 1e-15, 0.0, 20000);
+  if (!res.converged) throw NumericalError("stability: 1D reference did not converge");
+  return res.value;
+}
+
+/// (F + B) gamma, the reference estimates included, against an independent value `expected`.
+struct SmoothCheck {
+  Scalar difference = 0, bound = 0;
+};
+SmoothCheck smoothed_check(const ProbeResult& p, Scalar expected, Scalar rel_tol) {
+  const Scalar got = (p.fluid.exact + p.boundary.exact) * p.gamma;
+  const Scalar estimates = (p.fluid.exact_error_estimate + p.boundary.exact_error_estimate) * p.gamma;
+  return {std::abs(got - expected), rel_tol * std::abs(expected) + estimates};
+}
+
+/// Least-squares slope of log e against log h.
+Scalar observed_order(const std::vector<Scalar>& h, const std::vector<Scalar>& e) {
+  Scalar sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const auto n = static_cast<Scalar>(h.size());
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const Scalar x = std::log(h[i]), y = std::log(std::abs(e[i]));
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+Scalar value_of(const ErrorValue& e) {
+  return e.value ? *e.value : std::nan("");
+}
+
+Scene exponential_layer(Scalar lambda_over_R) {
+  Scene s;
+  s.field = ExponentialField{1.0, Vec3Param(-1.0 / lambda_over_R, 0.0, 0.0)};
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stiff fields: the continuous references against 1D closed-form integrals
+
+StabilityOutcome exp_layer(Scalar lambda, Scalar d) {
+  const ProbeResult p = probe(exponential_layer(lambda), d);
+  auto dphi = [&](Scalar x) { return -std::exp(-x / lambda) / lambda; };
+  const Scalar T = smoothed_gradient_1d(dphi, d, 1.0, lambda, true);
+  const SmoothCheck c = smoothed_check(p, T, 1e-10);
+  // The boundary term alone is closed form: phi = 1 on the wall, B gamma = -S(d).
+  const Scalar B = -line_integral_c2(d, 1.0);
+  const Scalar b_diff = rel(p.boundary.exact * p.gamma, B);
+  // E_smooth from its own reference, against the same closed form.
+  const Scalar smooth = p.exact_gradient - T / p.gamma;
+  const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
+  return {c.difference <= c.bound && b_diff <= 1e-12 && s_diff <= 1e-10,
+          format("(F+B)gamma rel diff %.1e (bound %.1e), B %.1e, E_smooth %.6g rel diff %.1e",
+                 c.difference / std::abs(T), c.bound / std::abs(T), b_diff, value_of(p.E_smooth),
+                 s_diff)};
+}
+
+StabilityOutcome sine_x(Scalar kR, Scalar d) {
+  Scene s;
+  s.field = SineField{1.0, Vec3Param(kR, 0.0, 0.0), 0.0};
+  s.outputs = OutputSet{true, false, false, false, true};
+  const ProbeResult p = probe(s, d);
+  auto dphi = [&](Scalar x) { return kR * std::cos(kR * x); };
+  const Scalar T = smoothed_gradient_1d(dphi, d, 1.0, 1.0 / kR, false);
+  const SmoothCheck c = smoothed_check(p, T, 1e-10);
+  const Scalar smooth = p.exact_gradient - T / p.gamma;
+  const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
+  return {c.difference <= c.bound && s_diff <= 1e-12,
+          format("(F+B)gamma = %.6e, rel diff %.1e (bound %.1e); E_smooth %.10g rel diff %.1e", T,
+                 c.difference / std::abs(T), c.bound / std::abs(T), value_of(p.E_smooth), s_diff)};
+}
+
+StabilityOutcome cosine_y(Scalar kR) {
+  Scene s;
+  s.field = SineField{1.0, Vec3Param(0.0, kR, 0.0), 0.5 * kPi};
+  s.outputs = OutputSet{true, false, false, false, true};
+  const ProbeResult p = probe(s, 0.0);
+  // B gamma = -int_{-R}^{R} cos(k t) W(|t|) dt, one panel per radian of phase.
+  const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
+  const auto& w = std::get<WendlandC2>(kernel);
+  std::vector<Scalar> breaks;
+  const auto n = static_cast<int>(std::ceil(kR));
+  for (int i = 0; i <= n; ++i) breaks.push_back(static_cast<Scalar>(i) / n);
+  const auto res = integrate_adaptive_panels(
+      [&](Scalar t) { return std::cos(kR * t) * w.W(t); }, breaks, 1e-15, 0.0, 20000);
+  const Scalar B = -2.0 * res.value;
+  const Scalar b_diff = std::abs(p.boundary.exact * p.gamma - B);
+  const Scalar b_bound = 1e-10 * std::abs(B) + p.boundary.exact_error_estimate * p.gamma;
+  // d phi/dx = 0: the smoothed gradient is exactly 0, so F = -B.
+  const Scalar f_diff = std::abs(p.fluid.exact + p.boundary.exact);
+  const Scalar f_bound = 1e-10 * std::abs(B) + p.fluid.exact_error_estimate + p.boundary.exact_error_estimate;
+  const Scalar smooth = std::abs(value_of(p.E_smooth));
+  return {b_diff <= b_bound && f_diff <= f_bound && smooth <= 1e-15,
+          format("B gamma = %.6e, rel diff %.1e (bound %.1e); |F + B| / |B| %.1e (bound %.1e); "
+                 "|E_smooth| %.1e",
+                 B, b_diff / std::abs(B), b_bound / std::abs(B), f_diff * p.gamma / std::abs(B),
+                 f_bound * p.gamma / std::abs(B), smooth)};
+}
+
+/// The smoothing error does not depend on the particles; the discretization error does, at
+/// second order, even across a layer of 1/10 of the support.
+StabilityOutcome exp_layer_orders() {
+  Scene s = exponential_layer(0.1);
+  std::vector<Scalar> h, e, smooth;
+  for (const Scalar rdx : {32.0, 64.0, 128.0}) {
+    s.particles.R_over_dx = rdx;
+    const ProbeResult p = probe(s, 0.0);
+    h.push_back(1.0 / rdx);
+    e.push_back(value_of(p.E_dx));
+    smooth.push_back(value_of(p.E_smooth));
+  }
+  const Scalar order = observed_order(h, e);
+  const bool same = smooth[0] == smooth[1] && smooth[1] == smooth[2];  // bitwise: no particles
+  return {std::abs(order - 2.0) <= 0.3 && same && std::isfinite(smooth[0]),
+          format("E_dx %.2e %.2e %.2e: order %.3f; E_smooth %.10g at every R/dx%s", e[0], e[1],
+                 e[2], order, smooth[0], same ? "" : " (NOT identical)")};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Extreme ratios
+
+StabilityOutcome one_particle_per_support() {
+  Scene s;
+  s.particles.R_over_dx = 1.0;
+  const ProbeResult p = probe(s, 0.0);
+  // One site, (dx/2, 0), in the support of the probe at the wall: phi = 1.5,
+  // grad_x W = W'(r)/r (0 - 1/2), W'(r)/r = -20 (7/pi) (1 - r)^3.
+  const Scalar G = -20.0 * 7.0 / kPi * std::pow(0.5, 3);
+  const Scalar expected = 1.5 * G * -0.5 / p.gamma;
+  const Scalar diff = rel(p.fluid.discrete, expected);
+  return {p.cost.particles == 1 && diff <= 1e-14,
+          format("%lld particle, fluid sum %.15g, rel diff %.1e, E_dx %.4g",
+                 static_cast<long long>(p.cost.particles), p.fluid.discrete, diff,
+                 value_of(p.E_dx))};
+}
+
+StabilityOutcome fine_lattice_order() {
+  Scene s;
+  s.outputs = OutputSet{false, true, false, false, false};
+  std::vector<Scalar> h, e;
+  std::int64_t particles = 0;
+  for (const Scalar rdx : {1024.0, 2048.0, 4096.0}) {
+    s.particles.R_over_dx = rdx;
+    const ProbeResult p = probe(s, 0.0);
+    h.push_back(1.0 / rdx);
+    e.push_back(value_of(p.E_dx));
+    particles = p.cost.particles;
+  }
+  const Scalar order = observed_order(h, e);
+  return {std::abs(order - 2.0) <= 0.2 && e[2] < 1e-6,
+          format("E_dx %.3e %.3e %.3e (%lld particles at 4096): order %.3f", e[0], e[1], e[2],
+                 static_cast<long long>(particles), order)};
+}
+
+StabilityOutcome long_faces(Scalar offset, Scalar expected_E_dl, std::int64_t expected_faces) {
+  Scene s;
+  s.faces.R_over_dl = 0.1;
+  s.faces.offset = offset;
+  s.outputs = OutputSet{true, false, true, false, false};
+  const ProbeResult p = probe(s, 0.0);
+  const Scalar E = value_of(p.E_dl);
+  return {p.cost.faces == expected_faces && rel(E, expected_E_dl) <= 1e-13,
+          format("%lld face point(s) in the support, E_dl %.15g", static_cast<long long>(p.cost.faces),
+                 E)};
+}
+
+StabilityOutcome fine_faces() {
+  Scene s;
+  s.faces.R_over_dl = 1e5;
+  s.outputs = OutputSet{false, false, true, false, false};
+  const ProbeResult p = probe(s, 0.0);
+  const Scalar E = value_of(p.E_dl);
+  return {std::isfinite(E) && E <= 1e-12,
+          format("E_dl %.2e with %lld faces (1/2 (dl/R)^4 = 5e-21 is below round-off)", E,
+                 static_cast<long long>(p.cost.faces))};
+}
+
+StabilityOutcome strong_disorder() {
+  Scene s;
+  s.particles.disorder.sigma = 0.5;
+  s.particles.disorder.relative_to = SigmaRelativeTo::dx;
+  s.particles.disorder.realizations = 32;
+  s.probes_d_over_R = {0.0, 0.5, 1.0};
+  bool ok = true;
+  std::string observed;
+  for (const ProbeResult& p : evaluate(s).probes) {
+    const auto& st = p.E_dx.stats;
+    ok = ok && st && st->count == 32 && st->undefined == 0 && std::isfinite(st->rms) &&
+         st->rms < 1.0 && std::isfinite(st->standard_error);
+    if (st) observed += format("d/R %.1f: E_dx rms %.3f +- %.3f; ", p.d_over_R, st->rms, st->standard_error);
+  }
+  return {ok, observed};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Probes at the wall and at the edge of the support
+
+StabilityOutcome near_wall() {
+  const Scene s;
+  const ProbeResult a = probe(s, 0.0), b = probe(s, 1e-14);
+  const Scalar worst = std::max({rel(b.fluid.exact, a.fluid.exact), rel(b.fluid.discrete, a.fluid.discrete),
+                                 rel(b.boundary.exact, a.boundary.exact),
+                                 rel(b.boundary.discrete, a.boundary.discrete)});
+  return {worst <= 1e-12, format("terms at d/R = 1e-14 differ from d/R = 0 by %.1e relative", worst)};
+}
+
+StabilityOutcome edge_of_support() {
+  const Scene s;  // R/dl = 4, a face centre on the probe line
+  const Scalar delta = 1.0 - 1e-14;
+  const ProbeResult p = probe(s, delta), q = probe(s, 1.0);
+  // One face point inside the chord 2L: E_dl -> dl / (L 256/315) - 1 as delta -> 1, since
+  // W ~ 5 g^4 (1 - s^2)^4 along it (g = 1 - delta, t = L s).
+  const Scalar d = delta * s.kernel.R, R = s.kernel.R;
+  const Scalar L = std::sqrt((R - d) * (R + d));
+  const Scalar asymptote = (1.0 / s.faces.R_over_dl) / (L * 256.0 / 315.0) - 1.0;
+  const Scalar E = value_of(p.E_dl);
+  const Scalar fluid = rel(p.fluid.exact, q.fluid.exact);
+  return {rel(E, asymptote) <= 1e-6 && p.boundary.exact < 0.0 && fluid <= 1e-12 && !q.E_dl.value,
+          format("B %.3e, E_dl %.10g (asymptote %.10g); fluid term within %.1e of d = R; E_dl at "
+                 "d = R: %s",
+                 p.boundary.exact, E, asymptote, fluid, q.E_dl.value ? "a number" : "null")};
+}
+
+StabilityOutcome undefined_relative_errors() {
+  Scene s;
+  s.op = Operator::difference;  // phi = 1 + x: phi_s - phi_i = 0 on the wall at d = 0
+  const ProbeResult p = probe(s, 0.0);
+  Scene t;
+  const ProbeResult q = probe(t, 1.0);  // the boundary term vanishes at d = R
+  const bool ok = !p.E_dl.value && !q.E_dl.value && p.E_dx.value && q.E_dx.value &&
+                  p.boundary.exact == 0.0 && q.boundary.exact == 0.0;
+  return {ok, format("difference form at the wall: E_dl %s; plain form at d = R: E_dl %s",
+                     p.E_dl.value ? "a number" : "null", q.E_dl.value ? "a number" : "null")};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lengths and translations
+
+/// Every length times R: the kernel and the field phi = 1 + x/R (so grad phi scales as 1/R).
+StabilityOutcome scaled(Scalar R) {
+  Scene base, s;
+  s.kernel.R = R;
+  s.field = AffineField{1.0, Vec3Param(1.0 / R, 0.0, 0.0)};
+  // A relative error is compared to 1e-10 of itself plus 1e-14: E_dl = 6e-6 at d = 0.5 is
+  // itself only known to the references' 1e-15 relative accuracy divided by 6e-6.
+  Scalar relative = 0, discr = 0, smooth = 0;
+  auto excess = [](Scalar b, Scalar a) { return std::abs(b - a) / (1e-10 * std::abs(a) + 1e-14); };
+  for (const Scalar d : {0.0, 0.5}) {
+    const ProbeResult a = probe(base, d), b = probe(s, d);
+    relative = std::max({relative, excess(value_of(b.E_dx), value_of(a.E_dx)),
+                         excess(value_of(b.E_dl), value_of(a.E_dl))});
+    discr = std::max(discr, rel(value_of(b.E_discr) * R, value_of(a.E_discr)));  // a gradient
+    smooth = std::max(smooth, std::abs(value_of(b.E_smooth)) * R);  // relative to |grad phi|
+  }
+  return {relative <= 1.0 && discr <= 1e-9 && smooth <= 1e-13,
+          format("E_dx, E_dl differ from R = 1 by %.2f of their bound, E_discr R by %.1e "
+                 "relative; |E_smooth| R %.1e",
+                 relative, discr, smooth)};
+}
+
+StabilityOutcome translated() {
+  Scene base, s;
+  s.origin_along_wall = 1e8;
+  base.probes_d_over_R = s.probes_d_over_R = {0.0, 0.5, 1.0};
+  const SceneResult a = evaluate(base), b = evaluate(s);
+  bool same = true;
+  for (std::size_t i = 0; i < a.probes.size(); ++i) {
+    const ProbeResult &p = a.probes[i], &q = b.probes[i];
+    // Bitwise: no coordinate of size 1e8 is ever formed.
+    same = same && p.fluid.exact == q.fluid.exact && p.fluid.discrete == q.fluid.discrete &&
+           p.boundary.exact == q.boundary.exact && p.boundary.discrete == q.boundary.discrete;
+  }
+  return {same, same ? "every term identical to the untranslated scene" : "terms differ"};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Round-off of a long sum
+
+/// Shewchuk's exact summation (Python's math.fsum): the partials represent the sum exactly.
+class ExactSum {
+ public:
+  void add(Scalar x) {
+    std::size_t i = 0;
+    for (Scalar y : partials_) {
+      if (std::abs(x) < std::abs(y)) std::swap(x, y);
+      const Scalar hi = x + y, lo = y - (hi - x);
+      if (lo != 0.0) partials_[i++] = lo;
+      x = hi;
+    }
+    partials_.resize(i);
+    partials_.push_back(x);
+  }
+  Scalar value() const {
+    Scalar total = 0;
+    for (auto it = partials_.rbegin(); it != partials_.rend(); ++it) total += *it;
+    return total;  // the partials are non-overlapping: this is correctly rounded but for ties
+  }
+
+ private:
+  std::vector<Scalar> partials_;
+};
+
+StabilityOutcome long_sum(Scalar R_over_dx, Scalar c, Scalar d) {
+  Scene s;
+  s.particles.R_over_dx = R_over_dx;
+  s.field = AffineField{c, Vec3Param(1.0, 0.0, 0.0)};
+  const auto lattice = detail::lattice_of(s);
+  const Kernel kernel = detail::kernel_of(s);
+  const auto& w = std::get<WendlandC2>(kernel);
+  const Scalar R = 1.0, dx = lattice.dx;
+  const detail::DiscreteSample engine =
+      detail::fluid_sum_ordered(kernel, s.field, s.op, lattice, d);
+  ExactSum exact;
+  Scalar naive = 0;
+  std::int64_t n = 0;
+  for (std::int64_t i = 0; lattice.x(i) < d + R; ++i) {
+    const Scalar x = lattice.x(i), rx = d - x;
+    if (x <= 0.0 || std::abs(rx) >= R) continue;
+    std::int64_t k0 = 0, k1 = -1;
+    lattice.row_range(std::sqrt((R - rx) * (R + rx)), k0, k1);
+    for (std::int64_t k = k0; k <= k1; ++k) {
+      const Scalar y = lattice.y(k), r = std::sqrt(rx * rx + y * y);
+      if (r >= R) continue;
+      const Scalar term = (c + x) * w.grad_factor(r) * rx * dx * dx;
+      exact.add(term);
+      naive += term;
+      ++n;
+    }
+  }
+  const Scalar ref = exact.value();
+  const Scalar e_engine = rel(engine.value, ref), e_naive = rel(naive, ref);
+  return {n >= 1'000'000 && e_engine <= 1e-13 && e_naive > 1e-13,
+          format("%lld terms: compensated sum within %.1e of the exact sum, a naive loop %.1e",
+                 static_cast<long long>(n), e_engine, e_naive)};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Refusals
+
+template <class Spoil>
+StabilityOutcome refused(Spoil spoil, const std::string& key) {
+  Scene s;
+  spoil(s);
+  try {
+    evaluate(s);
+  } catch (const InvalidScene& e) {
+    return {e.key() == key, std::string("InvalidScene: ") + e.what()};
+  }
+  return {false, "accepted"};
+}
+
+// ---------------------------------------------------------------------------------------------
+
+std::vector<StabilityCase> make_catalogue() {
+  using K = ExpectationKind;
+  std::vector<StabilityCase> c;
+  auto add = [&](std::string name, std::string group, K kind, std::string expectation,
+                 std::function<StabilityOutcome()> run) {
+    c.push_back({std::move(name), std::move(group), kind, std::move(expectation), std::move(run)});
+  };
+  add("exp_layer_1e-3_wall", "stiff", K::value,
+      "phi = exp(-x/lambda), lambda/R = 1e-3, d = 0: (F+B) gamma = int phi' S dx (1D closed form) "
+      "to 1e-10 + estimates; B exact; E_smooth to 1e-10",
+      [] { return exp_layer(1e-3, 0.0); });
+  add("exp_layer_1e-3_mid", "stiff", K::value, "the same layer, d/R = 0.5",
+      [] { return exp_layer(1e-3, 0.5); });
+  add("exp_layer_1e-2_edge", "stiff", K::value, "lambda/R = 1e-2, d/R = 0.9",
+      [] { return exp_layer(1e-2, 0.9); });
+  add("sine_x_kR_100_wall", "stiff", K::value,
+      "phi = sin(kx), kR = 100, d = 0: (F+B) gamma = int phi' S dx to 1e-10 + estimates; E_smooth "
+      "to 1e-12",
+      [] { return sine_x(100.0, 0.0); });
+  add("sine_x_kR_100_mid", "stiff", K::value, "the same sine, d/R = 0.5",
+      [] { return sine_x(100.0, 0.5); });
+  add("cosine_y_kR_100_wall", "stiff", K::value,
+      "phi = cos(ky), kR = 100, d = 0: B gamma = -int cos(kt) W dt to 1e-10; F = -B; E_smooth = 0",
+      [] { return cosine_y(100.0); });
+  add("exp_layer_orders", "stiff", K::order,
+      "lambda/R = 0.1, d = 0: E_dx of order 2 +- 0.3 over R/dx = 32, 64, 128; E_smooth the same "
+      "for every R/dx",
+      exp_layer_orders);
+  add("R_over_dx_1", "ratios", K::value,
+      "R/dx = 1: one particle in the support; the fluid sum is its term to 1e-14",
+      one_particle_per_support);
+  add("R_over_dx_4096", "ratios", K::order,
+      "E_dx of order 2 +- 0.2 over R/dx = 1024, 2048, 4096 and below 1e-6", fine_lattice_order);
+  add("R_over_dl_0.1_no_face", "ratios", K::value,
+      "R/dl = 0.1, faces offset 1/2: no face point in the support, E_dl = 1",
+      [] { return long_faces(0.5, 1.0, 0); });
+  add("R_over_dl_0.1_one_face", "ratios", K::value,
+      "R/dl = 0.1, a face centre at the probe: E_dl = dl W(0) / |grad gamma| - 1 = 14",
+      [] { return long_faces(0.0, 14.0, 1); });
+  add("R_over_dl_1e5", "ratios", K::bound,
+      "R/dl = 1e5: E_dl <= 1e-12 (the round-off floor, not a discretization error)", fine_faces);
+  add("sigma_0.5_dx", "ratios", K::bound,
+      "disorder sigma = 0.5 dx, 32 realizations at d/R = 0, 0.5, 1: every E_dx defined and finite, "
+      "RMS < 1",
+      strong_disorder);
+  add("probe_d_1e-14", "probes", K::value,
+      "d/R = 1e-14: every term within 1e-12 of d = 0", near_wall);
+  add("probe_d_1_minus_1e-14", "probes", K::value,
+      "d/R = 1 - 1e-14: B < 0, E_dl = dl / (L 256/315) - 1 to 1e-6; fluid term within 1e-12 of "
+      "d = R",
+      edge_of_support);
+  add("undefined_relative_errors", "probes", K::value,
+      "a zero reference gives E_dl = null (difference form at the wall, d = R), never NaN",
+      undefined_relative_errors);
+  add("R_1e-8", "lengths", K::value,
+      "R = 1e-8, phi = 1 + x/R: E_dx, E_dl within 1e-10 |E| + 1e-14 of R = 1; E_discr R within 1e-9 (F and B, "
+      "of size 3/R, cancel in it: the plain form's own conditioning); |E_smooth| R <= 1e-13 (its "
+      "reference does not cancel)",
+      [] { return scaled(1e-8); });
+  add("R_1e8", "lengths", K::value, "R = 1e8: the same", [] { return scaled(1e8); });
+  add("translated_1e8", "lengths", K::value,
+      "origin_along_wall = 1e8: every term identical to the untranslated scene", translated);
+  add("long_sum_3e6_terms", "round-off", K::bound,
+      "R/dx = 1024, d = R, phi = 100 + x (3.3e6 terms that cancel): the engine's fluid sum within "
+      "1e-13 of the exact sum of its terms, where a naive loop is not",
+      [] { return long_sum(1024, 100.0, 1.0); });
+  add("exp_overflow_refused", "refusal", K::refusal,
+      "phi = exp(1000 x): InvalidScene \"field\" (|phi| would overflow)", [] {
+        return refused([](Scene& s) { s.field = ExponentialField{1.0, Vec3Param(1e3, 0, 0)}; },
+                       "field");
+      });
+  add("sine_kR_1e4_refused", "refusal", K::refusal,
+      "phi = sin(kx), kR = 1e4: InvalidScene \"field.k\" (too many oscillations to resolve)", [] {
+        return refused([](Scene& s) { s.field = SineField{1.0, Vec3Param(1e4, 0, 0), 0}; },
+                       "field.k");
+      });
+  add("R_over_dx_1e5_refused", "refusal", K::refusal,
+      "R/dx = 1e5: InvalidScene \"particles.R_over_dx\" (above the particle limit)", [] {
+        return refused([](Scene& s) { s.particles.R_over_dx = 1e5; }, "particles.R_over_dx");
+      });
+  add("probe_beyond_support_refused", "refusal", K::refusal,
+      "d/R = 1 + 1e-14: InvalidScene \"probes.d_over_R\"", [] {
+        return refused([](Scene& s) { s.probes_d_over_R = {1.0 + 1e-14}; }, "probes.d_over_R");
+      });
+  add("sigma_above_R_refused", "refusal", K::refusal,
+      "sigma = 1.5 R: InvalidScene \"particles.disorder.sigma\"", [] {
+        return refused([](Scene& s) { s.particles.disorder.sigma = 1.5; },
+                       "particles.disorder.sigma");
+      });
+  add("nan_field_refused", "refusal", K::refusal, "field.c = NaN: InvalidScene \"field.c\"", [] {
+    return refused([](Scene& s) { s.field = AffineField{std::nan(""), Vec3Param(1, 0, 0)}; },
+                   "field.c");
+  });
+  return c;
+}
+
+}  // namespace
+
+const char* to_string(ExpectationKind kind) {
+  switch (kind) {
+    case ExpectationKind::value:
+      return "value";
+    case ExpectationKind::bound:
+      return "bound";
+    case ExpectationKind::order:
+      return "order";
+    case ExpectationKind::refusal:
+      return "refusal";
+  }
+  return "unknown";
+}
+
+const std::vector<StabilityCase>& stability_catalogue() {
+  static const std::vector<StabilityCase> catalogue = make_catalogue();
+  return catalogue;
+}
+
+StabilityResult run_stability_case(const StabilityCase& c) {
+  StabilityResult r{c.name, c.group, c.expectation, c.kind, {}, 0};
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    r.outcome = c.run();
+  } catch (const std::exception& e) {
+    r.outcome = {false, std::string("unexpected exception: ") + e.what()};
+  }
+  r.seconds = std::chrono::duration<Scalar>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+std::vector<StabilityResult> run_stability_catalogue() {
+  std::vector<StabilityResult> results;
+  for (const StabilityCase& c : stability_catalogue()) results.push_back(run_stability_case(c));
+  return results;
+}
+
+}  // namespace sphbim

@@ -1,0 +1,312 @@
+// Stiff fields, round-off of long sums, vanishing denominators and extreme ratios (issue 5):
+// the continuous references against the tests' own 1D integrals of closed forms, their error
+// estimates against the true error, the compensated lattice sum against an exact sum, and a
+// grid of extreme scenes that must each give finite numbers or a named refusal, never a NaN.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "discrete_sums.hpp"
+#include "independent.hpp"
+#include "scene_geometry.hpp"
+#include "sphbim/sphbim.hpp"
+#include "tolerance.hpp"
+
+namespace sphbim::test {
+namespace {
+
+const RefKernel kC2{KernelType::wendland_c2, 1.0, 2};
+
+/// S(s) = int W along a line at distance s: formulas.md's closed form R|grad gamma| up to
+/// 3/4 (the tests' quadrature is poor near 0, where its integrand has a sqrt(r + delta)), the
+/// tests' own quadrature beyond (where the closed form cancels).
+double line_integral(double s) {
+  const double delta = std::abs(s);
+  if (delta >= 1.0) return 0.0;
+  return delta <= 0.75 ? grad_gamma_plane_2d_c2_closed_form(delta) : ref_grad_2d(kC2, delta);
+}
+
+/// int_0^{d+1} phi'(x) S(|x - d|) dx over the given breaks (each panel 32-point Gauss in long
+/// double): gamma times the smoothed gradient of a field of x alone, R = 1.
+template <class Dphi>
+double smoothed_1d(const Dphi& dphi, double d, std::vector<double> breaks) {
+  breaks.push_back(d);
+  breaks.push_back(d + 1.0);
+  std::sort(breaks.begin(), breaks.end());
+  double total = 0;
+  for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
+    if (!(breaks[i + 1] > breaks[i]) || breaks[i + 1] > d + 1.0) continue;
+    total += ref_integrate([&](double x) { return dphi(x) * line_integral(x - d); }, breaks[i],
+                           breaks[i + 1], 32);
+  }
+  return total;
+}
+
+ProbeResult probe(Scene s, double d) {
+  s.probes_d_over_R = {d};
+  return evaluate(s).probes.at(0);
+}
+
+// --- 1. stiff fields ----------------------------------------------------------------------------
+
+struct StiffCase {
+  double lambda_or_k;
+  double d;
+};
+
+class ExponentialLayer : public ::testing::TestWithParam<StiffCase> {};
+
+TEST_P(ExponentialLayer, ReferencesMatchA1DClosedFormWithinTheirEstimates) {
+  const double lambda = GetParam().lambda_or_k, d = GetParam().d;
+  Scene s;
+  s.field = ExponentialField{1.0, Vec3Param(-1.0 / lambda, 0, 0)};
+  const ProbeResult p = probe(s, d);
+  std::vector<double> breaks = {0.0};
+  for (double x = lambda / 4; x < d + 1.0; x *= 2) breaks.push_back(x);  // graded on the layer
+  const double T = smoothed_1d([&](double x) { return -std::exp(-x / lambda) / lambda; }, d, breaks);
+  const double got = (p.fluid.exact + p.boundary.exact) * p.gamma;
+  const double estimate = (p.fluid.exact_error_estimate + p.boundary.exact_error_estimate) * p.gamma;
+  // The issue's promise, and the estimate covers the true error (up to the 1D rule's round-off).
+  EXPECT_WITHIN(got, T, (Tolerance{0, 1e-10}));
+  EXPECT_LE(std::abs(got - T), estimate + 1e-14 * std::abs(T));
+  // phi = 1 on the wall: the boundary term is -S(d), closed form.
+  EXPECT_WITHIN(p.boundary.exact * p.gamma, -line_integral(d), (Tolerance{0, 1e-12}));
+  // E_smooth from its own reference.
+  ASSERT_TRUE(p.E_smooth.value);
+  EXPECT_WITHIN(*p.E_smooth.value, p.exact_gradient - T / p.gamma, (Tolerance{1e-13, 1e-10}));
+}
+
+INSTANTIATE_TEST_SUITE_P(LambdaDownTo1e3, ExponentialLayer,
+                         ::testing::Values(StiffCase{1e-1, 0.0}, StiffCase{1e-2, 0.0},
+                                           StiffCase{1e-3, 0.0}, StiffCase{1e-3, 1e-14},
+                                           StiffCase{1e-3, 0.25}, StiffCase{1e-2, 0.5},
+                                           StiffCase{1e-1, 0.9}));
+
+class Oscillation : public ::testing::TestWithParam<StiffCase> {};
+
+TEST_P(Oscillation, SineAcrossTheWallMatchesA1DClosedForm) {
+  const double k = GetParam().lambda_or_k, d = GetParam().d;
+  Scene s;
+  s.field = SineField{1.0, Vec3Param(k, 0, 0), 0.0};
+  s.outputs = OutputSet{true, false, false, false, true};
+  const ProbeResult p = probe(s, d);
+  std::vector<double> breaks;
+  for (double x = 0; x < d + 1.0; x += 1.0 / k) breaks.push_back(x);
+  const double T = smoothed_1d([&](double x) { return k * std::cos(k * x); }, d, breaks);
+  const double got = (p.fluid.exact + p.boundary.exact) * p.gamma;
+  const double estimate = (p.fluid.exact_error_estimate + p.boundary.exact_error_estimate) * p.gamma;
+  // The smoothed gradient of a fast sine is tiny (T ~ 1e-5 at kR = 100) while the integrands
+  // are O(1): the promise is 1e-10 of T or the reported estimate, which covers the true error.
+  EXPECT_LE(std::abs(got - T), std::max(1e-10 * std::abs(T), estimate)) << "T = " << T;
+  EXPECT_LE(std::abs(got - T), estimate + 1e-14);
+  ASSERT_TRUE(p.E_smooth.value);
+  EXPECT_WITHIN(*p.E_smooth.value, p.exact_gradient - T / p.gamma, (Tolerance{1e-12, 1e-12}));
+}
+
+TEST_P(Oscillation, CosineAlongTheWallHasFEqualMinusBAndB1DClosedForm) {
+  const double k = GetParam().lambda_or_k;
+  Scene s;
+  s.field = SineField{1.0, Vec3Param(0, k, 0), 0.5 * kPi};
+  s.outputs = OutputSet{true, false, false, false, true};
+  const ProbeResult p = probe(s, 0.0);
+  double B = 0;  // -2 int_0^1 cos(k t) W(t) dt, one panel per radian
+  const int n = static_cast<int>(std::ceil(k));
+  for (int i = 0; i < n; ++i) {
+    B -= 2 * ref_integrate([&](double t) { return std::cos(k * t) * kC2.W(t); },
+                           static_cast<double>(i) / n, static_cast<double>(i + 1) / n, 32);
+  }
+  EXPECT_WITHIN(p.boundary.exact * p.gamma, B, (Tolerance{1e-15, 1e-10}));
+  EXPECT_LE(std::abs(p.fluid.exact + p.boundary.exact),
+            p.fluid.exact_error_estimate + p.boundary.exact_error_estimate);
+  ASSERT_TRUE(p.E_smooth.value);
+  EXPECT_EQ(*p.E_smooth.value, 0.0) << "d phi/dx = 0: the smoothed gradient is exactly zero";
+}
+
+INSTANTIATE_TEST_SUITE_P(KRUpTo100, Oscillation,
+                         ::testing::Values(StiffCase{10, 0.0}, StiffCase{100, 0.0},
+                                           StiffCase{100, 0.5}));
+
+TEST(StiffFields, FieldsThatOverflowOrCannotBeResolvedAreRefusedWithTheirKey) {
+  Scene s;
+  s.field = ExponentialField{1.0, Vec3Param(1e3, 0, 0)};  // e^1000 at x = d + R = 1
+  try {
+    validate(s);
+    ADD_FAILURE() << "exp(1000 x) accepted";
+  } catch (const InvalidScene& e) {
+    EXPECT_EQ(e.key(), "field");
+  }
+  s.field = ExponentialField{1.0, Vec3Param(6e2, 0, 0)};  // e^600 = 4e260 > 1e250
+  EXPECT_THROW(validate(s), InvalidScene);
+  s.field = ExponentialField{1.0, Vec3Param(5e2, 0, 0)};  // e^500 = 1.4e217: accepted
+  EXPECT_NO_THROW(validate(s));
+  s.field = SineField{1.0, Vec3Param(0, 1000.5, 0), 0};
+  try {
+    validate(s);
+    ADD_FAILURE() << "kR = 1000.5 accepted";
+  } catch (const InvalidScene& e) {
+    EXPECT_EQ(e.key(), "field.k");
+  }
+  s.field = SineField{1.0, Vec3Param(0, 999, 0), 0};
+  EXPECT_NO_THROW(validate(s));
+}
+
+TEST(Panels, ResolveALayerThatOneRuleCannotSee) {
+  // exp(-x / 1e-6) on [0, 1]: every K15 node of the single panel sees ~0, so it "converges" to
+  // a wrong value; graded panels get 1e-6 (1 - e^-1e6) to round-off.
+  auto f = [](double x) { return std::exp(-x / 1e-6); };
+  const auto one = integrate_adaptive(f, 0.0, 1.0, 1e-13);
+  std::vector<double> breaks = {0.0};
+  for (double x = 1e-6; x < 1.0; x *= 2) breaks.push_back(x);
+  breaks.push_back(1.0);
+  const auto graded = integrate_adaptive_panels(f, breaks, 1e-13);
+  ASSERT_TRUE(graded.converged);
+  EXPECT_WITHIN(graded.value, 1e-6, (Tolerance{0, 1e-13}));
+  EXPECT_GT(std::abs(one.value - 1e-6), 1e-3 * 1e-6) << "the single panel should miss the layer";
+}
+
+// --- 2. round-off -------------------------------------------------------------------------------
+
+/// Shewchuk's exact summation, written again for the tests.
+struct Partials {
+  std::vector<double> p;
+  void add(double x) {
+    std::size_t i = 0;
+    for (double y : p) {
+      if (std::abs(x) < std::abs(y)) std::swap(x, y);
+      const double hi = x + y, lo = y - (hi - x);
+      if (lo != 0.0) p[i++] = lo;
+      x = hi;
+    }
+    p.resize(i);
+    p.push_back(x);
+  }
+  double value() const {
+    long double s = 0;
+    for (const double x : p) s += x;
+    return static_cast<double>(s);
+  }
+};
+
+TEST(RoundOff, CompensatedLatticeSumOfMillionsOfTermsStaysBelow1e13WhereANaiveSumDoesNot) {
+  // Probe at d = R (the whole support), phi = 100 + x: the constant part cancels between the
+  // two halves, so the 3.3e6 terms have a condition number ~ 300.
+  const double c = 100, d = 1.0, dx = 1.0 / 1024;
+  const RefLattice lattice{dx, Vec2(0.5, 0.0)};
+  Partials exact;
+  double naive = 0;
+  long n = 0;
+  for_each_site_in_support(lattice, d, 1.0, [&](const Vec2& x) {
+    const double term = (c + x.x()) * kC2.G(std::hypot(d - x.x(), x.y())) * (d - x.x()) * dx * dx;
+    exact.add(term);
+    naive += term;
+    ++n;
+  });
+  const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
+  const auto engine = detail::fluid_sum_ordered(kernel, AffineField{c, Vec3Param(1, 0, 0)},
+                                                Operator::plain, {dx, Vec2(0.5, 0.0)}, d);
+  const double ref = exact.value();
+  EXPECT_GE(n, 1'000'000);
+  EXPECT_EQ(engine.points, n);
+  EXPECT_LE(relative_difference(engine.value, ref), 1e-13);
+  EXPECT_GT(relative_difference(naive, ref), 1e-13) << "the data must be hard for a naive sum";
+}
+
+TEST(RoundOff, BoundaryReferenceStaysRelativeAsItsValueVanishesAtTheEdgeOfTheSupport) {
+  // B -> 0 like (1 - delta)^4.5; its error estimate must shrink with it (a round-off floor on
+  // the scale of W(0) would swamp it), for the plain and the difference forms.
+  for (const Operator op : {Operator::plain, Operator::difference}) {
+    Scene s;
+    s.op = op;
+    for (int e = 2; e <= 14; e += 2) {
+      const double delta = 1.0 - std::pow(10.0, -e);
+      const ProbeResult p = probe(s, delta);
+      // phi_s = 1 (plain) or phi_s - phi_i = -delta (difference) along the wall.
+      const double weight = op == Operator::plain ? 1.0 : -delta;
+      const double expected = -weight * line_integral(delta);
+      SCOPED_TRACE(std::string(to_string(op)) + ", 1 - d/R = 1e-" + std::to_string(e));
+      EXPECT_WITHIN(p.boundary.exact * p.gamma, expected, (Tolerance{0, 1e-11}));
+      EXPECT_LE(p.boundary.exact_error_estimate, 1e-12 * std::abs(p.boundary.exact));
+      ASSERT_TRUE(p.E_dl.value);
+      EXPECT_TRUE(std::isfinite(*p.E_dl.value));
+    }
+  }
+}
+
+// --- 3. extreme ratios --------------------------------------------------------------------------
+
+/// Every number of a result is finite (an undefined relative error is empty, never NaN).
+::testing::AssertionResult all_finite(const SceneResult& r) {
+  auto bad = [](const ErrorValue& e) {
+    if (e.value && !std::isfinite(*e.value)) return true;
+    if (e.stats && !(std::isfinite(e.stats->mean) && std::isfinite(e.stats->rms) &&
+                     std::isfinite(e.stats->std)))
+      return true;
+    return false;
+  };
+  for (const ProbeResult& p : r.probes) {
+    const double numbers[] = {p.gamma, p.fluid.exact, p.fluid.discrete, p.boundary.exact,
+                              p.boundary.discrete, p.exact_gradient,
+                              p.fluid.exact_error_estimate, p.boundary.exact_error_estimate};
+    for (const double v : numbers)
+      if (!std::isfinite(v)) return ::testing::AssertionFailure() << "d/R " << p.d_over_R;
+    if (bad(p.E_dx) || bad(p.E_dl) || bad(p.E_discr) || bad(p.E_smooth))
+      return ::testing::AssertionFailure() << "an error is not finite at d/R " << p.d_over_R;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(ExtremeScenes, EachGivesFiniteNumbersOrANamedRefusal) {
+  int evaluated = 0, refused = 0;
+  for (const double rdx : {1.0, 3.7, 256.0}) {
+    for (const double rdl : {0.1, 0.37, 1e5}) {
+      for (const double sigma : {0.0, 0.5}) {
+        for (const double R : {1e-8, 1.0, 1e8}) {
+          for (const double origin : {0.0, 1e8}) {
+            Scene s;
+            s.kernel.R = R;
+            s.field = AffineField{1.0, Vec3Param(1.0 / R, 0.3 / R, 0)};
+            s.particles.R_over_dx = rdx;
+            s.particles.disorder = {sigma, SigmaRelativeTo::dx, 7, 3};
+            s.faces.R_over_dl = rdl;
+            s.origin_along_wall = origin;
+            s.probes_d_over_R = {0.0, 1e-14, 0.5, 1.0 - 1e-14, 1.0};
+            SCOPED_TRACE("R/dx " + std::to_string(rdx) + ", R/dl " + std::to_string(rdl) +
+                         ", sigma " + std::to_string(sigma) + " dx, R " + std::to_string(R));
+            try {
+              EXPECT_TRUE(all_finite(evaluate(s)));
+              ++evaluated;
+            } catch (const InvalidScene& e) {
+              EXPECT_FALSE(e.key().empty());
+              ++refused;
+            } catch (const NumericalError& e) {
+              EXPECT_NE(std::string(e.what()), "");
+              ++refused;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(evaluated, 108) << refused << " refused: none of these scenes is out of range";
+}
+
+TEST(ExtremeScenes, StiffFieldsAtEveryExtremeProbeAreFinite) {
+  const Field fields[] = {ExponentialField{1.0, Vec3Param(-1e3, 0, 0)},
+                          ExponentialField{2.0, Vec3Param(-1e3, 5.0, 0)},
+                          SineField{1.0, Vec3Param(100, 0, 0), 0.2},
+                          SineField{1.0, Vec3Param(0, 100, 0), 0.5 * kPi}};
+  for (const Field& f : fields) {
+    for (const Operator op : {Operator::plain, Operator::difference}) {
+      Scene s;
+      s.field = f;
+      s.op = op;
+      s.probes_d_over_R = {0.0, 1e-14, 0.5, 1.0 - 1e-14, 1.0};
+      EXPECT_TRUE(all_finite(evaluate(s))) << field_type_name(f) << ", " << to_string(op);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sphbim::test
