@@ -11,7 +11,8 @@ add_executable(sphbim
   main.cpp
   table1_command.cpp
   eval_command.cpp
-  sweep_command.cpp)
+  sweep_command.cpp
+  stability_command.cpp)
 target_link_libraries(sphbim PRIVATE sphbim::cli_core sphbim::report sphbim::warnings)
 
 # `sphbim sweep --out FILE.db` writes the service's SQLite schema.
