@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <stdexcept>
 #include <string_view>
 #include <unordered_set>
 #include <utility>
@@ -34,6 +35,39 @@ SweepState derive_state(const StateCounts& c, std::int64_t attempts) {
   if (c.failed > 0) return SweepState::failed;
   return SweepState::done;
 }
+
+/// Point indices of one sweep, for one statement over all of them (`idx IN json_each(?)`).
+struct IndexSet {
+  std::int64_t sweep_id = 0;
+  std::vector<std::int64_t> indices;
+
+  std::string json() const {
+    std::string text = "[";
+    for (std::size_t i = 0; i < indices.size(); ++i) {
+      if (i > 0) text += ',';
+      text += std::to_string(indices[i]);
+    }
+    return text += ']';
+  }
+  /// The statement just run over this set changed each of its points: anything else is a
+  /// bug, and the transaction rolls back.
+  void expect_changed(Connection& db) const {
+    if (db.changes() != static_cast<std::int64_t>(indices.size())) {
+      throw std::logic_error("a set update of sweep " + std::to_string(sweep_id) + " changed " +
+                             std::to_string(db.changes()) + " of " +
+                             std::to_string(indices.size()) + " points");
+    }
+  }
+};
+
+/// IndexSets per sweep, in the order the sweeps first appear.
+struct IndexSets {
+  std::vector<IndexSet> sets;
+  void add(std::int64_t sweep_id, std::int64_t index) {
+    if (sets.empty() || sets.back().sweep_id != sweep_id) sets.push_back({sweep_id, {}});
+    sets.back().indices.push_back(index);
+  }
+};
 
 void require_sweep(Connection& db, std::int64_t sweep_id) {
   Statement exists(db, "SELECT 1 FROM sweeps WHERE id = ?1");
@@ -352,8 +386,8 @@ std::vector<Claim> Store::claim_batch(const std::string& worker, int max_points)
 int Store::claim_some(Connection& db, const std::string& worker, int want,
                       std::vector<Claim>& claims, int& reused, CountChanges& counts) {
   struct Candidate {
-    std::int64_t rowid = 0, sweep_id = 0, index = 0, attempts = 0;
-    std::string hash;
+    std::int64_t sweep_id = 0, index = 0, attempts = 0;
+    std::string hash, scene;
     bool force = false, has_result = false;
   };
   // 1. The next queued points, oldest sweep first, whose hash nobody is computing now. All
@@ -361,34 +395,30 @@ int Store::claim_some(Connection& db, const std::string& worker, int want,
   std::vector<Candidate> candidates;
   {
     Statement next(db,
-                   "SELECT p.rowid, p.sweep_id, p.idx, p.hash, s.force,"
-                   " EXISTS (SELECT 1 FROM results r WHERE r.hash = p.hash), p.attempts"
-                   " FROM points p JOIN sweeps s ON s.id = p.sweep_id"
+                   "SELECT p.sweep_id, p.idx, p.hash, s.force,"
+                   " EXISTS (SELECT 1 FROM results r WHERE r.hash = p.hash), p.attempts,"
+                   " sc.scene FROM points p JOIN sweeps s ON s.id = p.sweep_id"
+                   " JOIN scenes sc ON sc.hash = p.hash"
                    " WHERE p.state = 'queued' AND NOT EXISTS (SELECT 1 FROM points q"
                    "   WHERE q.hash = p.hash AND q.state = 'running')"
                    " ORDER BY p.sweep_id, p.idx LIMIT ?1");
     next.bind(1, want);
     while (next.step()) {
-      candidates.push_back({next.int64(0), next.int64(1), next.int64(2), next.int64(6),
-                            next.text(3), next.int64(4) != 0, next.int64(5) != 0});
+      candidates.push_back({next.int64(0), next.int64(1), next.int64(5), next.text(2), next.text(6),
+                            next.int64(3) != 0, next.int64(4) != 0});
     }
   }
   // 2. A point whose result exists is done on the way (reused); the others are claimed, each
-  //    hash once: a twin later in the batch stays queued and reuses this one's result.
-  Statement reuse(db,
-                  "UPDATE points SET state = 'done', reused = 1, finished_at = ?2"
-                  " WHERE rowid = ?1");
-  Statement take(db,
-                 "UPDATE points SET state = 'running', worker = ?2, claim_token = ?3,"
-                 " claimed_at = ?4, attempts = ?5, reason = NULL WHERE rowid = ?1");
-  Statement scene(db, "SELECT scene FROM scenes WHERE hash = ?1");
+  //    hash once: a twin later in the batch stays queued and reuses this one's result. All
+  //    claims of one call share a token: it only has to differ between claims of a point.
   const double now = unix_now();
+  const std::int64_t token = ++next_token_;
   std::unordered_set<std::string_view> taken;
-  for (const Candidate& c : candidates) {
+  IndexSets reuse_sets, take_sets;
+  for (Candidate& c : candidates) {
     if (c.has_result && !c.force) {
       // Computed meanwhile by another sweep (or an earlier point of this one).
-      reuse.bind(1, c.rowid).bind(2, now).run();
-      reuse.reset();
+      reuse_sets.add(c.sweep_id, c.index);
       ++reused;
       CountChanges::Delta& d = counts[c.sweep_id];
       --d.queued;
@@ -397,18 +427,32 @@ int Store::claim_some(Connection& db, const std::string& worker, int want,
       continue;
     }
     if (!taken.insert(c.hash).second) continue;
-    Claim claim{c.sweep_id, c.index, c.hash, {}, ++next_token_, c.attempts + 1};
-    take.bind(1, c.rowid).bind(2, worker).bind(3, claim.token).bind(4, now);
-    take.bind(5, claim.attempts).run();
-    take.reset();
+    take_sets.add(c.sweep_id, c.index);
     CountChanges::Delta& d = counts[c.sweep_id];
     --d.queued;
     ++d.running;
     ++d.attempted;
-    scene.bind(1, claim.hash).step();
-    claim.scene = scene.text(0);
-    scene.reset();
-    claims.push_back(std::move(claim));
+    claims.push_back({c.sweep_id, c.index, c.hash, std::move(c.scene), token, c.attempts + 1});
+  }
+  // 3. One UPDATE per sweep and kind for the whole set (a statement per point cost twice as
+  //    much); every point in a set was read queued in this transaction, so each one changes.
+  Statement reuse(db,
+                  "UPDATE points SET state = 'done', reused = 1, finished_at = ?2"
+                  " WHERE sweep_id = ?1 AND idx IN (SELECT value FROM json_each(?3))");
+  Statement take(db,
+                 "UPDATE points SET state = 'running', worker = ?2, claim_token = ?3,"
+                 " claimed_at = ?4, attempts = attempts + 1, reason = NULL"
+                 " WHERE sweep_id = ?1 AND idx IN (SELECT value FROM json_each(?5))");
+  for (const IndexSet& set : reuse_sets.sets) {
+    reuse.bind(1, set.sweep_id).bind(2, now).bind(3, set.json()).run();
+    reuse.reset();
+    set.expect_changed(db);
+  }
+  for (const IndexSet& set : take_sets.sets) {
+    take.bind(1, set.sweep_id).bind(2, worker).bind(3, token).bind(4, now);
+    take.bind(5, set.json()).run();
+    take.reset();
+    set.expect_changed(db);
   }
   return static_cast<int>(candidates.size());
 }
@@ -426,11 +470,18 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
   Connection& db = *writer_;
   ImmediateTransaction tx(db, Durability::relaxed);
   const double now = unix_now();
-  // Each completion lands only if its point is still running under this very claim.
-  Statement finish(db,
-                   "UPDATE points SET state = ?4, finished_at = ?5, claim_token = NULL,"
-                   " reason = ?6 WHERE sweep_id = ?1 AND idx = ?2 AND state = 'running'"
-                   " AND claim_token = ?3");
+  // Each completion lands only if its point is still running under this very claim. A
+  // failure is one UPDATE; the successes are one UPDATE per run of completions of one sweep
+  // and one claim token (a claim_batch), which returns the points that landed.
+  Statement fail_one(db,
+                     "UPDATE points SET state = 'failed', finished_at = ?4, claim_token = NULL,"
+                     " reason = ?5 WHERE sweep_id = ?1 AND idx = ?2 AND state = 'running'"
+                     " AND claim_token = ?3");
+  Statement finish_set(db,
+                       "UPDATE points SET state = 'done', finished_at = ?3, claim_token = NULL,"
+                       " reason = NULL WHERE sweep_id = ?1 AND claim_token = ?2"
+                       " AND state = 'running' AND idx IN (SELECT value FROM json_each(?4))"
+                       " RETURNING idx");
   // The sweep's engine version is its points' (their hashes include it), so a result is
   // stored without reading its scene row back.
   Statement sweep(db, "SELECT force, engine_version FROM sweeps WHERE id = ?1");
@@ -445,36 +496,52 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
                  " VALUES (?1, ?5, ?2, ?3, ?4) ON CONFLICT (hash) DO NOTHING");
   std::int64_t landed = 0;
   CountChanges counts;
-  std::int64_t sweep_of = -1;  // the sweep whose `force` and engine version are below
-  bool forced = false;
-  std::string engine_version;
   for (const Completion& c : completions) {
-    finish.bind(1, c.claim.sweep_id).bind(2, c.claim.index).bind(3, c.claim.token);
-    finish.bind(4, c.result ? "done" : "failed").bind(5, now);
-    if (c.result) {
-      finish.bind_null(6);
-    } else {
-      finish.bind(6, c.reason);
-    }
-    finish.run();
-    finish.reset();
+    if (c.result) continue;
+    fail_one.bind(1, c.claim.sweep_id).bind(2, c.claim.index).bind(3, c.claim.token);
+    fail_one.bind(4, now).bind(5, c.reason).run();
+    fail_one.reset();
     if (db.changes() != 1) continue;
     ++landed;
     CountChanges::Delta& d = counts[c.claim.sweep_id];
     --d.running;
-    ++(c.result ? d.done : d.failed);
-    if (!c.result) continue;
-    if (c.claim.sweep_id != sweep_of) {
-      sweep.bind(1, c.claim.sweep_id).step();
-      forced = sweep.int64(0) != 0;
-      engine_version = sweep.text(1);
-      sweep.reset();
-      sweep_of = c.claim.sweep_id;
+    ++d.failed;
+  }
+  std::unordered_set<std::int64_t> finished;  // of the run below, not yet given a result
+  for (std::size_t begin = 0; begin < completions.size();) {
+    const Claim& first = completions[begin].claim;
+    std::size_t end = begin;
+    IndexSet set{first.sweep_id, {}};
+    for (; end < completions.size() && completions[end].claim.sweep_id == first.sweep_id &&
+           completions[end].claim.token == first.token;
+         ++end) {
+      if (completions[end].result) set.indices.push_back(completions[end].claim.index);
     }
+    if (set.indices.empty()) {
+      begin = end;
+      continue;
+    }
+    finished.clear();
+    finish_set.bind(1, set.sweep_id).bind(2, first.token).bind(3, now).bind(4, set.json());
+    while (finish_set.step()) finished.insert(finish_set.int64(0));
+    finish_set.reset();
+    sweep.bind(1, set.sweep_id).step();
+    const bool forced = sweep.int64(0) != 0;
+    const std::string engine_version = sweep.text(1);
+    sweep.reset();
     Statement& store = forced ? replace : keep;
-    store.bind(1, c.claim.hash).bind(2, *c.result).bind(3, now).bind(4, c.seconds);
-    store.bind(5, engine_version).run();
-    store.reset();
+    for (std::size_t i = begin; i < end; ++i) {
+      const Completion& c = completions[i];
+      if (!c.result || finished.erase(c.claim.index) == 0) continue;
+      ++landed;
+      CountChanges::Delta& d = counts[c.claim.sweep_id];
+      --d.running;
+      ++d.done;
+      store.bind(1, c.claim.hash).bind(2, *c.result).bind(3, now).bind(4, c.seconds);
+      store.bind(5, engine_version).run();
+      store.reset();
+    }
+    begin = end;
   }
   counts.apply(db);
   tx.commit();

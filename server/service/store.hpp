@@ -88,7 +88,8 @@ struct SweepStatus {
   std::optional<double> points_per_second;
 };
 
-/// A point handed to a worker. `token` proves the claim is still its own at completion.
+/// A point handed to a worker. `token` proves the claim is still its own at completion; the
+/// claims made together share one (it only has to differ between claims of one point).
 struct Claim {
   std::int64_t sweep_id = 0;
   std::int64_t index = 0;
