@@ -26,6 +26,9 @@ constexpr double kThroughputWindowSeconds = 60.0;
 constexpr std::int64_t kThroughputSample = 256;
 /// Reused points marked done inside one claim transaction before it commits and starts over.
 constexpr int kReusePerTransaction = 512;
+/// Rows of one multi-row INSERT of a submission (4 parameters each at most: well below
+/// SQLite's limit of 32766).
+constexpr int kRowsPerInsert = 64;
 
 SweepState derive_state(const StateCounts& c, std::int64_t attempts) {
   if (c.queued + c.running > 0) {
@@ -274,35 +277,48 @@ CreateOutcome Store::create_sweep(const NewSweep& sweep) {
     insert.step();
     sweep_id = insert.int64(0);
   }
-  Statement scene(db,
-                  "INSERT INTO scenes (hash, engine_version, scene) VALUES (?1, ?2, ?3)"
-                  " ON CONFLICT (hash) DO NOTHING");
-  // A point whose hash already has a result is born done (reused), unless the sweep forces.
-  // Looked up by its own statement: an INSERT ... RETURNING would open and close a temporary
-  // table per point.
-  Statement has_result(db, "SELECT 1 FROM results WHERE hash = ?1");
-  Statement point(db,
-                  "INSERT INTO points (sweep_id, idx, hash, parameters, state, reused,"
-                  " finished_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+  // 1. Scenes and points, kRowsPerInsert rows per statement: a statement per row cost as
+  //    much again as the rows themselves. Every point is born queued.
+  const auto& points = sweep.points;
+  const auto insert_rows = [&](const std::string& head, const std::string& row,
+                               const std::string& tail, int columns, auto bind_row) {
+    const std::size_t full = points.size() / kRowsPerInsert * kRowsPerInsert;
+    std::string many = head + row;
+    for (int r = 1; r < kRowsPerInsert; ++r) many += "," + row;
+    Statement chunk(db, many + tail);
+    for (std::size_t first = 0; first < full; first += kRowsPerInsert) {
+      for (int r = 0; r < kRowsPerInsert; ++r) {
+        bind_row(chunk, r * columns, points[first + static_cast<std::size_t>(r)]);
+      }
+      chunk.run();
+      chunk.reset();
+    }
+    Statement one(db, head + row + tail);
+    for (std::size_t i = full; i < points.size(); ++i) {
+      bind_row(one, 0, points[i]);
+      one.run();
+      one.reset();
+    }
+  };
+  insert_rows("INSERT INTO scenes (hash, engine_version, scene) VALUES ", "(?, ?, ?)",
+              " ON CONFLICT (hash) DO NOTHING", 3, [&](Statement& st, int at, const NewPoint& p) {
+                st.bind(at + 1, p.hash).bind(at + 2, sweep.engine_version).bind(at + 3, p.scene);
+              });
+  insert_rows("INSERT INTO points (sweep_id, idx, hash, parameters, state) VALUES ",
+              "(?, ?, ?, ?, 'queued')", "", 4, [&](Statement& st, int at, const NewPoint& p) {
+                st.bind(at + 1, sweep_id).bind(at + 2, p.index).bind(at + 3, p.hash);
+                st.bind(at + 4, p.parameters);
+              });
+  // 2. A point whose hash already has a result is done at once (reused), unless the sweep
+  //    forces.
   std::int64_t reused = 0;
-  for (const NewPoint& p : sweep.points) {
-    scene.bind(1, p.hash).bind(2, sweep.engine_version).bind(3, p.scene).run();
-    scene.reset();
-    bool done = false;
-    if (!sweep.force) {
-      done = has_result.bind(1, p.hash).step();
-      has_result.reset();
-    }
-    point.bind(1, sweep_id).bind(2, p.index).bind(3, p.hash).bind(4, p.parameters);
-    point.bind(5, done ? "done" : "queued").bind(6, done ? 1 : 0);
-    if (done) {
-      point.bind(7, now);
-    } else {
-      point.bind_null(7);
-    }
-    point.run();
-    point.reset();
-    reused += done ? 1 : 0;
+  if (!sweep.force) {
+    Statement reuse(db,
+                    "UPDATE points SET state = 'done', reused = 1, finished_at = ?2"
+                    " WHERE sweep_id = ?1 AND state = 'queued'"
+                    " AND EXISTS (SELECT 1 FROM results r WHERE r.hash = points.hash)");
+    reuse.bind(1, sweep_id).bind(2, now).run();
+    reused = db.changes();
   }
   CountChanges counts;
   CountChanges::Delta& d = counts[sweep_id];
