@@ -153,8 +153,8 @@ DROP TRIGGER points_counted_delete;
 // having cost a delete and an insert in every index that holds the state or finished_at:
 //  - points_reused served the counts before migration 2; nothing reads it since;
 //  - points_by_state and points_by_hash go: cancel reads points_queued, retry and the
-//    points listing read the primary key, and the two queries by hash only ever want running
-//    points (a twin being computed, recovery), which a partial index of running points holds;
+//    points listing read the primary key; the store keeps the hashes of the running points
+//    in memory (a twin waits for them), and recovery at startup scans the table once;
 //  - points_finished only holds finished points: a queued point is in no index but the
 //    primary key and points_queued.
 constexpr std::string_view kMigration4 = R"sql(
@@ -162,7 +162,6 @@ DROP INDEX points_reused;
 DROP INDEX points_by_state;
 DROP INDEX points_by_hash;
 DROP INDEX points_finished;
-CREATE INDEX points_running  ON points (hash) WHERE state = 'running';
 CREATE INDEX points_finished ON points (sweep_id, finished_at) WHERE finished_at IS NOT NULL;
 )sql";
 

@@ -163,6 +163,10 @@ Store::Store(std::string path, StoreOptions options) : path_(std::move(path)), o
   checkpointer_ =
       std::make_unique<Connection>(path_, OpenMode::read_write_create, options_.busy_timeout_ms);
   sqlite3_wal_hook(writer_->handle(), &Store::on_wal_commit, this);
+  {
+    Statement running(*writer_, "SELECT hash FROM points WHERE state = 'running'");
+    while (running.step()) running_hashes_.insert(running.text(0));
+  }
   checkpoint_thread_ = std::thread([this] { checkpoint_loop(); });
   // Claim tokens only need to differ between claims of one point; a random start keeps them
   // distinct across restarts too.
@@ -359,6 +363,7 @@ std::int64_t Store::recover() {
   }
   counts.apply(db);
   tx.commit();
+  running_hashes_.clear();  // nothing is running any more
   return requeued;
 }
 
@@ -388,26 +393,30 @@ std::vector<Claim> Store::claim_batch(const std::string& worker, int max_points)
     bool exhausted = false;
     int reused = 0;
     CountChanges counts;
+    QueueCursor cursor;
+    std::unordered_set<std::string> taken;
     while (!exhausted && static_cast<int>(claims.size()) < max_points &&
            reused < kReusePerTransaction) {
       const int want = max_points - static_cast<int>(claims.size());
-      exhausted = claim_some(db, worker, want, claims, reused, counts) < want;
+      exhausted = claim_some(db, worker, want, claims, reused, counts, cursor, taken) < want;
     }
     counts.apply(db);
     tx.commit();
+    running_hashes_.merge(taken);
     if (exhausted || !claims.empty()) return claims;
   }
 }
 
 int Store::claim_some(Connection& db, const std::string& worker, int want,
-                      std::vector<Claim>& claims, int& reused, CountChanges& counts) {
+                      std::vector<Claim>& claims, int& reused, CountChanges& counts,
+                      QueueCursor& cursor, std::unordered_set<std::string>& taken) {
   struct Candidate {
     std::int64_t sweep_id = 0, index = 0, attempts = 0;
     std::string hash, scene;
     bool force = false, has_result = false;
   };
-  // 1. The next queued points, oldest sweep first, whose hash nobody is computing now. All
-  //    are read before any changes: the query scans the rows the updates change.
+  // 1. The next queued points, oldest sweep first, after those looked at already. All are
+  //    read before any changes: the query scans the rows the updates change.
   std::vector<Candidate> candidates;
   {
     Statement next(db,
@@ -415,21 +424,21 @@ int Store::claim_some(Connection& db, const std::string& worker, int want,
                    " EXISTS (SELECT 1 FROM results r WHERE r.hash = p.hash), p.attempts,"
                    " sc.scene FROM points p JOIN sweeps s ON s.id = p.sweep_id"
                    " JOIN scenes sc ON sc.hash = p.hash"
-                   " WHERE p.state = 'queued' AND NOT EXISTS (SELECT 1 FROM points q"
-                   "   WHERE q.hash = p.hash AND q.state = 'running')"
+                   " WHERE p.state = 'queued' AND (p.sweep_id, p.idx) > (?2, ?3)"
                    " ORDER BY p.sweep_id, p.idx LIMIT ?1");
-    next.bind(1, want);
+    next.bind(1, want).bind(2, cursor.sweep_id).bind(3, cursor.index);
     while (next.step()) {
       candidates.push_back({next.int64(0), next.int64(1), next.int64(5), next.text(2), next.text(6),
                             next.int64(3) != 0, next.int64(4) != 0});
     }
   }
+  if (!candidates.empty()) cursor = {candidates.back().sweep_id, candidates.back().index};
   // 2. A point whose result exists is done on the way (reused); the others are claimed, each
-  //    hash once: a twin later in the batch stays queued and reuses this one's result. All
-  //    claims of one call share a token: it only has to differ between claims of a point.
+  //    hash once: a twin of a running point (or of one claimed earlier in this transaction)
+  //    stays queued and reuses that result. All claims of one call share a token: it only has
+  //    to differ between claims of a point.
   const double now = unix_now();
   const std::int64_t token = ++next_token_;
-  std::unordered_set<std::string_view> taken;
   IndexSets reuse_sets, take_sets;
   for (Candidate& c : candidates) {
     if (c.has_result && !c.force) {
@@ -442,7 +451,7 @@ int Store::claim_some(Connection& db, const std::string& worker, int want,
       ++d.reused;
       continue;
     }
-    if (!taken.insert(c.hash).second) continue;
+    if (running_hashes_.contains(c.hash) || !taken.insert(c.hash).second) continue;
     take_sets.add(c.sweep_id, c.index);
     CountChanges::Delta& d = counts[c.sweep_id];
     --d.queued;
@@ -512,6 +521,7 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
                  " VALUES (?1, ?5, ?2, ?3, ?4) ON CONFLICT (hash) DO NOTHING");
   std::int64_t landed = 0;
   CountChanges counts;
+  std::vector<const std::string*> ended;  // hashes no longer running once this commits
   for (const Completion& c : completions) {
     if (c.result) continue;
     fail_one.bind(1, c.claim.sweep_id).bind(2, c.claim.index).bind(3, c.claim.token);
@@ -519,6 +529,7 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
     fail_one.reset();
     if (db.changes() != 1) continue;
     ++landed;
+    ended.push_back(&c.claim.hash);
     CountChanges::Delta& d = counts[c.claim.sweep_id];
     --d.running;
     ++d.failed;
@@ -550,6 +561,7 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
       const Completion& c = completions[i];
       if (!c.result || finished.erase(c.claim.index) == 0) continue;
       ++landed;
+      ended.push_back(&c.claim.hash);
       CountChanges::Delta& d = counts[c.claim.sweep_id];
       --d.running;
       ++d.done;
@@ -561,6 +573,7 @@ std::int64_t Store::complete_batch(const std::vector<Completion>& completions) {
   }
   counts.apply(db);
   tx.commit();
+  for (const std::string* hash : ended) running_hashes_.erase(*hash);
   return landed;
 }
 
@@ -574,10 +587,12 @@ void Store::release(const std::vector<Claim>& claims) {
                     " claimed_at = NULL, attempts = attempts - 1 WHERE sweep_id = ?1"
                     " AND idx = ?2 AND state = 'running' AND claim_token = ?3");
   CountChanges counts;
+  std::vector<const std::string*> ended;  // hashes no longer running once this commits
   for (const Claim& c : claims) {
     release.bind(1, c.sweep_id).bind(2, c.index).bind(3, c.token).run();
     release.reset();
     if (db.changes() != 1) continue;
+    ended.push_back(&c.hash);
     CountChanges::Delta& d = counts[c.sweep_id];
     --d.running;
     ++d.queued;
@@ -585,6 +600,7 @@ void Store::release(const std::vector<Claim>& claims) {
   }
   counts.apply(db);
   tx.commit();
+  for (const std::string* hash : ended) running_hashes_.erase(*hash);
 }
 
 std::int64_t Store::record(std::int64_t sweep_id, const std::vector<DirectOutcome>& outcomes) {

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <unordered_set>
 #include <vector>
 
 #include "service/sqlite.hpp"
@@ -239,12 +240,17 @@ class Store {
   template <class F>
   auto with_reader(F&& f);
   SweepStatus read_status(Connection& db, std::int64_t sweep_id);
-  /// One step of claim_batch inside its transaction: looks at up to `want` queued points,
-  /// claims or reuses them. Returns the number looked at (fewer than `want`: queue dry).
-  /// The state changes it makes (claims and reuses) are added to `counts`, per sweep.
+  /// Where a claim transaction has looked at the queue so far (sweep id, index).
+  struct QueueCursor {
+    std::int64_t sweep_id = 0, index = -1;
+  };
+  /// One step of claim_batch inside its transaction: looks at up to `want` queued points
+  /// after `cursor`, claims or reuses them, and moves `cursor` past them. Returns the number
+  /// looked at (fewer than `want`: queue dry). The state changes it makes (claims and reuses)
+  /// are added to `counts`, per sweep; the hashes it claims to `taken`.
   int claim_some(Connection& db, const std::string& worker, int want, std::vector<Claim>& claims,
-                 int& reused, CountChanges& counts);
-
+                 int& reused, CountChanges& counts, QueueCursor& cursor,
+                 std::unordered_set<std::string>& taken);
   /// The checkpointer thread: waits for the writer's commits to grow the WAL past
   /// `checkpoint_pages`, then runs a PASSIVE checkpoint on its own connection, which copies
   /// pages while the writer goes on committing.
@@ -261,6 +267,12 @@ class Store {
   std::thread checkpoint_thread_;
   std::mutex writer_mutex_;
   std::unique_ptr<Connection> writer_;
+  /// The hashes of the points running now, kept with the writer (under writer_mutex_, changed
+  /// only after the transaction that changes the points commits): a queued point whose hash is
+  /// running waits, to reuse that result. An index of running points by hash cost a random
+  /// insert and delete per point. Another process claiming from the same file is not seen:
+  /// a twin may then be computed twice, and the first result stands.
+  std::unordered_set<std::string> running_hashes_;
   std::mutex readers_mutex_;
   std::vector<std::unique_ptr<Connection>> idle_readers_;
   std::int64_t next_token_ = 0;

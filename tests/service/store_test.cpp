@@ -385,6 +385,36 @@ TEST(Store, ClaimsTakeEachHashOncePerBatchAndReuseTheRest) {
   expect_counts_match_the_points(store, id);
 }
 
+TEST(Store, ATwinOfARunningPointWaitsForItsResultAlsoAfterAReopen) {
+  TempDir dir;
+  NewSweep sweep = make_sweep(3);
+  sweep.points[2].hash = sweep.points[0].hash;
+  std::int64_t id = 0;
+  Claim first;
+  {
+    Store store(dir.file("a.db"));
+    id = store.create_sweep(sweep).sweep_id;
+    const auto batch = store.claim_batch("w", 1);
+    ASSERT_EQ(batch.size(), 1u);
+    first = batch[0];
+    ASSERT_EQ(first.index, 0);
+    // Point 1 is claimed; point 2 (the twin of the running point 0) is not, in a later claim.
+    const auto next = store.claim_batch("w", 5);
+    ASSERT_EQ(next.size(), 1u);
+    EXPECT_EQ(next[0].index, 1);
+    store.complete(next[0], "{}", 0);
+  }
+  // Another Store on the file (no recovery): point 0 is still running, its twin still waits.
+  Store store(dir.file("a.db"));
+  EXPECT_TRUE(store.claim_batch("w", 5).empty());
+  EXPECT_TRUE(store.complete(first, "{}", 0));
+  EXPECT_TRUE(store.claim_batch("w", 5).empty());  // the twin is done on the way, reused
+  const auto status = store.sweep(id);
+  EXPECT_EQ(status->counts.done, 3);
+  EXPECT_EQ(status->reused, 1);
+  expect_counts_match_the_points(store, id);
+}
+
 TEST(Connection, StatementsOfTheSameTextReuseAPreparedOneAndMayOverlap) {
   TempDir dir;
   Connection db(dir.file("c.db"), OpenMode::read_write_create);
