@@ -8,6 +8,7 @@ target_link_libraries(test_server_io PRIVATE sphbim::io GTest::gtest_main sphbim
 gtest_discover_tests(test_server_io)
 
 add_executable(test_server_cli cli_test.cpp)
+target_sources(test_server_cli PRIVATE stability_cli_test.cpp)
 target_link_libraries(test_server_cli PRIVATE sphbim::io GTest::gtest_main sphbim::warnings)
 target_compile_definitions(test_server_cli PRIVATE SPHBIM_BINARY="$<TARGET_FILE:sphbim>")
 add_dependencies(test_server_cli sphbim)
