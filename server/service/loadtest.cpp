@@ -5,7 +5,7 @@
 //
 // 1. throughput: a 10 000-point sweep through the service (POST to last point done), against
 //    the same spec run in-process by `sphbim sweep`, and the ratio;
-// 2. under load: while both workers compute a large sweep, `connections` closed-loop clients
+// 2. under load: while both workers compute large sweeps, `connections` closed-loop clients
 //    submit small sweeps (submissions/s, POST p50/p99) and then read GET /v1/sweeps/{id}
 //    (requests/s, p50/p99). Bounded: each client has one request in flight.
 
@@ -150,9 +150,13 @@ int main(int argc, char** argv) {
               10000 / cli_seconds, cli_seconds);
   std::printf("  ratio    %8.2f  (service / cli)\n", cli_seconds / service_seconds);
 
-  // 2. Under load: a large sweep keeps both workers busy meanwhile.
-  const std::int64_t big = submit(c, grid_spec(2.005, 8.005, 300));
-  while (status(c, big).at("counts").at("running").get<int>() == 0) {
+  // 2. Under load: large sweeps keep both workers busy meanwhile (three of 90 000 points, the
+  //    server's default limit per sweep: one lasts about as long as the POST phase).
+  std::int64_t big = 0;
+  for (int k = 0; k < 3; ++k) {
+    big = submit(c, grid_spec(2.005 + 0.001 * k, 8.005 + 0.001 * k, 300));
+  }
+  while (status(c, big - 2).at("counts").at("running").get<int>() == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   std::atomic<int> next{0};
@@ -177,15 +181,21 @@ int main(int argc, char** argv) {
   const Json after = status(c, big);
   const auto p = percentiles(posts);
   const auto g = percentiles(gets);
-  std::printf("under load (%d clients, workers computing a %lld-point sweep):\n", connections,
-              static_cast<long long>(after.at("total").get<std::int64_t>()));
+  std::printf("under load (%d clients, workers computing three sweeps of %lld points):\n",
+              connections, static_cast<long long>(after.at("total").get<std::int64_t>()));
   std::printf("  POST /v1/sweeps      %8.1f submissions/s  p50 %.2f ms  p99 %.2f ms  (%zu)\n",
               static_cast<double>(p.count) / submit_seconds, p.p50 * 1e3, p.p99 * 1e3, p.count);
   std::printf("  GET /v1/sweeps/{id}  %8.1f requests/s     p50 %.2f ms  p99 %.2f ms  (%zu)\n",
               static_cast<double>(g.count) / get_elapsed, g.p50 * 1e3, g.p99 * 1e3, g.count);
-  std::printf("  workers still computing at the end: %s (%s, %.0f%% done)\n",
-              terminal(after) ? "no" : "yes", after.at("state").get<std::string>().c_str(),
-              100 * after.at("progress").get<double>());
+  std::int64_t load_done = 0, load_total = 0;
+  for (std::int64_t id_k = big - 2; id_k <= big; ++id_k) {
+    const Json s = status(c, id_k);
+    load_done += s.at("counts").at("done").get<std::int64_t>();
+    load_total += s.at("total").get<std::int64_t>();
+  }
+  std::printf("  workers still computing at the end: %s (%lld of %lld load points done)\n",
+              load_done < load_total ? "yes" : "no", static_cast<long long>(load_done),
+              static_cast<long long>(load_total));
   process.stop(SIGTERM, std::chrono::seconds(30));
   std::filesystem::remove_all(dir);
   return 0;
