@@ -779,14 +779,17 @@ Page<SweepStatus> Store::sweeps(std::optional<SweepState> state, std::optional<s
     Page<SweepStatus> page;
     Statement ids(db, "SELECT id FROM sweeps WHERE id <= ?1 ORDER BY id DESC");
     ids.bind(1, cursor.value_or(INT64_MAX));
+    // A state is derived from the counts on each sweep's row, so the filter reads them; the
+    // cursor is the next sweep that matches, and a page is empty only at the end.
     while (ids.step()) {
       const std::int64_t id = ids.int64(0);
+      SweepStatus status = read_status(db, id);
+      if (state && status.state != *state) continue;
       if (static_cast<std::int64_t>(page.rows.size()) == limit) {
-        page.next_cursor = id;  // with a state filter the next page may turn out empty
+        page.next_cursor = id;
         break;
       }
-      SweepStatus status = read_status(db, id);
-      if (!state || status.state == *state) page.rows.push_back(std::move(status));
+      page.rows.push_back(std::move(status));
     }
     return page;
   });

@@ -274,6 +274,17 @@ TEST(Store, SweepListIsNewestFirstWithStateFilterAndCursor) {
   const auto cancelled = store.sweeps(SweepState::cancelled, std::nullopt, 10);
   ASSERT_EQ(cancelled.rows.size(), 1u);
   EXPECT_EQ(cancelled.rows[0].id, 2);
+  // With a filter, the cursor is the next matching sweep: no empty page before the end.
+  store.cancel(4);
+  auto first = store.sweeps(SweepState::cancelled, std::nullopt, 1);
+  ASSERT_EQ(first.rows.size(), 1u);
+  EXPECT_EQ(first.rows[0].id, 4);
+  ASSERT_TRUE(first.next_cursor);
+  EXPECT_EQ(*first.next_cursor, 2);
+  const auto last = store.sweeps(SweepState::cancelled, first.next_cursor, 1);
+  ASSERT_EQ(last.rows.size(), 1u);
+  EXPECT_EQ(last.rows[0].id, 2);
+  EXPECT_FALSE(last.next_cursor);
 }
 
 TEST(Store, KeptCountsFollowEveryWritePath) {
