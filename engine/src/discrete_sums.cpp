@@ -54,6 +54,61 @@ DiscreteSample fluid_ordered(const K& kernel, const F& field, const LatticeGeome
   return {total.value() * lattice.dx * lattice.dx, count};
 }
 
+/// Sites of layers [m_first, m_last] of one line strictly inside the support (rxy2 = rx^2 + y^2):
+/// as for the rows of a column, only the two end layers can sit on its edge.
+std::int64_t layers_inside(const LatticeGeometry& lattice, std::int64_t m_first,
+                           std::int64_t m_last, Scalar rxy2, Scalar R) {
+  if (m_last < m_first) return 0;
+  auto inside = [&](std::int64_t m) {
+    const Scalar z = lattice.z(m);
+    return rxy2 + z * z < R * R;
+  };
+  std::int64_t n = m_last - m_first + 1;
+  if (!inside(m_first)) --n;
+  if (m_last != m_first && !inside(m_last)) --n;
+  return n;
+}
+
+/// 3D: column by column (x = const), row by row (y = const) with the exact range of layers in
+/// the support, each line summed in SIMD lanes, the lines with compensation (R/dx = 128:
+/// 4.4e6 particles in 2.6e4 lines). Nothing is stored: the sites are streamed.
+template <class K, class F, class C>
+DiscreteSample fluid_ordered_3d(const K& kernel, const F& field, const LatticeGeometry& lattice,
+                                Scalar d) {
+  const Scalar R = kernel.support_radius();
+  const Scalar phi_i = field.value(d, 0.0, 0.0);
+  std::int64_t i_first = 0, i_last = -1, count = 0;
+  lattice.column_range(d, d, R, i_first, i_last);
+  CompensatedSum<Scalar> total;
+  for (std::int64_t i = i_first; i <= i_last; ++i) {
+    const Scalar x = lattice.x(i);
+    const Scalar rx = d - x;  // (x_i - x_j) . e_x
+    if (std::abs(rx) >= R) continue;
+    const Scalar disk2 = (R - rx) * (R + rx);  // squared radius of the column's disk, exact near R
+    std::int64_t k_first = 0, k_last = -1;
+    lattice.row_range(std::sqrt(disk2), k_first, k_last);
+    for (std::int64_t k = k_first; k <= k_last; ++k) {
+      const Scalar y = lattice.y(k);
+      const Scalar rest2 = disk2 - y * y;
+      if (!(rest2 > 0.0)) continue;  // a row on the disk's edge holds no site inside
+      std::int64_t m_first = 0, m_last = -1;
+      lattice.layer_range(std::sqrt(rest2), m_first, m_last);
+      const Scalar rxy2 = rx * rx + y * y;
+      const std::int64_t layers = m_last - m_first + 1;
+      Scalar line = 0;
+#pragma omp simd reduction(+ : line)
+      for (std::int64_t n = 0; n < layers; ++n) {
+        const Scalar z = lattice.z(m_first + n);
+        line += C::apply(field.value(x, y, z), phi_i) * kernel.grad_factor(std::sqrt(rxy2 + z * z));
+      }
+      total.add(line * rx);
+      count += layers_inside(lattice, m_first, m_last, rxy2, R);
+    }
+  }
+  const Scalar dx = lattice.dx;
+  return {total.value() * dx * dx * dx, count};
+}
+
 template <class K, class F, class C>
 void fluid_disordered(const K& kernel, const F& field, const LatticeGeometry& lattice,
                       const std::vector<Scalar>& d, DisorderDraw draw, int realizations,
@@ -138,13 +193,64 @@ DiscreteSample boundary(const K& kernel, const F& field, const FaceGeometry& fac
   return {-total.value(), count};  // n_s = -e_x
 }
 
+/// Face range [first, last] whose faces (side dl, centres (k + offset) dl) reach |t| < half_width.
+void face_range(const FaceGeometry& faces, Scalar half_width, std::int64_t& first,
+                std::int64_t& last) {
+  const Scalar half = 0.5 * faces.dl;
+  first = static_cast<std::int64_t>(std::floor((-half_width - half) / faces.dl - faces.offset));
+  last = static_cast<std::int64_t>(std::ceil((half_width + half) / faces.dl - faces.offset));
+}
+
+/// 3D: square faces of side dl on the wall, k x k Gauss-Legendre points each (weights
+/// (dl/2)^2 w_a w_b), only those in the disk of radius L = sqrt(R^2 - d^2) where the wall cuts
+/// the support; each line of points (y fixed) summed plainly, the lines with compensation.
+template <class K, class F, class C>
+DiscreteSample boundary_3d(const K& kernel, const F& field, const FaceGeometry& faces, Scalar d) {
+  const Scalar R = kernel.support_radius();
+  if (d >= R) return {0.0, 0};
+  const Scalar phi_i = field.value(d, 0.0, 0.0);
+  const Scalar L2 = (R - d) * (R + d), d2 = d * d, R2 = R * R;
+  const GaussRule rule = gauss_legendre(faces.points_per_face);
+  const Scalar half = 0.5 * faces.dl;
+  std::int64_t k_first = 0, k_last = -1;
+  face_range(faces, std::sqrt(L2), k_first, k_last);
+  CompensatedSum<Scalar> total;
+  std::int64_t count = 0;
+  for (std::int64_t k = k_first; k <= k_last; ++k) {
+    const Scalar centre_y = (static_cast<Scalar>(k) + faces.offset) * faces.dl;
+    for (std::size_t a = 0; a < rule.nodes.size(); ++a) {
+      const Scalar y = centre_y + half * rule.nodes[a];
+      const Scalar rest2 = L2 - y * y;
+      if (!(rest2 > 0.0)) continue;
+      std::int64_t m_first = 0, m_last = -1;
+      face_range(faces, std::sqrt(rest2), m_first, m_last);
+      Scalar line = 0;
+      for (std::int64_t m = m_first; m <= m_last; ++m) {
+        const Scalar centre_z = (static_cast<Scalar>(m) + faces.offset) * faces.dl;
+        for (std::size_t b = 0; b < rule.nodes.size(); ++b) {
+          const Scalar z = centre_z + half * rule.nodes[b];
+          const Scalar r2 = d2 + y * y + z * z;
+          if (r2 >= R2) continue;
+          line +=
+              C::apply(field.value(0.0, y, z), phi_i) * kernel.W(std::sqrt(r2)) * rule.weights[b];
+          ++count;
+        }
+      }
+      total.add(line * rule.weights[a]);
+    }
+  }
+  return {-total.value() * half * half, count};  // n_s = -e_x
+}
+
 }  // namespace
 
 DiscreteSample fluid_sum_ordered(const Kernel& kernel, const Field& field, Operator op,
                                  const LatticeGeometry& lattice, Scalar d) {
   return dispatch(kernel, field, op, [&](const auto& k, const auto& f, auto c) {
-    return fluid_ordered<std::decay_t<decltype(k)>, std::decay_t<decltype(f)>, decltype(c)>(
-        k, f, lattice, d);
+    using K = std::decay_t<decltype(k)>;
+    using Fd = std::decay_t<decltype(f)>;
+    if (k.dimension() == 3) return fluid_ordered_3d<K, Fd, decltype(c)>(k, f, lattice, d);
+    return fluid_ordered<K, Fd, decltype(c)>(k, f, lattice, d);
   });
 }
 
@@ -152,6 +258,8 @@ void fluid_sums_disordered(const Kernel& kernel, const Field& field, Operator op
                            const LatticeGeometry& lattice, const std::vector<Scalar>& d,
                            DisorderDraw draw, int realizations, ParticleCloud& cloud,
                            std::vector<DiscreteSample>& out, std::int64_t& particles_generated) {
+  if (lattice.dimension != 2)
+    throw InvalidScene("particles.disorder.sigma", "disorder is two-dimensional only");
   dispatch(kernel, field, op, [&](const auto& k, const auto& f, auto c) {
     fluid_disordered<std::decay_t<decltype(k)>, std::decay_t<decltype(f)>, decltype(c)>(
         k, f, lattice, d, draw, realizations, cloud, out, particles_generated);
@@ -161,8 +269,10 @@ void fluid_sums_disordered(const Kernel& kernel, const Field& field, Operator op
 DiscreteSample boundary_sum(const Kernel& kernel, const Field& field, Operator op,
                             const FaceGeometry& faces, Scalar d) {
   return dispatch(kernel, field, op, [&](const auto& k, const auto& f, auto c) {
-    return boundary<std::decay_t<decltype(k)>, std::decay_t<decltype(f)>, decltype(c)>(k, f, faces,
-                                                                                       d);
+    using K = std::decay_t<decltype(k)>;
+    using Fd = std::decay_t<decltype(f)>;
+    if (k.dimension() == 3) return boundary_3d<K, Fd, decltype(c)>(k, f, faces, d);
+    return boundary<K, Fd, decltype(c)>(k, f, faces, d);
   });
 }
 

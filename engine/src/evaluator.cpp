@@ -51,7 +51,7 @@ class TermKey {
   }
 
  private:
-  std::array<std::uint64_t, 32> words_{};  // the largest key (quadratic field, disorder) has 26
+  std::array<std::uint64_t, 32> words_{};  // the largest key (quadratic field, disorder) has 27
   std::size_t size_ = 0;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 // The particle lattice of a planar-wall scene, generated only where the kernel supports of
-// the probes reach. Coordinates are in the probe frame: wall at x = 0, probe line at y = 0;
-// sites at ((i + ox) dx, (k + oy) dx). Disorder displaces each site by sigma * N(0, 1) per
+// the probes reach. Coordinates are in the probe frame: wall at x = 0, probe line at y = 0
+// (and z = 0 in 3D); sites at ((i + ox) dx, (k + oy) dx) in 2D, ((i + ox) dx, (k + oy) dx,
+// (m + oz) dx) in 3D. Disorder displaces each site by sigma * N(0, 1) per
 // coordinate from a counter-based generator keyed by (seed, realization, i, k), so a site's
 // displacement does not depend on which other sites were generated: every probe sees the same
 // realization, and the same scene and seed give the same bits.
@@ -17,7 +18,8 @@ namespace sphbim::detail {
 
 struct LatticeGeometry {
   Scalar dx = 1;
-  Vec2 offset = Vec2(0.5, 0.0);
+  Vec3 offset = Vec3(0.5, 0.0, 0.0);
+  int dimension = 2;
 
   /// Index range [first, last] of columns whose sites lie in (0, x_max) and within `reach`
   /// of [x_lo, x_hi]; empty when first > last.
@@ -36,6 +38,12 @@ struct LatticeGeometry {
   void row_range(Scalar half_height, std::int64_t& first, std::int64_t& last) const {
     first = static_cast<std::int64_t>(std::ceil(-half_height / dx - offset.y()));
     last = static_cast<std::int64_t>(std::floor(half_height / dx - offset.y()));
+  }
+  Scalar z(std::int64_t m) const { return (static_cast<Scalar>(m) + offset.z()) * dx; }
+  /// 3D: layer range covering |z| < half_depth, as row_range does for y.
+  void layer_range(Scalar half_depth, std::int64_t& first, std::int64_t& last) const {
+    first = static_cast<std::int64_t>(std::ceil(-half_depth / dx - offset.z()));
+    last = static_cast<std::int64_t>(std::floor(half_depth / dx - offset.z()));
   }
 };
 
@@ -135,7 +143,7 @@ struct DisorderDraw {
 void generate_cloud(const LatticeGeometry& lattice, Scalar R, Scalar d_lo, Scalar d_hi,
                     const DisorderDraw& draw, ParticleCloud& cloud);
 
-/// Number of lattice sites strictly inside the support of the probe at (d, 0).
+/// Number of lattice sites strictly inside the support of the probe at (d, 0) ((d, 0, 0) in 3D).
 std::int64_t count_sites_in_support(const LatticeGeometry& lattice, Scalar R, Scalar d);
 
 /// Upper bound of the sites generate_cloud would visit, to refuse a scene before any work.

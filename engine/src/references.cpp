@@ -113,6 +113,9 @@ struct PolarOptions {
   Scalar radial_floor = 0;   ///< absolute round-off floor of one radial integral
   Scalar data_noise = 0;     ///< error of one ray from the rounding of phi_i (in the estimate)
   bool project_on_x = true;  ///< weigh each ray by e_x (a vector integrand's x component)
+  /// A 3D integral reduced to the meridian plane: its integrand carries |sin theta|, whose
+  /// kink at theta = 0 gets a panel break.
+  bool axial = false;
 };
 
 /// int_Omega f dx' = int dtheta int_0^{r_max(theta)} g(r, e_theta) dr, where `radial(r, e)`
@@ -162,9 +165,15 @@ ReferenceValue polar_integral(const F& field, Scalar R, Scalar d, const Radial& 
     if (!(limits[s + 1] > limits[s])) continue;
     if (s != 1 && d == 0.0) continue;  // at the wall the cut rays have zero length
     add_angular_panels(limits[s], limits[s + 1], kR, oscillates, features, breaks[s]);
+    if (options.axial && s == 1) {
+      breaks[s].push_back(0.0);
+      std::sort(breaks[s].begin(), breaks[s].end());
+      breaks[s].erase(std::unique(breaks[s].begin(), breaks[s].end()), breaks[s].end());
+    }
     // 1. The scale: int |integrand| over the region, to a few digits.
-    scale += integrate_adaptive_panels([&](Scalar theta) { return ray(theta, 1e-6, options.radial_floor).second; },
-                                       breaks[s], 1e-3, 0.0, kMaxIntervals)
+    scale += integrate_adaptive_panels(
+                 [&](Scalar theta) { return ray(theta, 1e-6, options.radial_floor).second; },
+                 breaks[s], 1e-3, 0.0, kMaxIntervals)
                  .value;
     angle += limits[s + 1] - limits[s];
   }
@@ -262,17 +271,150 @@ ReferenceValue boundary(const K& kernel, const F& field, Scalar d) {
   return {-L * total, L * error};  // n_out = -e_x
 }
 
+// ---------------------------------------------------------------------------------------------
+// 3D: the integrals are taken about the wall normal through the probe (the x axis). A point
+// x' = (X, s cos psi, s sin psi); the mean over psi of phi (and of d phi/dx) is in closed form
+// for every field, so each 3D integral becomes a 2D one over the meridian half plane:
+//   int f dV = 2 pi int int fbar(X, s) s dX ds,   and the probe's polar coordinates
+//   int_0^pi dtheta 2 pi sin theta ...  = int_{-pi}^{pi} dtheta pi |sin theta| ...
+// Means over the circle (b = |k_perp| = |(k_y, k_z)|; J0, I0 the Bessel functions):
+//   affine      c + g_x X                     (g_y y + g_z z averages to zero)
+//   quadratic   c + g_x X + H_xx X^2/2 + (H_yy + H_zz) s^2/4
+//   sine        A sin(k_x X + p) J0(b s)      exponential  A exp(k_x X) I0(b s)
+
+/// J0 or I0 of b s, 1 at b s = 0 without calling the special function.
+Scalar bessel_j0(Scalar x) {
+  return x == 0.0 ? 1.0 : std::cyl_bessel_j(0.0, x);
+}
+Scalar bessel_i0(Scalar x) {
+  return x == 0.0 ? 1.0 : std::cyl_bessel_i(0.0, x);
+}
+template <class V>
+Scalar transverse_norm(const V& k) {
+  return std::hypot(k[1], k[2]);
+}
+
+Scalar axial_mean(const AffineField& f, Scalar X, Scalar) {
+  return f.c + f.g[0] * X;
+}
+Scalar axial_mean(const QuadraticField& f, Scalar X, Scalar s) {
+  return f.c + f.g[0] * X + 0.5 * f.H(0, 0) * X * X + 0.25 * (f.H(1, 1) + f.H(2, 2)) * s * s;
+}
+Scalar axial_mean(const SineField& f, Scalar X, Scalar s) {
+  return f.A * std::sin(f.k[0] * X + f.p) * bessel_j0(transverse_norm(f.k) * s);
+}
+Scalar axial_mean(const ExponentialField& f, Scalar X, Scalar s) {
+  return f.A * std::exp(f.k[0] * X) * bessel_i0(transverse_norm(f.k) * s);
+}
+
+/// The same means of d phi / dx (an affine field's smoothed gradient is in closed form).
+Scalar axial_mean_dx(const QuadraticField& f, Scalar X, Scalar) {
+  return f.g[0] + f.H(0, 0) * X;
+}
+Scalar axial_mean_dx(const SineField& f, Scalar X, Scalar s) {
+  return f.A * f.k[0] * std::cos(f.k[0] * X + f.p) * bessel_j0(transverse_norm(f.k) * s);
+}
+Scalar axial_mean_dx(const ExponentialField& f, Scalar X, Scalar s) {
+  return f.A * f.k[0] * std::exp(f.k[0] * X) * bessel_i0(transverse_norm(f.k) * s);
+}
+
+/// The field the initial panels see in the meridian plane: k = (k_x, |k_perp|), which is how
+/// fast the mean varies along X and s (J0 oscillates, I0 grows like exp, at rate |k_perp|).
+template <class F>
+F meridian(const F& f) {
+  return f;
+}
+SineField meridian(SineField f) {
+  f.k = Vec3Param(f.k[0], transverse_norm(f.k), 0.0);
+  return f;
+}
+ExponentialField meridian(ExponentialField f) {
+  f.k = Vec3Param(f.k[0], transverse_norm(f.k), 0.0);
+  return f;
+}
+
+template <class K, class F, class C>
+ReferenceValue fluid_3d(const K& kernel, const F& field, Scalar d) {
+  const Scalar R = kernel.support_radius();
+  const Scalar phi_i = field.value(Vec3(d, 0.0, 0.0));
+  PolarOptions options;
+  options.axial = true;
+  if constexpr (C::uses_phi_i) {
+    // The round-off floor of phi_j - phi_i, as in 2D, on the scale pi |phi_i| int |W'| r^3 dr.
+    const Scalar radial_moment =
+        kPi *
+        integrate_adaptive([&](Scalar r) { return std::abs(kernel.grad_factor(r)) * r * r * r; },
+                           0.0, R, kReferenceTolerance)
+            .value;
+    options.radial_floor = kReferenceTolerance * std::abs(phi_i) * radial_moment;
+    options.data_noise = 4.0 * kEpsilon * std::abs(phi_i) * radial_moment;
+  }
+  auto radial = [&](Scalar r, const Vec2& e) {
+    const Scalar s = r * std::abs(e.y());
+    return -kPi * C::apply(axial_mean(field, d + r * e.x(), s), phi_i) * kernel.grad_factor(r) * r *
+           r * s;
+  };
+  return polar_integral(meridian(field), R, d, radial, options, "fluid reference");
+}
+
+template <class K, class F>
+ReferenceValue total_3d(const K& kernel, const F& field, Scalar d) {
+  auto radial = [&](Scalar r, const Vec2& e) {
+    const Scalar s = r * std::abs(e.y());
+    return kPi * kernel.W(r) * axial_mean_dx(field, d + r * e.x(), s) * r * s;
+  };
+  PolarOptions options;
+  options.project_on_x = false;
+  options.axial = true;
+  return polar_integral(meridian(field), kernel.support_radius(), d, radial, options,
+                        "smoothed gradient");
+}
+
+// -2 pi L^2 int_0^1 c(phibar(0, L s), phi_i) W(sqrt(d^2 + L^2 s^2)) s ds over the disk of radius
+// L = sqrt(R^2 - d^2) where the wall cuts the support, with the gap formed as in 2D.
+template <class K, class F, class C>
+ReferenceValue boundary_3d(const K& kernel, const F& field, Scalar d) {
+  const Scalar R = kernel.support_radius();
+  if (d >= R) return {0.0, 0.0};
+  const Scalar phi_i = field.value(Vec3(d, 0.0, 0.0));
+  const Scalar delta = d / R;
+  const Scalar lambda2 = ((R - d) / R) * ((R + d) / R), L = R * std::sqrt(lambda2);
+  auto integrand = [&](Scalar s) {
+    const Scalar rho = std::sqrt(delta * delta + lambda2 * s * s);
+    const Scalar W = kernel.norm() * K::w_of_gap(lambda2 * (1.0 - s) * (1.0 + s) / (1.0 + rho));
+    return C::apply(axial_mean(field, 0.0, L * s), phi_i) * W * s;
+  };
+  const Scalar floor = C::uses_phi_i ? kReferenceTolerance * std::abs(phi_i) * kernel.W(d) : 0.0;
+  LineVariation along = variation(meridian(field), Vec2(0.0, 1.0));
+  along.rate *= L;  // in units of s
+  std::vector<Scalar> breaks;
+  add_line_panels(0.0, 1.0, along, breaks);
+  const auto res =
+      integrate_adaptive_panels(integrand, breaks, kReferenceTolerance, floor, kMaxIntervals);
+  if (!res.converged) throw NumericalError("boundary reference: quadrature did not converge");
+  // The rounding of phi_i itself enters every phi_s - phi_i: no quadrature removes it.
+  const Scalar noise = C::uses_phi_i ? 8.0 * kEpsilon * std::abs(phi_i) * kernel.W(d) : 0.0;
+  const Scalar area = 2.0 * kPi * L * L;
+  return {-area * res.value, area * (res.error_estimate + noise)};  // n_out = -e_x
+}
+
 }  // namespace
 
 ReferenceValue fluid_reference(const Kernel& kernel, const Field& field, Operator op, Scalar d) {
   return dispatch(kernel, field, op, [&](const auto& k, const auto& f, auto c) {
-    return fluid<std::decay_t<decltype(k)>, std::decay_t<decltype(f)>, decltype(c)>(k, f, d);
+    using K = std::decay_t<decltype(k)>;
+    using Fd = std::decay_t<decltype(f)>;
+    if (k.dimension() == 3) return fluid_3d<K, Fd, decltype(c)>(k, f, d);
+    return fluid<K, Fd, decltype(c)>(k, f, d);
   });
 }
 
 ReferenceValue boundary_reference(const Kernel& kernel, const Field& field, Operator op, Scalar d) {
   return dispatch(kernel, field, op, [&](const auto& k, const auto& f, auto c) {
-    return boundary<std::decay_t<decltype(k)>, std::decay_t<decltype(f)>, decltype(c)>(k, f, d);
+    using K = std::decay_t<decltype(k)>;
+    using Fd = std::decay_t<decltype(f)>;
+    if (k.dimension() == 3) return boundary_3d<K, Fd, decltype(c)>(k, f, d);
+    return boundary<K, Fd, decltype(c)>(k, f, d);
   });
 }
 
@@ -285,7 +427,7 @@ ReferenceValue smoothed_gradient_reference(const Kernel& kernel, const Field& fi
           const Scalar R = k.support_radius();
           return {f.g[0] * plane_wall_factor(kernel, std::min(d / R, 1.0)).gamma, 0.0};
         } else {
-          return total(k, f, d);
+          return k.dimension() == 3 ? total_3d(k, f, d) : total(k, f, d);
         }
       },
       kernel, field);

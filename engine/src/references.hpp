@@ -1,5 +1,7 @@
 #pragma once
-// Continuous references of the planar-wall scene at a probe (d, 0), not divided by gamma:
+// Continuous references of the planar-wall scene at a probe (d, 0) (or (d, 0, 0) in 3D, where
+// the integrals are reduced to the meridian plane by the closed-form mean of the field about
+// the wall normal through the probe), not divided by gamma:
 //   fluid:    int_Omega  c(phi(x'), phi_i) grad_x W(x - x') dx'
 //   boundary: int_dOmega c(phi(x'), phi_i) W(x - x') n_out dGamma
 //   smoothed: int_Omega  W(x - x') grad phi(x') dx'   (= fluid + boundary)

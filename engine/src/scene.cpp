@@ -49,10 +49,13 @@ void validate_field(const Field& field) {
 void validate_particles(const Scene& s, const Limits& limits) {
   const auto& p = s.particles;
   require_positive(p.R_over_dx, "particles.R_over_dx");
-  require_finite_all(p.offset, "particles.offset");
+  require_finite_all(p.offset.head(s.dimension), "particles.offset");
   const auto& dis = p.disorder;
   require_finite(dis.sigma, "particles.disorder.sigma");
   if (dis.sigma < 0.0) throw InvalidScene("particles.disorder.sigma", "must be >= 0");
+  if (s.dimension == 3 && dis.sigma > 0.0)
+    throw InvalidScene("particles.disorder.sigma",
+                       "disorder is not supported in 3D by this engine version (use sigma = 0)");
   if (detail::sigma_absolute(s) > s.kernel.R)
     throw InvalidScene("particles.disorder.sigma", "must not exceed the support radius R");
   if (dis.realizations < 1) throw InvalidScene("particles.disorder.realizations", "must be >= 1");
@@ -77,30 +80,33 @@ void validate_faces(const Scene& s, const Limits& limits) {
   require_finite(f.offset, "faces.offset");
   if (f.points_per_face < 1 || f.points_per_face > 64)
     throw InvalidScene("faces.points_per_face", "must be between 1 and 64");
-  const Scalar points = (2.0 * f.R_over_dl + 2.0) * f.points_per_face;
+  // Face points within reach of the probe: a chord of 2R in 2D, a disk of radius R in 3D.
+  const Scalar per_side = (2.0 * f.R_over_dl + 2.0) * f.points_per_face;
+  const Scalar points = s.dimension == 3 ? per_side * per_side : per_side;
   if (points > static_cast<Scalar>(limits.max_faces))
     throw InvalidScene("faces.R_over_dl",
                        "needs more faces than the limit of " + std::to_string(limits.max_faces));
 }
 
-/// log of a bound of |phi| over the box [0, x_max] x [-y_max, y_max] the sums reach.
-Scalar log_field_bound(const Field& field, Scalar x_max, Scalar y_max) {
+/// log of a bound of |phi| over the box [0, x_max] x [-y_max, y_max] (x [-y_max, y_max] in 3D)
+/// the sums reach; b holds the box's half extents (0 for the z of a 2D scene).
+Scalar log_field_bound(const Field& field, Scalar x_max, Scalar y_max, int dimension) {
+  const Vec3 extent(x_max, y_max, dimension == 3 ? y_max : 0.0);
   struct Bound {
-    Scalar x, y;
+    Vec3 b;
     Scalar operator()(const AffineField& f) const {
-      return std::log(std::abs(f.c) + std::abs(f.g[0]) * x + std::abs(f.g[1]) * y);
+      return std::log(std::abs(f.c) + f.g.cwiseAbs().dot(b));
     }
     Scalar operator()(const QuadraticField& f) const {
-      return std::log(std::abs(f.c) + std::abs(f.g[0]) * x + std::abs(f.g[1]) * y +
-                      0.5 * (std::abs(f.H(0, 0)) * x * x + 2.0 * std::abs(f.H(0, 1)) * x * y +
-                             std::abs(f.H(1, 1)) * y * y));
+      return std::log(std::abs(f.c) + f.g.cwiseAbs().dot(b) + 0.5 * b.dot(f.H.cwiseAbs() * b));
     }
     Scalar operator()(const SineField& f) const { return std::log(std::abs(f.A)); }
     Scalar operator()(const ExponentialField& f) const {  // in logs: exp(k.x) may overflow
-      return std::log(std::abs(f.A)) + std::max(0.0, f.k[0] * x) + std::abs(f.k[1]) * y;
+      return std::log(std::abs(f.A)) + std::max(0.0, f.k[0] * b[0]) + std::abs(f.k[1]) * b[1] +
+             std::abs(f.k[2]) * b[2];
     }
   };
-  return std::visit(Bound{x_max, y_max}, field);
+  return std::visit(Bound{extent}, field);
 }
 
 /// The field must stay finite where the sums reach, and a sine must be resolvable.
@@ -108,15 +114,16 @@ void validate_field_range(const Scene& s) {
   const Scalar R = s.kernel.R;
   const Scalar margin = detail::kDisorderReachInSigmas * detail::sigma_absolute(s);
   const Scalar d_max = *std::max_element(s.probes_d_over_R.begin(), s.probes_d_over_R.end()) * R;
-  const Scalar log_bound = log_field_bound(s.field, d_max + R + margin, R + margin);
+  const Scalar log_bound = log_field_bound(s.field, d_max + R + margin, R + margin, s.dimension);
   if (!(log_bound <= std::log(kMaxFieldMagnitude))) {
-    throw InvalidScene("field", "|phi| reaches about 1e" +
-                                    std::to_string(static_cast<long long>(log_bound / std::log(10.0))) +
-                                    " within the kernel supports, above the limit of 1e250 (the "
-                                    "sums would overflow)");
+    throw InvalidScene("field",
+                       "|phi| reaches about 1e" +
+                           std::to_string(static_cast<long long>(log_bound / std::log(10.0))) +
+                           " within the kernel supports, above the limit of 1e250 (the "
+                           "sums would overflow)");
   }
   if (const auto* sine = std::get_if<SineField>(&s.field)) {
-    const Scalar kR = sine->k.head<2>().norm() * R;
+    const Scalar kR = sine->k.head(s.dimension).norm() * R;
     if (kR > kMaxOscillationKR)
       throw InvalidScene("field.k", "|k| R = " + std::to_string(kR) + " exceeds " +
                                         std::to_string(static_cast<int>(kMaxOscillationKR)) +
@@ -127,8 +134,7 @@ void validate_field_range(const Scene& s) {
 }  // namespace
 
 void validate(const Scene& s, const Limits& limits) {
-  if (s.dimension != 2)
-    throw InvalidScene("dimension", "only 2 is supported by this engine version");
+  if (s.dimension != 2 && s.dimension != 3) throw InvalidScene("dimension", "must be 2 or 3");
   if (s.wall != WallType::plane) throw InvalidScene("wall.type", "only \"plane\" is supported");
   require_positive(s.kernel.R, "kernel.R");
   require_finite(s.origin_along_wall, "origin_along_wall");

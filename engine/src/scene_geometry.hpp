@@ -15,11 +15,11 @@ inline Scalar particle_spacing(const Scene& s) {
 }
 
 inline LatticeGeometry lattice_of(const Scene& s) {
-  return {particle_spacing(s), s.particles.offset};
+  return {particle_spacing(s), s.particles.offset, s.dimension};
 }
 
 inline FaceGeometry faces_of(const Scene& s) {
-  return {s.kernel.R / s.faces.R_over_dl, s.faces.offset, s.faces.points_per_face};
+  return {s.kernel.R / s.faces.R_over_dl, s.faces.offset, s.faces.points_per_face, s.dimension};
 }
 
 /// Absolute standard deviation of the displacement.

@@ -192,13 +192,13 @@ DisorderSpec read_disorder(const Json& value, const std::string& path) {
   return d;
 }
 
-ParticleSpec read_particles(const Json& value, const std::string& path) {
+ParticleSpec read_particles(const Json& value, const std::string& path, int dim) {
   const ObjectReader r(value, path, {"R_over_dx", "offset", "disorder"});
   ParticleSpec p;
   r.optional("R_over_dx",
              [&](const Json& v, const std::string& k) { p.R_over_dx = read_number(v, k); });
   r.optional("offset", [&](const Json& v, const std::string& k) {
-    p.offset = read_vector(v, k, 2).head<2>();
+    p.offset = read_vector(v, k, dim);  // (ox, oy) in 2D, (ox, oy, oz) in 3D
   });
   r.optional("disorder",
              [&](const Json& v, const std::string& k) { p.disorder = read_disorder(v, k); });
@@ -345,8 +345,9 @@ Scene scene_from_json(const Json& j, const Limits& limits) {
   r.optional("wall", [&](const Json& v, const std::string& k) { s.wall = read_wall(v, k); });
   r.optional("field",
              [&](const Json& v, const std::string& k) { s.field = read_field(v, k, s.dimension); });
-  r.optional("particles",
-             [&](const Json& v, const std::string& k) { s.particles = read_particles(v, k); });
+  r.optional("particles", [&](const Json& v, const std::string& k) {
+    s.particles = read_particles(v, k, s.dimension);
+  });
   r.optional("faces", [&](const Json& v, const std::string& k) { s.faces = read_faces(v, k); });
   r.optional("operator",
              [&](const Json& v, const std::string& k) { s.op = read_name(v, k, kOperatorNames); });
@@ -376,7 +377,7 @@ Json scene_to_json(const Scene& s) {
       {"field", field_json(s.field, s.dimension)},
       {"particles",
        {{"R_over_dx", s.particles.R_over_dx},
-        {"offset", {s.particles.offset.x(), s.particles.offset.y()}},
+        {"offset", vector_json(s.particles.offset, s.dimension)},
         {"disorder",
          {{"sigma", d.sigma},
           {"relative_to", name_of(d.relative_to, kRelativeToNames)},

@@ -37,7 +37,7 @@ Scene scene_of(const SumCase& c) {
   scene.field = c.field;
   scene.op = c.op;
   scene.particles.R_over_dx = c.R_over_dx;
-  scene.particles.offset = c.lattice_offset;
+  scene.particles.offset.head<2>() = c.lattice_offset;
   scene.faces.R_over_dl = c.R_over_dl;
   scene.faces.offset = c.face_offset;
   scene.faces.points_per_face = c.points_per_face;
@@ -138,7 +138,7 @@ TEST_P(DifferenceFormTest, IsExactlyZeroOnAConstantField) {
   scene.field = AffineField{3.7, Vec3Param::Zero()};
   scene.op = Operator::difference;
   scene.particles.R_over_dx = c.R_over_dx;
-  scene.particles.offset = c.lattice_offset;
+  scene.particles.offset.head<2>() = c.lattice_offset;
   scene.particles.disorder.sigma = c.sigma;
   scene.particles.disorder.seed = 7;
   scene.particles.disorder.realizations = c.sigma > 0 ? 5 : 1;

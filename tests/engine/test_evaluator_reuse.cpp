@@ -160,7 +160,7 @@ TEST(EvaluatorReuse, TermsAreKeyedByWhatTheyDependOn) {
   EXPECT_EQ(counts(), (std::pair<std::int64_t, std::int64_t>{1, 2})) << "faces only";
 
   Scene lattice_changed = scene;
-  lattice_changed.particles.offset = Vec2(0.25, 0.0);
+  lattice_changed.particles.offset = Vec3(0.25, 0.0, 0.0);
   evaluator.evaluate(lattice_changed);
   EXPECT_EQ(counts(), (std::pair<std::int64_t, std::int64_t>{2, 2})) << "lattice only";
 
@@ -212,7 +212,7 @@ TEST_P(CostTest, CountsWhatLiesInsideTheSupport) {
   Scene scene;
   scene.kernel.R = 1.3;
   scene.particles.R_over_dx = c.R_over_dx;
-  scene.particles.offset = c.offset;
+  scene.particles.offset.head<2>() = c.offset;
   scene.faces.R_over_dl = c.R_over_dl;
   scene.faces.offset = c.face_offset;
   scene.faces.points_per_face = c.points_per_face;

@@ -61,7 +61,7 @@ Scene base_scene(const InvarianceCase& c) {
   scene.field = c.field;
   scene.op = c.op;
   scene.particles.R_over_dx = 5.3;
-  scene.particles.offset = Vec2(0.5, 0.2);
+  scene.particles.offset = Vec3(0.5, 0.2, 0.0);
   scene.faces.R_over_dl = 2.7;
   scene.faces.offset = 0.1;
   scene.probes_d_over_R = {0.0, 0.37, 0.8};

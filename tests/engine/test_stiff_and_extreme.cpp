@@ -205,7 +205,7 @@ TEST(RoundOff, CompensatedLatticeSumOfMillionsOfTermsStaysBelow1e13WhereANaiveSu
   });
   const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
   const auto engine = detail::fluid_sum_ordered(kernel, AffineField{c, Vec3Param(1, 0, 0)},
-                                                Operator::plain, {dx, Vec2(0.5, 0.0)}, d);
+                                                Operator::plain, {dx, Vec3(0.5, 0.0, 0.0)}, d);
   const double ref = exact.value();
   EXPECT_GE(n, 1'000'000);
   EXPECT_EQ(engine.points, n);

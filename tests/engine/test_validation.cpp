@@ -93,7 +93,8 @@ std::vector<BadCase> bad_cases() {
                    "particles.disorder.realizations"});
   cases.push_back({"points_per_face_zero", [](Scene& s) { s.faces.points_per_face = 0; },
                    "faces.points_per_face"});
-  cases.push_back({"lattice_offset_nan", [](Scene& s) { s.particles.offset = Vec2(kNaN, 0.0); },
+  cases.push_back({"lattice_offset_nan",
+                   [](Scene& s) { s.particles.offset = Vec3(kNaN, 0.0, 0.0); },
                    "particles.offset"});
   cases.push_back({"face_offset_inf", [](Scene& s) { s.faces.offset = kInf; }, "faces.offset"});
   cases.push_back({"field_nan",

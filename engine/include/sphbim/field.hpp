@@ -29,8 +29,9 @@ struct AffineField {
   V gradient(const V&) const {
     return g.template head<V::RowsAtCompileTime>();
   }
-  /// 2D value from scalars: the form the SIMD lattice loops inline.
+  /// 2D and 3D values from scalars: the forms the SIMD lattice loops inline.
   Scalar value(Scalar x, Scalar y) const { return c + g[0] * x + g[1] * y; }
+  Scalar value(Scalar x, Scalar y, Scalar z) const { return c + g[0] * x + g[1] * y + g[2] * z; }
   /// Affine fields are reproduced exactly by the smoothed gradient (eps_smooth = 0).
   static constexpr bool is_affine = true;
 };
@@ -47,6 +48,11 @@ struct QuadraticField {
   Scalar value(Scalar x, Scalar y) const {
     return c + g[0] * x + g[1] * y +
            0.5 * (H(0, 0) * x * x + 2.0 * H(0, 1) * x * y + H(1, 1) * y * y);
+  }
+  Scalar value(Scalar x, Scalar y, Scalar z) const {
+    return c + g[0] * x + g[1] * y + g[2] * z +
+           0.5 * (H(0, 0) * x * x + H(1, 1) * y * y + H(2, 2) * z * z) +
+           (H(0, 1) * x * y + H(0, 2) * x * z + H(1, 2) * y * z);
   }
   template <class V>
   V gradient(const V& x) const {
@@ -65,6 +71,9 @@ struct SineField {
     return A * std::sin(k.template head<V::RowsAtCompileTime>().dot(x) + p);
   }
   Scalar value(Scalar x, Scalar y) const { return A * std::sin(k[0] * x + k[1] * y + p); }
+  Scalar value(Scalar x, Scalar y, Scalar z) const {
+    return A * std::sin(k[0] * x + k[1] * y + k[2] * z + p);
+  }
   template <class V>
   V gradient(const V& x) const {
     const auto kd = k.template head<V::RowsAtCompileTime>();
@@ -81,6 +90,9 @@ struct ExponentialField {
     return A * std::exp(k.template head<V::RowsAtCompileTime>().dot(x));
   }
   Scalar value(Scalar x, Scalar y) const { return A * std::exp(k[0] * x + k[1] * y); }
+  Scalar value(Scalar x, Scalar y, Scalar z) const {
+    return A * std::exp(k[0] * x + k[1] * y + k[2] * z);
+  }
   template <class V>
   V gradient(const V& x) const {
     const auto kd = k.template head<V::RowsAtCompileTime>();

@@ -13,8 +13,8 @@
 
 namespace sphbim {
 
-/// The wall. Only the infinite plane x = 0 with the fluid in x > 0 exists yet; the sums talk
-/// to the wall through `wall.hpp`, so polygons and a 3D plane add cases, not rewrites.
+/// The wall. Only the infinite plane x = 0 with the fluid in x > 0 exists yet (in 2D and 3D);
+/// the sums talk to the wall through `wall.hpp`, so polygons add cases, not rewrites.
 enum class WallType { plane };
 
 /// How the SPH-BIM gradient combines phi_i with the neighbours' values.
@@ -39,17 +39,20 @@ struct DisorderSpec {
 
 struct ParticleSpec {
   Scalar R_over_dx = 4.0;
-  /// Lattice sites at ((i + offset.x) dx, (k + offset.y) dx) in the probe's frame (wall at
-  /// x = 0, probe line y = 0). (1/2, 0) reproduces the paper's Table I.
-  Vec2 offset = Vec2(0.5, 0.0);
+  /// Lattice sites at ((i + offset.x) dx, (k + offset.y) dx[, (m + offset.z) dx]) in the
+  /// probe's frame (wall at x = 0, probe line y = 0[, z = 0]); a 2D scene uses the first two
+  /// components. (1/2, 0, 0) reproduces the paper's Table I.
+  Vec3 offset = Vec3(0.5, 0.0, 0.0);
   DisorderSpec disorder;
 };
 
 struct FaceSpec {
   Scalar R_over_dl = 4.0;
-  /// Face centres at (0, (k + offset) dl). 0 puts the probe line on a face centre.
+  /// Face centres at (0, (k + offset) dl) in 2D; in 3D square faces of side dl centred at
+  /// (0, (k + offset) dl, (m + offset) dl). 0 puts the probe line on a face centre.
   Scalar offset = 0.0;
-  /// Gauss-Legendre points per face; 1 is the paper's face-centre rule.
+  /// Gauss-Legendre points per face (per direction in 3D: k x k points on a square face); 1 is
+  /// the paper's face-centre rule.
   int points_per_face = 1;
 };
 
@@ -68,6 +71,7 @@ struct OutputSet {
 };
 
 struct Scene {
+  /// 2, or 3 for the planar wall: a cubic lattice, square faces, the 3D kernels and gamma.
   int dimension = 2;
   KernelSpec kernel;
   WallType wall = WallType::plane;
@@ -101,7 +105,8 @@ inline constexpr Scalar kMaxOscillationKR = 1000;
 inline constexpr Scalar kMaxFieldMagnitude = 1e250;
 
 /// Throws InvalidScene naming the key of the first bad value: non-finite numbers, zero or
-/// negative spacings, probes outside [0, 1], an unsupported dimension or wall, a particle
+/// negative spacings, probes outside [0, 1], an unsupported dimension or wall (or, in 3D,
+/// disorder, which this engine version has only in 2D), a particle
 /// count above the cap, a field that overflows within the supports (|phi| > kMaxFieldMagnitude)
 /// or oscillates faster than the references resolve (|k| R > kMaxOscillationKR).
 void validate(const Scene& scene, const Limits& limits = {});

@@ -1,0 +1,379 @@
+// The 3D planar wall: a cubic lattice of spacing dx in the half ball of the support, square
+// faces of side dl on the wall, the 3D gamma and the 3D continuous references. Checked against
+// quadratures and sums written here (independent.hpp's rule and kernels, full 3D tensor rules:
+// no axial reduction), for the identities of affine and constant fields, and for the orders of
+// E_dx and E_dl at the wall; the 3D Table I is solved and checked for stability.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "independent.hpp"
+#include "sphbim/sphbim.hpp"
+#include "tolerance.hpp"
+
+namespace sphbim::test {
+namespace {
+
+constexpr double kPiTest = 3.141592653589793238462643383279502884;
+
+Scene scene_3d(double R_over_dx = 4, double R_over_dl = 4) {
+  Scene s;
+  s.dimension = 3;
+  s.particles.R_over_dx = R_over_dx;
+  s.faces.R_over_dl = R_over_dl;
+  return s;
+}
+
+double single(const ErrorValue& e) {
+  EXPECT_TRUE(e.value.has_value()) << "expected one realization's value";
+  return e.value.value_or(std::nan(""));
+}
+
+/// Least-squares slope of log e against log n, and the local slopes of successive pairs.
+struct Orders {
+  double fitted = 0;
+  std::vector<double> local;
+};
+Orders observed_orders(const std::vector<double>& n, const std::vector<double>& e) {
+  Orders o;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double m = static_cast<double>(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const double x = std::log(n[i]), y = std::log(e[i]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+    if (i > 0) o.local.push_back(-std::log(e[i] / e[i - 1]) / std::log(n[i] / n[i - 1]));
+  }
+  o.fitted = -(m * sxy - sx * sy) / (m * sxx - sx * sx);
+  return o;
+}
+
+std::string describe(const Orders& o) {
+  std::string text = "fitted " + std::to_string(o.fitted) + ", local";
+  for (const double l : o.local) text += " " + std::to_string(l);
+  return text;
+}
+
+// --- gamma ------------------------------------------------------------------------------------
+
+/// 1 - gamma in 3D as the kernel's integral over the slabs beyond the wall: int_delta^1 A(t) dt,
+/// A(t) = 2 pi alpha int_0^sqrt(1 - t^2) w(sqrt(t^2 + rho^2)) rho drho, nested Gauss-Legendre on
+/// w itself (test_wall.cpp's reference integrates tail moments in the gap instead).
+double slab_tail_3d(const RefKernel& k, double delta) {
+  const auto plane = [&](double t) {
+    const double L = std::sqrt((1 - t) * (1 + t));
+    const auto ring = [&](double rho) {
+      return 2 * kPiTest * k.alpha() * k.w_gap(1 - std::sqrt(t * t + rho * rho)) * rho;
+    };
+    return ref_integrate(ring, 0.0, L, 40);
+  };
+  return ref_integrate(plane, delta, 1.0, 40);
+}
+
+TEST(Plane3dGamma, MatchesASlabQuadratureForEveryKernel) {
+  for (const KernelType type :
+       {KernelType::wendland_c2, KernelType::wendland_c4, KernelType::wendland_c6}) {
+    const Kernel kernel = make_kernel(type, 1.0, 3);
+    const RefKernel ref{type, 1.0, 3};
+    for (const double delta : {0.0, 0.1, 0.3, 0.5, 0.7, 0.8, 0.95}) {
+      const WallFactor f = plane_wall_factor(kernel, delta);
+      const double tail = slab_tail_3d(ref, delta);
+      EXPECT_WITHIN(f.gamma, 1 - tail, tol::kGamma) << to_string(type) << ", delta " << delta;
+      EXPECT_WITHIN(f.one_minus_gamma, tail, (Tolerance{1e-15, 1e-10}))
+          << to_string(type) << ", delta " << delta;
+    }
+  }
+}
+
+TEST(Plane3dGamma, EvaluationReportsThePolynomial) {
+  Scene s = scene_3d();
+  s.probes_d_over_R = {0.0, 0.125, 0.25, 0.5, 0.75};
+  s.outputs = OutputSet{false, false, true, false, false};
+  const double table[] = {0.5, 0.6809345781803, 0.8275833129883, 0.974609375, 0.999397277832};
+  const auto result = evaluate(s);
+  for (std::size_t p = 0; p < result.probes.size(); ++p)
+    EXPECT_WITHIN(result.probes[p].gamma, table[p], tol::kTable) << "probe " << p;
+}
+
+// --- continuous references ------------------------------------------------------------------
+
+struct FieldCase {
+  std::string name;
+  Field field;
+};
+
+std::vector<FieldCase> general_fields() {
+  QuadraticField q;
+  q.c = 0.5;
+  q.g = Vec3Param(1.0, -0.7, 0.4);
+  q.H << 1.0, 0.3, -0.2, 0.3, 2.0, 0.5, -0.2, 0.5, -1.0;
+  return {{"quadratic", q},
+          {"sine_transverse", SineField{1.0, Vec3Param(1.5, 2.0, -1.0), 0.3}},
+          {"exponential_transverse", ExponentialField{1.0, Vec3Param(-2.0, 1.0, 0.5)}}};
+}
+
+/// F and B at the wall (d = 0) by full tensor rules in 3D, without the axial reduction:
+/// r and u = cos(theta) by Gauss-Legendre, the angle about the normal by the trapezoid rule
+/// (spectral for periodic integrands).
+struct BruteForce {
+  double fluid = 0, boundary = 0;
+};
+BruteForce brute_force_at_wall(const Field& field, Operator op) {
+  const RefKernel k{KernelType::wendland_c2, 1.0, 3};
+  const double phi_i = field_value(field, Vec3(0.0, 0.0, 0.0));
+  const double sign = operator_sign(op);  // c = phi_j + sign phi_i
+  const int n_psi = 96;
+  const RefRule& rr = ref_rule(40);
+  long double F = 0, B = 0;
+  for (std::size_t a = 0; a < rr.x.size(); ++a) {
+    const double r = 0.5 * (1 + rr.x[a]), wr = 0.5 * rr.w[a];
+    for (std::size_t b = 0; b < rr.x.size(); ++b) {
+      const double u = 0.5 * (1 + rr.x[b]), wu = 0.5 * rr.w[b];
+      const double s = r * std::sqrt((1 - u) * (1 + u));
+      for (int m = 0; m < n_psi; ++m) {
+        const double psi = 2 * kPiTest * m / n_psi;
+        const Vec3 x(r * u, s * std::cos(psi), s * std::sin(psi));
+        const double c = field_value(field, x) + sign * phi_i;
+        // grad_x W(x - x') . e_x = G(r) (x - x') . e_x = -G(r) r u; dV = r^2 dr du dpsi
+        F += wr * wu * (2 * kPiTest / n_psi) * c * (-k.G(r) * r * u) * r * r;
+      }
+    }
+    for (int m = 0; m < n_psi; ++m) {
+      const double psi = 2 * kPiTest * m / n_psi;
+      const Vec3 x(0.0, r * std::cos(psi), r * std::sin(psi));
+      const double c = field_value(field, x) + sign * phi_i;
+      B -= wr * (2 * kPiTest / n_psi) * c * k.W(r) * r;  // n_out = -e_x
+    }
+  }
+  return {static_cast<double>(F), static_cast<double>(B)};
+}
+
+TEST(Plane3dReferences, MatchATensorQuadratureAtTheWall) {
+  for (const FieldCase& c : general_fields()) {
+    for (const Operator op : {Operator::plain, Operator::difference}) {
+      Scene s = scene_3d();
+      s.field = c.field;
+      s.op = op;
+      s.outputs = OutputSet{true, false, false, false, false};
+      const ProbeResult p = evaluate(s).probes.at(0);
+      const BruteForce ref = brute_force_at_wall(c.field, op);
+      // The engine's terms are divided by gamma(0) = 1/2.
+      EXPECT_WITHIN(p.fluid.exact * 0.5, ref.fluid, tol::kReference)
+          << c.name << " " << to_string(op);
+      EXPECT_WITHIN(p.boundary.exact * 0.5, ref.boundary, tol::kReference)
+          << c.name << " " << to_string(op);
+    }
+  }
+}
+
+TEST(Plane3dReferences, FluidPlusBoundaryIsTheGradientForAffineFields) {
+  // F + B = grad phi . e_x to 1e-12, every kernel, operator and probe; g has components along
+  // the wall too (they must cancel).
+  for (const KernelType type :
+       {KernelType::wendland_c2, KernelType::wendland_c4, KernelType::wendland_c6}) {
+    for (const Operator op : {Operator::plain, Operator::difference, Operator::symmetric}) {
+      Scene s = scene_3d();
+      s.kernel.type = type;
+      s.op = op;
+      s.field = AffineField{1.3, Vec3Param(0.8, -0.6, 0.45)};
+      s.probes_d_over_R = {0.0, 0.3, 0.7, 0.99, 1.0};
+      s.outputs = OutputSet{true, false, false, false, true};
+      for (const ProbeResult& p : evaluate(s).probes) {
+        EXPECT_WITHIN(p.fluid.exact + p.boundary.exact, 0.8, tol::kReference)
+            << to_string(type) << " " << to_string(op) << ", d/R " << p.d_over_R;
+        EXPECT_WITHIN(single(p.E_smooth), 0.0, tol::kRoundOff);
+      }
+    }
+  }
+}
+
+TEST(Plane3dReferences, FluidPlusBoundaryIsTheSmoothedGradientAwayFromTheWall) {
+  // The divergence theorem: F + B = (1/gamma) int W d phi/dx, integrated separately.
+  for (const FieldCase& c : general_fields()) {
+    Scene s = scene_3d();
+    s.field = c.field;
+    s.probes_d_over_R = {0.0, 0.35, 0.8};
+    s.outputs = OutputSet{true, false, false, false, true};
+    for (const ProbeResult& p : evaluate(s).probes) {
+      const double smoothed = p.exact_gradient - single(p.E_smooth);
+      const double scale = std::abs(p.fluid.exact) + std::abs(p.boundary.exact);
+      EXPECT_WITHIN(p.fluid.exact + p.boundary.exact, smoothed, (Tolerance{1e-12 * scale, 0}))
+          << c.name << ", d/R " << p.d_over_R;
+    }
+  }
+}
+
+// --- discrete sums ----------------------------------------------------------------------------
+
+TEST(Plane3dSums, DifferenceFormVanishesOnAConstantField) {
+  for (const double rdx : {1.0, 2.7, 6.0}) {
+    for (const double rdl : {0.7, 2.0, 5.3}) {
+      Scene s = scene_3d(rdx, rdl);
+      s.field = AffineField{3.7, Vec3Param::Zero()};
+      s.op = Operator::difference;
+      s.particles.offset = Vec3(0.3, 0.1, 0.45);
+      s.faces.offset = 0.2;
+      s.faces.points_per_face = 2;
+      s.probes_d_over_R = {0.0, 0.4, 1.0};
+      s.outputs = OutputSet{true, false, false, false, false};
+      for (const ProbeResult& p : evaluate(s).probes) {
+        EXPECT_LE(std::abs(p.fluid.discrete), kDifferenceFormZero) << rdx << " " << rdl;
+        EXPECT_LE(std::abs(p.boundary.discrete), kDifferenceFormZero) << rdx << " " << rdl;
+        EXPECT_LE(std::abs(p.fluid.exact), kDifferenceFormZero);
+        EXPECT_LE(std::abs(p.boundary.exact), kDifferenceFormZero);
+      }
+    }
+  }
+}
+
+TEST(Plane3dSums, MatchABruteForceSumOverTheBoundingBox) {
+  const RefKernel k{KernelType::wendland_c2, 1.0, 3};
+  const Field field = general_fields().front().field;
+  Scene s = scene_3d(5.3, 3.4);
+  s.field = field;
+  s.particles.offset = Vec3(0.5, 0.2, 0.35);
+  s.faces.offset = 0.25;
+  s.faces.points_per_face = 2;
+  s.outputs = OutputSet{true, false, false, false, false};
+  for (const double d : {0.0, 0.37, 0.9}) {
+    s.probes_d_over_R = {d};
+    const ProbeResult p = evaluate(s).probes.at(0);
+    const double dx = 1 / 5.3, dl = 1 / 3.4;
+    long double fluid = 0;
+    long long particles = 0;
+    for (int i = -1; i <= 20; ++i)
+      for (int j = -10; j <= 10; ++j)
+        for (int m = -10; m <= 10; ++m) {
+          const Vec3 x((i + 0.5) * dx, (j + 0.2) * dx, (m + 0.35) * dx);
+          const double r = (Vec3(d, 0.0, 0.0) - x).norm();
+          if (x.x() <= 0 || r >= 1) continue;
+          fluid += field_value(field, x) * k.G(r) * (d - x.x()) * dx * dx * dx;
+          ++particles;
+        }
+    const RefRule& g2 = ref_rule(2);
+    long double boundary = 0;
+    long long points = 0;
+    for (int j = -5; j <= 5; ++j)
+      for (int m = -5; m <= 5; ++m)
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b) {
+            const double y = (j + 0.25) * dl + 0.5 * dl * g2.x[a];
+            const double z = (m + 0.25) * dl + 0.5 * dl * g2.x[b];
+            const double r = std::sqrt(d * d + y * y + z * z);
+            if (r >= 1) continue;
+            boundary -=
+                field_value(field, Vec3(0.0, y, z)) * k.W(r) * 0.25 * dl * dl * g2.w[a] * g2.w[b];
+            ++points;
+          }
+    const double gamma = p.gamma;
+    EXPECT_WITHIN(p.fluid.discrete * gamma, static_cast<double>(fluid), tol::kSameSum) << d;
+    EXPECT_WITHIN(p.boundary.discrete * gamma, static_cast<double>(boundary), tol::kSameSum) << d;
+    EXPECT_EQ(p.cost.particles, particles) << d;
+    EXPECT_EQ(particles_in_support(s, d), particles) << d;
+    EXPECT_EQ(p.cost.faces, points) << d;
+  }
+}
+
+// --- convergence at the wall ------------------------------------------------------------------
+
+TEST(Plane3dConvergence, ParticleErrorIsSecondOrderAtTheWall) {
+  const std::vector<double> n = {8, 16, 32, 64};
+  std::vector<double> e;
+  for (const double r : n) {
+    Scene s = scene_3d(r);
+    s.outputs = OutputSet{false, true, false, false, false};
+    e.push_back(single(evaluate(s).probes.at(0).E_dx));
+  }
+  const Orders o = observed_orders(n, e);
+  RecordProperty("E_dx_orders", describe(o));
+  EXPECT_NEAR(o.fitted, 2.0, kOrderTolerance) << describe(o);
+  for (const double local : o.local) EXPECT_NEAR(local, 2.0, kOrderTolerance) << describe(o);
+}
+
+/// The face sum's order in 3D. In 2D the |t|^3 term of w makes the midpoint rule fourth
+/// order; on the wall plane the same term is rho^3 in two variables, and a lattice sum of a
+/// function homogeneous of degree 3 in 2 variables errs by h^(3 + 2): one order more.
+constexpr double kFaceOrder3d = 5.0;
+
+TEST(Plane3dConvergence, FaceErrorIsFifthOrderAtTheWall) {
+  const std::vector<double> n = {2, 4, 8, 16, 32};
+  std::vector<double> e;
+  for (const double r : n) {
+    Scene s = scene_3d(4, r);
+    s.outputs = OutputSet{false, false, true, false, false};
+    e.push_back(single(evaluate(s).probes.at(0).E_dl));
+  }
+  const Orders o = observed_orders(n, e);
+  RecordProperty("E_dl_orders", describe(o));
+  EXPECT_NEAR(o.fitted, kFaceOrder3d, kOrderTolerance) << describe(o);
+  for (const double local : o.local)
+    EXPECT_NEAR(local, kFaceOrder3d, kOrderTolerance) << describe(o);
+}
+
+// --- Table I in 3D ----------------------------------------------------------------------------
+
+TEST(Plane3dTable1, IsSolvedAndStable) {
+  const std::vector<Scalar> rdx = {2, 2.5, 3, 3.5, 4};
+  const auto rows = solve_table1(scene_3d(), rdx);
+  ASSERT_EQ(rows.size(), rdx.size());
+  Evaluator evaluator;  // the wall references once for every check below
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Table1Row& row = rows[i];
+    SCOPED_TRACE("R/dx = " + std::to_string(row.R_over_dx) +
+                 ", R/dl = " + std::to_string(row.R_over_dl));
+    // Sane: more than one face per support radius, fewer faces than particles per radius.
+    EXPECT_GT(row.R_over_dl, 1.0);
+    EXPECT_LT(row.R_over_dl, row.R_over_dx);
+    if (i > 0) EXPECT_GT(row.R_over_dl, rows[i - 1].R_over_dl);  // monotone in R/dx
+    // The two errors are equal in magnitude there, and the faces were worse below it.
+    Scene s = scene_3d(row.R_over_dx, row.R_over_dl);
+    s.outputs = OutputSet{true, false, false, false, false};
+    const ProbeResult p = evaluator.evaluate(s).probes.at(0);
+    const double eps_dx = std::abs(p.fluid.exact - p.fluid.discrete);
+    EXPECT_WITHIN(std::abs(p.boundary.exact - p.boundary.discrete), eps_dx, (Tolerance{0, 1e-6}));
+    for (double r = 1.0; r < row.R_over_dl - 0.02; r += 0.05) {
+      s.faces.R_over_dl = r;
+      const ProbeResult q = evaluator.evaluate(s).probes.at(0);
+      EXPECT_GT(std::abs(q.boundary.exact - q.boundary.discrete), eps_dx) << "R/dl = " << r;
+    }
+    RecordProperty("R_over_dl_at_R_over_dx_" + std::to_string(row.R_over_dx),
+                   std::to_string(row.R_over_dl));
+  }
+}
+
+// --- what 3D accepts and refuses --------------------------------------------------------------
+
+TEST(Plane3dValidation, RefusesWhatIsNotImplementedInThreeDimensions) {
+  Scene s = scene_3d();
+  s.particles.disorder.sigma = 0.01;
+  try {
+    validate(s);
+    ADD_FAILURE() << "disorder in 3D was accepted";
+  } catch (const InvalidScene& e) {
+    EXPECT_EQ(e.key(), "particles.disorder.sigma") << e.what();
+  }
+  s = scene_3d();
+  s.dimension = 4;
+  EXPECT_THROW(validate(s), InvalidScene);
+  s = scene_3d();
+  s.particles.offset = Vec3(0.5, 0.0, std::nan(""));
+  EXPECT_THROW(validate(s), InvalidScene);
+}
+
+TEST(Plane3dValidation, SupportOfFourMillionParticlesIsWithinTheCap) {
+  // R/dx = 128: 4.4e6 particles per support, streamed (nothing stored), under the 1e8 cap;
+  // the cap refuses R/dx = 400 (1.3e8) before any work.
+  Scene s = scene_3d(128);
+  EXPECT_NO_THROW(validate(s));
+  s.particles.R_over_dx = 400;
+  try {
+    validate(s);
+    ADD_FAILURE() << "R/dx = 400 in 3D was accepted";
+  } catch (const InvalidScene& e) {
+    EXPECT_EQ(e.key(), "particles.R_over_dx") << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sphbim::test
