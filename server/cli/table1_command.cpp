@@ -1,5 +1,6 @@
 // sphbim table1 [--json] [--rdx 2,2.5,...] [--scene SCENE.json]: the paper's Table I beside
-// our values, for the default scene or any scene of the paper's kind (e.g. with disorder).
+// our values, for the default scene or any scene of the paper's kind (e.g. with disorder, or
+// in 3D, where the paper gives no values and its columns stay empty).
 
 #include <chrono>
 #include <cmath>
@@ -22,17 +23,19 @@ struct Table1Options {
   std::string scene_path;  ///< empty: the default scene
 };
 
-std::optional<PaperTable1Entry> paper_entry(Scalar R_over_dx) {
+/// The paper's row for R/dx; its table is 2D only, so a 3D scene has none.
+std::optional<PaperTable1Entry> paper_entry(Scalar R_over_dx, int dimension) {
+  if (dimension != 2) return std::nullopt;
   for (const PaperTable1Entry& entry : paper_table1()) {
     if (std::abs(entry.R_over_dx - R_over_dx) < 1e-9) return entry;
   }
   return std::nullopt;
 }
 
-io::Json rows_json(const std::vector<Table1Row>& rows) {
+io::Json rows_json(const std::vector<Table1Row>& rows, int dimension) {
   io::Json array = io::Json::array();
   for (const Table1Row& row : rows) {
-    const auto paper = paper_entry(row.R_over_dx);
+    const auto paper = paper_entry(row.R_over_dx, dimension);
     array.push_back(
         {{"R_over_dx", row.R_over_dx},
          {"R_over_dl", row.R_over_dl},
@@ -44,14 +47,16 @@ io::Json rows_json(const std::vector<Table1Row>& rows) {
   return array;
 }
 
-void print_table(const std::vector<Table1Row>& rows, double seconds, const std::string& scene) {
-  std::printf("Table I: the R/dl where |eps_dl| = |eps_dx| at the wall (%s)\n\n",
-              scene.empty() ? "default scene" : scene.c_str());
+void print_table(const std::vector<Table1Row>& rows, double seconds, const std::string& scene,
+                 int dimension) {
+  std::printf("Table I: the R/dl where |eps_dl| = |eps_dx| at the wall (%s%s)\n\n",
+              scene.empty() ? "default scene" : scene.c_str(),
+              dimension == 3 ? ", 3D: the paper has no 3D values" : "");
   std::printf("%6s | %11s | %12s | %12s | %13s | %10s\n", "R/dx", "R/dl (ours)", "R/dl (paper)",
               "dl/dx (ours)", "dl/dx (paper)", "difference");
   std::printf("-------+-------------+--------------+--------------+---------------+-----------\n");
   for (const Table1Row& row : rows) {
-    const auto paper = paper_entry(row.R_over_dx);
+    const auto paper = paper_entry(row.R_over_dx, dimension);
     char paper_rdl[32] = "-", paper_ratio[32] = "-", difference[32] = "-";
     if (paper) {
       std::snprintf(paper_rdl, sizeof paper_rdl, "%.2f", paper->R_over_dl);
@@ -78,9 +83,9 @@ int run_table1(const Table1Options& options) {
   const auto rows = solve_table1(base, options.R_over_dx);
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
   if (options.json) {
-    std::cout << rows_json(rows).dump(2) << '\n';
+    std::cout << rows_json(rows, base.dimension).dump(2) << '\n';
   } else {
-    print_table(rows, elapsed.count(), options.scene_path);
+    print_table(rows, elapsed.count(), options.scene_path, base.dimension);
   }
   return kExitOk;
 }
