@@ -1,6 +1,9 @@
 // sphbim-bench: runs the workloads of shared/bench/numpy_reference.py on the engine and, when
 // python3 with NumPy and SciPy is installed, the NumPy reference on the same workload in the
-// same invocation; prints both times, their ratio and whether the numbers agree.
+// same invocation; prints both times, their ratio and whether the numbers agree. The 3D
+// workload has no NumPy counterpart: its time is ours alone, with its peak memory.
+
+#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -151,16 +154,43 @@ Outcome bench_highres(int reps, const std::optional<Json>& ref) {
   return o;
 }
 
+/// Peak resident set size of this process so far, in bytes (Linux reports kilobytes).
+long long peak_rss_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<long long>(usage.ru_maxrss) * 1024;
+}
+
+Outcome bench_plane3d(int reps) {
+  sphbim::bench::Plane3dResult r;
+  const long long rss_before = peak_rss_bytes();
+  Outcome o{
+      "plane3d", median_seconds(reps, [&] { r = sphbim::bench::run_plane3d(); }), {}, true, "", {}};
+  const long long rss_after = peak_rss_bytes();
+  o.ours = {{"R_over_dx", 128},
+            {"particles", r.particles},
+            {"discrete", r.discrete},
+            {"exact", r.exact},
+            {"E_dx", r.E_dx},
+            {"peak_rss_bytes", rss_after},
+            {"peak_rss_growth_bytes", rss_after - rss_before}};
+  o.agreement = "no NumPy 3D workload: our time alone; " + std::to_string(r.particles) +
+                " particles streamed, peak RSS " + std::to_string(rss_after / (1024 * 1024)) +
+                " MiB (+" + std::to_string((rss_after - rss_before) / 1024) + " KiB), E_dx " +
+                sci(r.E_dx);
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"sphbim-bench: the NumPy reference's workloads, side by side with it"};
-  std::vector<std::string> workloads{"map", "disorder", "highres"};
+  std::vector<std::string> workloads{"map", "disorder", "highres", "plane3d"};
   int repetitions = 5;
   std::string reference = SPHBIM_NUMPY_REFERENCE, python;
   bool no_reference = false, json = false;
-  app.add_option("--workload", workloads, "map, disorder, highres (default: all)")
-      ->check(CLI::IsMember({"map", "disorder", "highres"}));
+  app.add_option("--workload", workloads, "map, disorder, highres, plane3d (default: all)")
+      ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d"}));
   app.add_option("--repetitions", repetitions, "runs of each workload; the median is reported")
       ->check(CLI::Range(1, 1000));
   app.add_option("--reference", reference, "path of numpy_reference.py");
@@ -178,6 +208,20 @@ int main(int argc, char** argv) {
   Json report = Json::array();
   bool all_agree = true, all_fast = true;
   for (const auto& w : workloads) {
+    if (w == "plane3d") {  // no NumPy counterpart: our time alone, said so
+      const Outcome o = bench_plane3d(repetitions);
+      report.push_back({{"workload", o.workload},
+                        {"sphbim_seconds", o.ours_seconds},
+                        {"result", o.ours},
+                        {"numpy_seconds", nullptr},
+                        {"note", o.agreement}});
+      if (!json)
+        std::printf(
+            "%-9s sphbim %9.3f ms (median of %d)   numpy -   (no 3D workload in the "
+            "reference)\n             %s\n",
+            w.c_str(), 1e3 * o.ours_seconds, repetitions, o.agreement.c_str());
+      continue;
+    }
     std::optional<Json> ref;
     if (py) {
       const auto out = run_command(*py + " '" + reference + "' " + w);

@@ -78,4 +78,13 @@ std::vector<HighresProbe> run_highres() {
   return out;
 }
 
+Plane3dResult run_plane3d() {
+  Scene scene;
+  scene.dimension = 3;
+  scene.particles.R_over_dx = 128;
+  scene.outputs = OutputSet{true, true, false, false, false};
+  const ProbeResult p = evaluate(scene).probes.front();
+  return {p.fluid.discrete, p.fluid.exact, *p.E_dx.value, static_cast<long long>(p.cost.particles)};
+}
+
 }  // namespace sphbim::bench

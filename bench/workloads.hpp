@@ -1,5 +1,5 @@
 #pragma once
-// The three workloads of shared/bench/numpy_reference.py, on the engine.
+// The three workloads of shared/bench/numpy_reference.py, on the engine, and a 3D one it lacks.
 
 #include <string>
 #include <vector>
@@ -35,5 +35,14 @@ struct HighresProbe {
   long long particles = 0;
 };
 std::vector<HighresProbe> run_highres();
+
+/// plane3d: the 3D planar wall at R/dx = 128 (4.4e6 particles in the support of the wall
+/// probe), the discrete fluid term and its error. No NumPy counterpart.
+struct Plane3dResult {
+  Scalar discrete = 0, exact = 0;
+  Scalar E_dx = 0;
+  long long particles = 0;
+};
+Plane3dResult run_plane3d();
 
 }  // namespace sphbim::bench
