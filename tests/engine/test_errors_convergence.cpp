@@ -8,30 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "orders.hpp"
 #include "sphbim/sphbim.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
-
-/// Least-squares slope of log e against log n, and the local slopes of successive pairs.
-struct Orders {
-  double fitted = 0;
-  std::vector<double> local;
-};
-
-Orders observed_orders(const std::vector<double>& n, const std::vector<double>& e) {
-  Orders o;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double m = static_cast<double>(n.size());
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    const double x = std::log(n[i]), y = std::log(e[i]);
-    sx += x, sy += y, sxx += x * x, sxy += x * y;
-    if (i > 0) o.local.push_back(-std::log(e[i] / e[i - 1]) / std::log(n[i] / n[i - 1]));
-  }
-  o.fitted = -(m * sxy - sx * sy) / (m * sxx - sx * sx);
-  return o;
-}
 
 double single(const ErrorValue& e) {
   EXPECT_TRUE(e.value.has_value()) << "expected one realization's value";
