@@ -9,18 +9,21 @@
 namespace sphbim::detail {
 namespace {
 
-/// Sites of rows [k_first, k_last] of one column strictly inside the support: only the two
-/// end rows can sit on its edge.
-std::int64_t rows_inside(const LatticeGeometry& lattice, std::int64_t k_first, std::int64_t k_last,
-                         Scalar rx, Scalar R) {
-  if (k_last < k_first) return 0;
-  auto inside = [&](std::int64_t k) {
-    const Scalar y = lattice.y(k);
-    return rx * rx + y * y < R * R;
+/// Sites [first, last] of one lattice line strictly inside the support, `coordinate(n)` being
+/// the site's coordinate along the line and `across2` the squared distance of the line from
+/// the probe (rx^2 for a column in 2D, rx^2 + y^2 for a row in 3D): only the two end sites can
+/// sit on the support's edge.
+template <class Coordinate>
+std::int64_t sites_inside(std::int64_t first, std::int64_t last, Scalar across2, Scalar R,
+                          Coordinate coordinate) {
+  if (last < first) return 0;
+  auto inside = [&](std::int64_t n) {
+    const Scalar t = coordinate(n);
+    return across2 + t * t < R * R;
   };
-  std::int64_t n = k_last - k_first + 1;
-  if (!inside(k_first)) --n;
-  if (k_last != k_first && !inside(k_last)) --n;
+  std::int64_t n = last - first + 1;
+  if (!inside(first)) --n;
+  if (last != first && !inside(last)) --n;
   return n;
 }
 
@@ -49,24 +52,10 @@ DiscreteSample fluid_ordered(const K& kernel, const F& field, const LatticeGeome
       column += C::apply(phi_j, phi_i) * kernel.grad_factor(std::sqrt(rx * rx + y * y));
     }
     total.add(column * rx);
-    count += rows_inside(lattice, k_first, k_last, rx, R);
+    count +=
+        sites_inside(k_first, k_last, rx * rx, R, [&](std::int64_t k) { return lattice.y(k); });
   }
   return {total.value() * lattice.dx * lattice.dx, count};
-}
-
-/// Sites of layers [m_first, m_last] of one line strictly inside the support (rxy2 = rx^2 + y^2):
-/// as for the rows of a column, only the two end layers can sit on its edge.
-std::int64_t layers_inside(const LatticeGeometry& lattice, std::int64_t m_first,
-                           std::int64_t m_last, Scalar rxy2, Scalar R) {
-  if (m_last < m_first) return 0;
-  auto inside = [&](std::int64_t m) {
-    const Scalar z = lattice.z(m);
-    return rxy2 + z * z < R * R;
-  };
-  std::int64_t n = m_last - m_first + 1;
-  if (!inside(m_first)) --n;
-  if (m_last != m_first && !inside(m_last)) --n;
-  return n;
 }
 
 /// 3D: column by column (x = const), row by row (y = const) with the exact range of layers in
@@ -102,7 +91,7 @@ DiscreteSample fluid_ordered_3d(const K& kernel, const F& field, const LatticeGe
         line += C::apply(field.value(x, y, z), phi_i) * kernel.grad_factor(std::sqrt(rxy2 + z * z));
       }
       total.add(line * rx);
-      count += layers_inside(lattice, m_first, m_last, rxy2, R);
+      count += sites_inside(m_first, m_last, rxy2, R, [&](std::int64_t m) { return lattice.z(m); });
     }
   }
   const Scalar dx = lattice.dx;
