@@ -21,29 +21,31 @@ void require_finite_all(const M& m, const std::string& key) {
   if (!m.allFinite()) throw InvalidScene(key, "must be finite numbers");
 }
 
-void validate_field(const Field& field) {
+/// `key` is where the field sits: "field", or "field.x" / "field.y" for a vector component.
+void validate_field(const Field& field, const std::string& key = "field") {
   struct Check {
+    const std::string& key;
     void operator()(const AffineField& f) const {
-      require_finite(f.c, "field.c");
-      require_finite_all(f.g, "field.g");
+      require_finite(f.c, key + ".c");
+      require_finite_all(f.g, key + ".g");
     }
     void operator()(const QuadraticField& f) const {
-      require_finite(f.c, "field.c");
-      require_finite_all(f.g, "field.g");
-      require_finite_all(f.H, "field.H");
-      if (!f.H.isApprox(f.H.transpose(), 0.0)) throw InvalidScene("field.H", "must be symmetric");
+      require_finite(f.c, key + ".c");
+      require_finite_all(f.g, key + ".g");
+      require_finite_all(f.H, key + ".H");
+      if (!f.H.isApprox(f.H.transpose(), 0.0)) throw InvalidScene(key + ".H", "must be symmetric");
     }
     void operator()(const SineField& f) const {
-      require_finite(f.A, "field.A");
-      require_finite_all(f.k, "field.k");
-      require_finite(f.p, "field.p");
+      require_finite(f.A, key + ".A");
+      require_finite_all(f.k, key + ".k");
+      require_finite(f.p, key + ".p");
     }
     void operator()(const ExponentialField& f) const {
-      require_finite(f.A, "field.A");
-      require_finite_all(f.k, "field.k");
+      require_finite(f.A, key + ".A");
+      require_finite_all(f.k, key + ".k");
     }
   };
-  std::visit(Check{}, field);
+  std::visit(Check{key}, field);
 }
 
 void validate_particles(const Scene& s, const Limits& limits) {
@@ -89,11 +91,14 @@ void validate_faces(const Scene& s, const Limits& limits) {
 }
 
 /// log of a bound of |phi| over the box [0, x_max] x [-y_max, y_max] (x [-y_max, y_max] in 3D)
-/// the sums reach; b holds the box's half extents (0 for the z of a 2D scene).
-Scalar log_field_bound(const Field& field, Scalar x_max, Scalar y_max, int dimension) {
+/// the sums reach, or [-x_max, x_max] x ... when `x_signed`; b holds the box's half extents
+/// (0 for the z of a 2D scene).
+Scalar log_field_bound(const Field& field, Scalar x_max, Scalar y_max, int dimension,
+                       bool x_signed = false) {
   const Vec3 extent(x_max, y_max, dimension == 3 ? y_max : 0.0);
   struct Bound {
     Vec3 b;
+    bool x_signed;
     Scalar operator()(const AffineField& f) const {
       return std::log(std::abs(f.c) + f.g.cwiseAbs().dot(b));
     }
@@ -102,32 +107,112 @@ Scalar log_field_bound(const Field& field, Scalar x_max, Scalar y_max, int dimen
     }
     Scalar operator()(const SineField& f) const { return std::log(std::abs(f.A)); }
     Scalar operator()(const ExponentialField& f) const {  // in logs: exp(k.x) may overflow
-      return std::log(std::abs(f.A)) + std::max(0.0, f.k[0] * b[0]) + std::abs(f.k[1]) * b[1] +
+      const Scalar kx = x_signed ? std::abs(f.k[0]) * b[0] : std::max(0.0, f.k[0] * b[0]);
+      return std::log(std::abs(f.A)) + kx + std::abs(f.k[1]) * b[1] +
              std::abs(f.k[2]) * b[2];
     }
   };
-  return std::visit(Bound{extent}, field);
+  return std::visit(Bound{extent, x_signed}, field);
 }
 
-/// The field must stay finite where the sums reach, and a sine must be resolvable.
-void validate_field_range(const Scene& s) {
-  const Scalar R = s.kernel.R;
-  const Scalar margin = detail::kDisorderReachInSigmas * detail::sigma_absolute(s);
-  const Scalar d_max = *std::max_element(s.probes_d_over_R.begin(), s.probes_d_over_R.end()) * R;
-  const Scalar log_bound = log_field_bound(s.field, d_max + R + margin, R + margin, s.dimension);
+/// A field must stay finite where the sums reach, and a sine must be resolvable. `key` names
+/// the field ("field", "field.x", "field.y").
+void validate_field_range(const Field& field, const std::string& key, Scalar log_bound, Scalar R,
+                          int dimension) {
   if (!(log_bound <= std::log(kMaxFieldMagnitude))) {
-    throw InvalidScene("field",
+    throw InvalidScene(key,
                        "|phi| reaches about 1e" +
                            std::to_string(static_cast<long long>(log_bound / std::log(10.0))) +
                            " within the kernel supports, above the limit of 1e250 (the "
                            "sums would overflow)");
   }
-  if (const auto* sine = std::get_if<SineField>(&s.field)) {
-    const Scalar kR = sine->k.head(s.dimension).norm() * R;
+  if (const auto* sine = std::get_if<SineField>(&field)) {
+    const Scalar kR = sine->k.head(dimension).norm() * R;
     if (kR > kMaxOscillationKR)
-      throw InvalidScene("field.k", "|k| R = " + std::to_string(kR) + " exceeds " +
-                                        std::to_string(static_cast<int>(kMaxOscillationKR)) +
-                                        ": too many oscillations in the support to resolve");
+      throw InvalidScene(key + ".k", "|k| R = " + std::to_string(kR) + " exceeds " +
+                                         std::to_string(static_cast<int>(kMaxOscillationKR)) +
+                                         ": too many oscillations in the support to resolve");
+  }
+}
+
+void validate_field_range(const Scene& s) {
+  const Scalar R = s.kernel.R;
+  const Scalar margin = detail::kDisorderReachInSigmas * detail::sigma_absolute(s);
+  const Scalar d_max = *std::max_element(s.probes_d_over_R.begin(), s.probes_d_over_R.end()) * R;
+  validate_field_range(s.field, "field",
+                       log_field_bound(s.field, d_max + R + margin, R + margin, s.dimension), R,
+                       s.dimension);
+}
+
+/// Name of the scene key that sends a scene to the general path, for refusals.
+std::string general_path_key(const Scene& s) {
+  if (s.wall == WallType::polygon) return "wall.type";
+  if (!s.probe_points.empty()) return "probes.points";
+  if (s.quantity == Quantity::divergence) return "quantity";
+  return "probes.direction";
+}
+
+/// Scenes beyond the plane's fast path (detail::uses_general_path): 2D, ordered lattice, probes
+/// in the fluid, sizes within the limits.
+void validate_general(const Scene& s, const Limits& limits) {
+  const Scalar R = s.kernel.R;
+  if (s.dimension != 2)
+    throw InvalidScene(general_path_key(s),
+                       "polygon walls, point probes, a direction and the divergence are 2D only "
+                       "in this engine version");
+  if (s.particles.disorder.sigma > 0.0)
+    throw InvalidScene("particles.disorder.sigma",
+                       "disorder is evaluated for the planar wall with probes.d_over_R and the "
+                       "gradient along e_x only, in this engine version (use sigma = 0)");
+  require_finite_all(s.direction, "probes.direction");
+  if (std::abs(s.direction.norm() - 1.0) > 1e-12)
+    throw InvalidScene("probes.direction", "must be a unit vector");
+  if (s.wall == WallType::polygon) {
+    if (s.faces.offset != 0.0)
+      throw InvalidScene("faces.offset",
+                         "a polygon wall's faces tile each segment from its vertices; the "
+                         "offset applies to the plane only (use 0)");
+    if (s.probe_points.empty())
+      throw InvalidScene("probes",
+                         "a polygon wall has no single normal line: give probes.points or "
+                         "probes.segment");
+  }
+  const PolygonWall wall = detail::wall_of(s);  // refuses a bad polygon, keys under "wall"
+  Vec2 extent = Vec2::Zero();
+  const auto points = detail::probe_positions(s);
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const std::string key = "probes.points[" + std::to_string(p) + "]";
+    require_finite_all(points[p], key);
+    if (wall.signed_distance(points[p]) < -1e-12 * R)
+      throw InvalidScene(key, "lies outside the fluid");
+    extent = extent.cwiseMax(points[p].cwiseAbs());
+  }
+  // Limits before any work: a disc of lattice sites, and the face points of every piece.
+  const Scalar per_probe = kPi * (s.particles.R_over_dx + 1.5) * (s.particles.R_over_dx + 1.5);
+  if (per_probe > static_cast<Scalar>(limits.max_particles))
+    throw InvalidScene("particles.R_over_dx",
+                       "needs about " + std::to_string(static_cast<long long>(per_probe)) +
+                           " particles per probe, above the limit of " +
+                           std::to_string(limits.max_particles));
+  const Scalar dl = R / s.faces.R_over_dl;
+  Scalar face_points = 0;
+  for (const WallPiece& piece : wall.pieces()) {
+    const Scalar chord = std::min(2.0 * R, piece.hi - piece.lo);
+    face_points += (chord / dl + 2.0) * s.faces.points_per_face;
+  }
+  if (face_points > static_cast<Scalar>(limits.max_faces))
+    throw InvalidScene("faces.R_over_dl",
+                       "needs more faces than the limit of " + std::to_string(limits.max_faces));
+  const Scalar xm = extent.x() + R, ym = extent.y() + R;
+  if (s.quantity == Quantity::divergence) {
+    validate_field(s.vector_field.x, "field.x");
+    validate_field(s.vector_field.y, "field.y");
+    validate_field_range(s.vector_field.x, "field.x",
+                         log_field_bound(s.vector_field.x, xm, ym, 2, true), R, 2);
+    validate_field_range(s.vector_field.y, "field.y",
+                         log_field_bound(s.vector_field.y, xm, ym, 2, true), R, 2);
+  } else {
+    validate_field_range(s.field, "field", log_field_bound(s.field, xm, ym, 2, true), R, 2);
   }
 }
 
@@ -135,19 +220,29 @@ void validate_field_range(const Scene& s) {
 
 void validate(const Scene& s, const Limits& limits) {
   if (s.dimension != 2 && s.dimension != 3) throw InvalidScene("dimension", "must be 2 or 3");
-  if (s.wall != WallType::plane) throw InvalidScene("wall.type", "only \"plane\" is supported");
   require_positive(s.kernel.R, "kernel.R");
   require_finite(s.origin_along_wall, "origin_along_wall");
   validate_field(s.field);
-  if (s.probes_d_over_R.empty()) throw InvalidScene("probes.d_over_R", "needs at least one probe");
-  for (std::size_t p = 0; p < s.probes_d_over_R.size(); ++p) {
-    const Scalar d = s.probes_d_over_R[p];
-    const std::string which = "probe " + std::to_string(p) + " ";
-    if (!std::isfinite(d)) throw InvalidScene("probes.d_over_R", which + "must be a finite number");
-    if (d < 0.0 || d > 1.0) throw InvalidScene("probes.d_over_R", which + "must lie in [0, 1]");
+  if (s.probe_points.empty()) {
+    if (s.probes_d_over_R.empty())
+      throw InvalidScene("probes.d_over_R", "needs at least one probe");
+    for (std::size_t p = 0; p < s.probes_d_over_R.size(); ++p) {
+      const Scalar d = s.probes_d_over_R[p];
+      const std::string which = "probe " + std::to_string(p) + " ";
+      if (!std::isfinite(d))
+        throw InvalidScene("probes.d_over_R", which + "must be a finite number");
+      if (d < 0.0 || d > 1.0) throw InvalidScene("probes.d_over_R", which + "must lie in [0, 1]");
+    }
+  }
+  validate_faces(s, limits);
+  if (detail::uses_general_path(s)) {
+    require_positive(s.particles.R_over_dx, "particles.R_over_dx");
+    require_finite_all(s.particles.offset.head(s.dimension), "particles.offset");
+    require_finite(s.particles.disorder.sigma, "particles.disorder.sigma");
+    validate_general(s, limits);
+    return;
   }
   validate_particles(s, limits);
-  validate_faces(s, limits);
   validate_field_range(s);
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // What an evaluation returns: per probe, gamma, the four terms, the errors and the cost.
-// All vector quantities are reported as their component along e_x, the wall normal pointing
-// into the fluid, as the paper does.
+// A gradient is reported as its component along Scene::direction (e_x, the plane's normal into
+// the fluid, by default, as the paper does); a divergence is a scalar.
 
 #include <cstdint>
 #include <optional>
@@ -52,8 +52,18 @@ struct Cost {
   bool boundary_reused = false;
 };
 
+/// The vectors behind the reported component of a gradient (general 2D scenes).
+struct GradientVectors {
+  Vec2 fluid_exact = Vec2::Zero(), fluid_discrete = Vec2::Zero();
+  Vec2 boundary_exact = Vec2::Zero(), boundary_discrete = Vec2::Zero();
+  Vec2 exact_gradient = Vec2::Zero();
+};
+
 struct ProbeResult {
+  /// Distance from the probe to the wall over R (for a plane probe, the d/R it was given).
   Scalar d_over_R = 0;
+  /// The probe in the scene frame: (d, 0) for a probe on the plane's normal line.
+  Vec2 position = Vec2::Zero();
   Scalar gamma = 0;
   Term fluid;                 ///< <grad phi>^Omega . e_x  and its particle sum
   Term boundary;              ///< <grad phi>^dOmega . e_x and its face sum
@@ -63,6 +73,9 @@ struct ProbeResult {
   ErrorValue E_discr;         ///< (<grad phi> - <grad phi>^{dx,dl}) . n, signed (eq. 13)
   ErrorValue E_smooth;        ///< (grad phi - <grad phi>) . n, signed            (eq. 4)
   Cost cost;
+  /// Set for a gradient evaluated by the general 2D path (polygon walls, point probes, a
+  /// direction other than e_x): the terms as vectors; the scalars above are their components.
+  std::optional<GradientVectors> vectors;
 };
 
 struct SceneResult {

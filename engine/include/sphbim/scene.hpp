@@ -9,13 +9,32 @@
 
 #include "sphbim/field.hpp"
 #include "sphbim/kernel.hpp"
+#include "sphbim/polygon_wall.hpp"
 #include "sphbim/types.hpp"
 
 namespace sphbim {
 
-/// The wall. Only the infinite plane x = 0 with the fluid in x > 0 exists yet (in 2D and 3D);
-/// the sums talk to the wall through `wall.hpp`, so polygons add cases, not rewrites.
-enum class WallType { plane };
+/// The wall: the infinite plane x = 0 with the fluid in x > 0 (2D and 3D), or a polygonal
+/// wall in 2D (Scene::polygon, conventions in polygon_wall.hpp).
+enum class WallType { plane, polygon };
+
+/// The vertices of a polygonal wall (WallType::polygon). The fluid lies on the left of every
+/// segment direction; `fluid` is checked against the orientation of a closed wall.
+struct PolygonSpec {
+  std::vector<Vec2> vertices;
+  bool closed = false;
+  FluidSide fluid = FluidSide::inside;  ///< closed walls only
+};
+
+/// What the SPH-BIM operator approximates: the gradient of the scalar `field`, or the
+/// divergence of `vector_field` (the paper's stated next step).
+enum class Quantity { gradient, divergence };
+
+/// A vector field u = (u_x, u_y), each component one of the scalar fields (2D).
+struct VectorField {
+  Field x = AffineField{};
+  Field y = AffineField{0.0, Vec3Param(0.0, 1.0, 0.0)};
+};
 
 /// How the SPH-BIM gradient combines phi_i with the neighbours' values.
 ///   plain      (paper eqs. 6-7): sum phi_j grad W_ij w_j + sum phi_s W_is n_s w_s
@@ -76,10 +95,22 @@ struct Scene {
   KernelSpec kernel;
   WallType wall = WallType::plane;
   Field field = AffineField{};
+  PolygonSpec polygon;  ///< the wall when wall == WallType::polygon
+  Quantity quantity = Quantity::gradient;
+  VectorField vector_field;  ///< the field when quantity == divergence
   ParticleSpec particles;
   FaceSpec faces;
   Operator op = Operator::plain;
+  /// Probes on the plane's normal line at (d, 0), d = d_over_R R. Used when probe_points is
+  /// empty.
   std::vector<Scalar> probes_d_over_R = {0.0};
+  /// Probes anywhere in the fluid (or on the wall), absolute positions in the scene frame. A
+  /// polygon wall needs them.
+  std::vector<Vec2> probe_points;
+  /// The gradient's component reported in the scalar results and the errors (unit; the paper's
+  /// e_x, the plane's normal, by default). The full vectors are reported too, except on the
+  /// plane's fast path.
+  Vec2 direction = Vec2(1.0, 0.0);
   /// Position of the whole scene along the wall (wall, probes, lattice, faces and field move
   /// together). Every quantity is computed relative to the probe and the field is given in
   /// the scene frame, so no coordinate of size origin is ever formed: a translated scene gives
