@@ -9,6 +9,8 @@ add_library(sphbim_engine
   src/lattice.cpp
   src/references.cpp
   src/discrete_sums.cpp
+  src/general_wall.cpp
+  src/general_evaluator.cpp
   src/evaluator.cpp
   src/table1.cpp
   src/stability.cpp)

@@ -10,6 +10,8 @@
 #include <unordered_map>
 
 #include "discrete_sums.hpp"
+#include "evaluation_support.hpp"
+#include "general_evaluator.hpp"
 #include "references.hpp"
 #include "scene_geometry.hpp"
 #include "sphbim/quadrature.hpp"
@@ -18,62 +20,19 @@
 namespace sphbim {
 namespace {
 
-/// Key of exactly the scene values a term depends on: their bit patterns, hashed and compared
-/// as words (no allocation; a sweep looks keys up millions of times).
-class TermKey {
- public:
-  TermKey& add(Scalar v) {
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &v, sizeof v);
-    return add(bits);
-  }
-  TermKey& add(std::uint64_t v) {
-    if (size_ == words_.size()) throw std::logic_error("TermKey: too many words");
-    words_[size_++] = v;
-    return *this;
-  }
-  TermKey& add(int v) { return add(static_cast<std::uint64_t>(static_cast<std::int64_t>(v))); }
-  template <class M>
-  TermKey& add_all(const M& m) {
-    for (Eigen::Index i = 0; i < m.size(); ++i) add(m.data()[i]);
-    return *this;
-  }
-  bool operator==(const TermKey& o) const {
-    return size_ == o.size_ && std::equal(words_.begin(), words_.begin() + size_, o.words_.begin());
-  }
-  std::size_t hash() const {
-    std::uint64_t h = 0x9e3779b97f4a7c15ULL ^ size_;
-    for (std::size_t i = 0; i < size_; ++i) {
-      h ^= words_[i] + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-      h *= 0xff51afd7ed558ccdULL;
-    }
-    return static_cast<std::size_t>(h ^ (h >> 33));
-  }
-
- private:
-  std::array<std::uint64_t, 32> words_{};  // the largest key (quadratic field, disorder) has 27
-  std::size_t size_ = 0;
-};
-
-struct TermKeyHash {
-  std::size_t operator()(const TermKey& k) const { return k.hash(); }
-};
+using detail::relative_error;
+using detail::single;
+using detail::TermKey;
+using detail::TermKeyHash;
+using detail::Timed;
+using detail::time_repeated;
 
 /// Kernel, field, operator, wall and the probe: what every term depends on (not the origin:
 /// a translated scene is the same scene).
 TermKey probe_key(const Scene& s, Scalar d_over_R) {
   TermKey key;
   key.add(s.dimension).add(static_cast<int>(s.kernel.type)).add(s.kernel.R);
-  key.add(static_cast<int>(s.field.index()));
-  std::visit(
-      [&](const auto& f) {
-        using F = std::decay_t<decltype(f)>;
-        if constexpr (std::is_same_v<F, AffineField>) key.add(f.c).add_all(f.g);
-        if constexpr (std::is_same_v<F, QuadraticField>) key.add(f.c).add_all(f.g).add_all(f.H);
-        if constexpr (std::is_same_v<F, SineField>) key.add(f.A).add_all(f.k).add(f.p);
-        if constexpr (std::is_same_v<F, ExponentialField>) key.add(f.A).add_all(f.k);
-      },
-      s.field);
+  key.add_field(s.field);
   key.add(static_cast<int>(s.op))
       .add(static_cast<int>(s.wall))
       .add(s.origin_along_wall)
@@ -95,33 +54,6 @@ TermKey fluid_key(TermKey key, const Scene& s) {
 TermKey boundary_key(TermKey key, const Scene& s) {
   key.add(s.faces.R_over_dl).add(s.faces.offset).add(s.faces.points_per_face);
   return key;
-}
-
-using Clock = std::chrono::steady_clock;
-Scalar seconds_since(Clock::time_point start) {
-  return std::chrono::duration<Scalar>(Clock::now() - start).count();
-}
-
-struct Timed {
-  Scalar seconds = 0;  ///< minimum over the repetitions
-  int repetitions = 0;
-};
-
-/// Runs `work` once for its result and again as TimingOptions asks, for the time alone.
-template <class Work>
-Timed time_repeated(const TimingOptions& options, Work&& work) {
-  Timed t{std::numeric_limits<Scalar>::infinity(), 0};
-  Scalar total = 0;
-  do {
-    const auto start = Clock::now();
-    work();
-    const Scalar s = seconds_since(start);
-    t.seconds = std::min(t.seconds, s);
-    total += s;
-    ++t.repetitions;
-  } while ((t.repetitions < options.min_repetitions || total < options.min_seconds) &&
-           t.repetitions < options.max_repetitions);
-  return t;
 }
 
 struct ReferenceEntry {
@@ -152,17 +84,6 @@ struct BoundaryEntry {
   std::int64_t points = 0;
   Scalar seconds = 0;
 };
-
-/// |exact - discrete| / |exact|; undefined (no value, never NaN) when the reference is zero,
-/// as at d = R where the boundary term vanishes and E_dl has no finite limit.
-std::optional<Scalar> relative_error(Scalar exact, Scalar discrete) {
-  if (exact == 0.0) return std::nullopt;
-  return std::abs((exact - discrete) / exact);
-}
-
-ErrorValue single(std::optional<Scalar> v) {
-  return ErrorValue{v, std::nullopt};
-}
 
 ErrorValue statistics(const std::vector<std::optional<Scalar>>& samples) {
   if (samples.size() == 1) return single(samples.front());
@@ -210,6 +131,7 @@ struct Evaluator::Impl {
   std::vector<Found<FluidEntry>> fluid_entries;
   std::vector<std::size_t> missing;
   std::vector<FluidEntry*> slots;
+  detail::GeneralEvaluator general;  // polygon walls, point probes, directions, divergence
 
   // Bounded memory for long sweeps: past this many entries, start afresh.
   static constexpr std::size_t kMaxEntries = 1'000'000;
@@ -218,6 +140,7 @@ struct Evaluator::Impl {
     references.clear();
     fluid.clear();
     boundary.clear();
+    general.clear();
   }
 
   const ReferenceEntry& reference(const Scene& s, const Kernel& kernel, const TermKey& key,
@@ -343,6 +266,7 @@ struct Evaluator::Impl {
     const BoundaryEntry* bd = boundary_found.entry;
     ProbeResult out;
     out.d_over_R = d_over_R;
+    out.position = Vec2(d_over_R * s.kernel.R, 0.0);
     out.gamma = ref.wall.gamma;
     out.exact_gradient = ref.exact_gradient;
     const Scalar g = ref.wall.gamma;
@@ -391,6 +315,11 @@ struct Evaluator::Impl {
     validate(scene, options.limits);
     if (references.size() + fluid.size() + boundary.size() > kMaxEntries) forget_all();
     const Kernel kernel = detail::kernel_of(scene);
+    if (detail::uses_general_path(scene)) {
+      SceneResult result = general.evaluate(scene, kernel, options.timing, counters);
+      if (!options.reuse_terms) forget_all();
+      return result;
+    }
     const auto& want = scene.outputs;
     keys.clear();
     for (const Scalar d : scene.probes_d_over_R) keys.push_back(probe_key(scene, d));

@@ -428,7 +428,10 @@ std::vector<Crossing> support_crossings(const PolygonWall& wall, const std::vect
                                         const Vec2& x, Scalar inv_R) {
   std::vector<char> inside(wall.vertices().size());
   for (std::size_t v = 0; v < inside.size(); ++v) {
-    inside[v] = ((wall.vertices()[v] - x) * inv_R).squaredNorm() < 1.0;
+    // A vertex on the circle counts as inside: a wall touching the circle there then has no
+    // crossing, instead of an exit and an entry whose angles round-off may swap (a polygon of
+    // diameter R seen from a vertex touches the circle at the opposite vertex).
+    inside[v] = ((wall.vertices()[v] - x) * inv_R).squaredNorm() <= 1.0 + 8.0 * kEps;
   }
   std::vector<Crossing> out;
   for (std::size_t p = 0; p < locals.size(); ++p) {

@@ -16,7 +16,8 @@ add_executable(engine_tests
   test_lattice.cpp
   test_stiff_and_extreme.cpp
   test_stability.cpp
-  test_plane_3d.cpp)
+  test_plane_3d.cpp
+  test_general_wall.cpp)
 # test_lattice.cpp checks an internal header of the engine (the disorder generator).
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(engine_tests PRIVATE sphbim::engine GTest::gtest_main sphbim::warnings)

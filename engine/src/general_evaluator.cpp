@@ -1,0 +1,233 @@
+#include "general_evaluator.hpp"
+
+#include <cmath>
+
+#include "scene_geometry.hpp"
+
+namespace sphbim::detail {
+namespace {
+
+/// The fields whose gradients make up the quantity: one for a gradient, the divergence's two
+/// components (its value is d u_x/dx + d u_y/dy, the x part of the first gradient plus the y
+/// part of the second, in every term alike: the operator is linear in the field).
+int field_count(const Scene& s) {
+  return s.quantity == Quantity::divergence ? 2 : 1;
+}
+const Field& field_of(const Scene& s, int c) {
+  if (s.quantity == Quantity::gradient) return s.field;
+  return c == 0 ? s.vector_field.x : s.vector_field.y;
+}
+
+/// Kernel, fields, operator and the probe: what every term of the general path depends on.
+TermKey general_key(const Scene& s, const Vec2& x) {
+  TermKey key;
+  key.add(static_cast<int>(s.kernel.type)).add(s.kernel.R).add(static_cast<int>(s.quantity));
+  for (int c = 0; c < field_count(s); ++c) key.add_field(field_of(s, c));
+  key.add(static_cast<int>(s.op)).add(x.x()).add(x.y());
+  return key;
+}
+
+/// The wall the lattice and the references see. The plane's does not depend on the faces
+/// (unlike wall_of's), so its terms are the same bits whichever faces come with them.
+PolygonWall geometry_wall(const Scene& s) {
+  if (s.wall == WallType::polygon) return wall_of(s);
+  const Scalar R = s.kernel.R;
+  return PolygonWall::open({Vec2(0.0, R), Vec2(0.0, -R)}, "wall");
+}
+
+}  // namespace
+
+void GeneralEvaluator::clear() {
+  references_.clear();
+  fluid_.clear();
+  boundary_.clear();
+}
+
+bool GeneralEvaluator::same_wall(const Scene& s) const {
+  if (wall_type_ != s.wall) return false;
+  if (s.wall == WallType::plane) return true;
+  return polygon_.closed == s.polygon.closed && polygon_.fluid == s.polygon.fluid &&
+         polygon_.vertices == s.polygon.vertices;
+}
+
+SceneResult GeneralEvaluator::evaluate(const Scene& s, const Kernel& kernel,
+                                       const TimingOptions& timing, WorkCounters& counters) {
+  if (!same_wall(s) || entries() > 1'000'000) {
+    clear();
+    wall_type_ = s.wall;
+    polygon_ = s.polygon;
+  }
+  const PolygonWall geometry = geometry_wall(s);
+  const PolygonWall faces_wall = wall_of(s);
+  const Scalar R = s.kernel.R, dx = particle_spacing(s);
+  const LatticeGeometry lattice = lattice_of(s);
+  const GeneralFaces faces{R / s.faces.R_over_dl, s.faces.points_per_face};
+  const int fields = field_count(s);
+  const auto& want = s.outputs;
+  const std::vector<Vec2> probes = probe_positions(s);
+  SceneResult result;
+  result.probes.reserve(probes.size());
+  for (std::size_t p = 0; p < probes.size(); ++p) {
+    const Vec2& x = probes[p];
+    const TermKey key = general_key(s, x);
+    pieces_in_support(geometry, x, R, near_);
+    // 1. The references of this probe.
+    Reference& ref = references_[key];
+    if (!ref.initialized) {
+      ref.gamma = wall_factor_at(s, kernel, geometry, near_, x);
+      for (int c = 0; c < fields; ++c)
+        ref.exact_gradient[c] =
+            std::visit([&](const auto& f) { return Vec2(f.gradient(x)); }, field_of(s, c));
+      ref.initialized = true;
+    }
+    if (want.needs_fluid_exact() && !ref.fluid) {
+      PerField v{};
+      Scalar error = 0;
+      for (int c = 0; c < fields; ++c) {
+        const VectorReference r = fluid_reference(kernel, field_of(s, c), s.op, geometry, near_, x);
+        v[c] = r.value;
+        error += r.error_estimate;
+      }
+      ref.fluid = v;
+      ref.fluid_error = error;
+      ++counters.fluid_exact;
+    }
+    if (want.needs_boundary_exact() && !ref.boundary) {
+      PerField v{};
+      Scalar error = 0;
+      for (int c = 0; c < fields; ++c) {
+        const VectorReference r = boundary_reference(kernel, field_of(s, c), s.op, near_, x);
+        v[c] = r.value;
+        error += r.error_estimate;
+      }
+      ref.boundary = v;
+      ref.boundary_error = error;
+      ++counters.boundary_exact;
+    }
+    if (want.E_smooth && !ref.smoothed) {
+      PerField v{};
+      for (int c = 0; c < fields; ++c)
+        v[c] = smoothed_reference(kernel, field_of(s, c), geometry, near_, x).value;
+      ref.smoothed = v;
+    }
+    // 2. The discrete sums: the sites and face points inside the support, then one sum per
+    // field over them. Their generation is part of the cost timed.
+    Discrete* fluid = nullptr;
+    bool fluid_reused = false;
+    if (want.needs_fluid_discrete()) {
+      TermKey fk = key;
+      fk.add(s.particles.R_over_dx).add(lattice.offset.x()).add(lattice.offset.y());
+      fluid = &fluid_[fk];
+      fluid_reused = fluid->computed;
+      if (fluid_reused) {
+        ++counters.cache_hits;
+      } else {
+        Discrete d;
+        const Timed t = time_repeated(timing, [&] {
+          fluid_sites(geometry, near_, lattice, x, R, sites_);
+          for (int c = 0; c < fields; ++c) {
+            const VectorSample v = fluid_sum(kernel, field_of(s, c), s.op, sites_, dx, x);
+            d.value[c] = v.value;
+            d.points = v.points;
+          }
+        });
+        d.seconds = t.seconds;
+        d.repetitions = t.repetitions;
+        d.computed = true;
+        *fluid = d;
+        counters.particles_generated += d.points;
+        ++counters.fluid_discrete;
+      }
+    }
+    Discrete* boundary = nullptr;
+    bool boundary_reused = false;
+    if (want.needs_boundary_discrete()) {
+      TermKey bk = key;
+      bk.add(s.faces.R_over_dl).add(s.faces.offset).add(s.faces.points_per_face);
+      boundary = &boundary_[bk];
+      boundary_reused = boundary->computed;
+      if (boundary_reused) {
+        ++counters.cache_hits;
+      } else {
+        Discrete d;
+        const Timed t = time_repeated(timing, [&] {
+          pieces_in_support(faces_wall, x, R, near_faces_);
+          face_points(near_faces_, faces, x, R, face_points_);
+          for (int c = 0; c < fields; ++c) {
+            const VectorSample v = boundary_sum(kernel, field_of(s, c), s.op, face_points_, x);
+            d.value[c] = v.value;
+            d.points = v.points;
+          }
+        });
+        d.seconds = t.seconds;
+        d.repetitions = t.repetitions;
+        d.computed = true;
+        *boundary = d;
+        counters.faces_generated += d.points;
+        ++counters.boundary_discrete;
+      }
+    }
+    const Scalar d_over_R =
+        s.probe_points.empty() ? s.probes_d_over_R[p] : geometry.distance(x) / R;
+    result.probes.push_back(
+        assemble(s, x, d_over_R, ref, fluid, fluid_reused, boundary, boundary_reused));
+  }
+  return result;
+}
+
+ProbeResult GeneralEvaluator::assemble(const Scene& s, const Vec2& x, Scalar d_over_R,
+                                       const Reference& ref, const Discrete* fluid,
+                                       bool fluid_reused, const Discrete* boundary,
+                                       bool boundary_reused) const {
+  // The reported scalar of a term: the gradient's component along the direction, or the
+  // divergence.
+  const bool divergence = s.quantity == Quantity::divergence;
+  auto scalar = [&](const PerField& v) {
+    return divergence ? v[0].x() + v[1].y() : v[0].dot(s.direction);
+  };
+  const Scalar g = ref.gamma;
+  ProbeResult out;
+  out.d_over_R = d_over_R;
+  out.position = x;
+  out.gamma = g;
+  out.exact_gradient = scalar(ref.exact_gradient);
+  if (ref.fluid) out.fluid = {scalar(*ref.fluid) / g, 0, true, false, ref.fluid_error / g};
+  if (ref.boundary)
+    out.boundary = {scalar(*ref.boundary) / g, 0, true, false, ref.boundary_error / g};
+  if (fluid) {
+    out.fluid.discrete = scalar(fluid->value) / g;
+    out.fluid.has_discrete = true;
+    out.cost.particles = fluid->points;
+    out.cost.fluid_seconds = fluid->seconds;
+    out.cost.timing_repetitions = fluid->repetitions;
+    out.cost.fluid_reused = fluid_reused;
+  }
+  if (boundary) {
+    out.boundary.discrete = scalar(boundary->value) / g;
+    out.boundary.has_discrete = true;
+    out.cost.faces = boundary->points;
+    out.cost.boundary_seconds = boundary->seconds;
+    out.cost.boundary_reused = boundary_reused;
+  }
+  const auto& want = s.outputs;
+  const Scalar F = out.fluid.exact, B = out.boundary.exact;
+  const Scalar Fd = out.fluid.discrete, Bd = out.boundary.discrete;
+  if (want.E_dx && fluid && ref.fluid) out.E_dx = single(relative_error(F, Fd));
+  if (want.E_dl && boundary && ref.boundary) out.E_dl = single(relative_error(B, Bd));
+  if (want.E_discr && fluid && boundary && ref.fluid && ref.boundary)
+    out.E_discr = single((F + B) - (Fd + Bd));
+  if (want.E_smooth && ref.smoothed)
+    out.E_smooth = single(out.exact_gradient - scalar(*ref.smoothed) / g);
+  if (!divergence) {
+    GradientVectors v;
+    v.exact_gradient = ref.exact_gradient[0];
+    if (ref.fluid) v.fluid_exact = (*ref.fluid)[0] / g;
+    if (ref.boundary) v.boundary_exact = (*ref.boundary)[0] / g;
+    if (fluid) v.fluid_discrete = fluid->value[0] / g;
+    if (boundary) v.boundary_discrete = boundary->value[0] / g;
+    out.vectors = v;
+  }
+  return out;
+}
+
+}  // namespace sphbim::detail
