@@ -20,10 +20,11 @@ constexpr Scalar kRadialTolerance = 1e-13;
 constexpr Scalar kPhasePerPanel = 2.0;
 constexpr int kMaxPanels = 4000;
 
-/// Rate of change of the field (1/length) that the quadrature must resolve from the start.
+/// Oscillation of the field (radians per length) that the quadrature must resolve from the
+/// start: a 15-point rule aliases an oscillation it has too few points for, and would report
+/// convergence. An exponential does not oscillate; its layer is found by bisection.
 Scalar wavenumber(const Field& field) {
   if (const auto* s = std::get_if<SineField>(&field)) return s->k.head<2>().norm();
-  if (const auto* e = std::get_if<ExponentialField>(&field)) return e->k.head<2>().norm();
   return 0.0;
 }
 
@@ -48,19 +49,30 @@ struct Crossed {
   Scalar d;
 };
 
-/// The integral over the fluid in the support of f(y) r dr dtheta, y = x + r e(theta), where
-/// `radial(e, a, b)` integrates over r in [a, b] along e. Returns the value and the summed
-/// error estimate of the sectors.
-template <class T, class Radial>
-QuadratureResult<T> integrate_over_fluid(const PolygonWall& wall,
-                                         const std::vector<PieceInSupport>& near, const Vec2& x,
-                                         Scalar R, Scalar k, const Radial& radial) {
-  // 1. Sector ends: the directions of the chords' ends (vertices and support crossings).
+/// An angular sector of the support: the pieces its rays cross, in order, and whether a ray
+/// leaves x into the fluid.
+struct Sector {
+  Scalar a, b;
+  std::vector<Crossed> crossed;
+  bool starts_inside;
+};
+
+/// A radial integral and the integral of its |integrand| (the scale of its error).
+template <class T>
+struct Radial {
+  T value;
+  Scalar l1;
+};
+
+std::vector<Sector> sectors_of(const PolygonWall& wall, const std::vector<PieceInSupport>& near,
+                               const Vec2& x, Scalar R) {
+  // 1. Sector ends: the directions of the chords' ends (vertices and support crossings). An end
+  // at x itself has no direction; the piece's other end gives it.
   std::vector<Scalar> angles;
   for (const PieceInSupport& p : near) {
     for (const Scalar s : {p.s_lo, p.s_hi}) {
       const Vec2 r = p.piece->origin + s * p.piece->tangent - x;
-      if (r.norm() > 1e-12 * R) angles.push_back(std::atan2(r.y(), r.x()));
+      if (r.squaredNorm() > 0.0) angles.push_back(std::atan2(r.y(), r.x()));
     }
   }
   std::sort(angles.begin(), angles.end());
@@ -69,11 +81,7 @@ QuadratureResult<T> integrate_over_fluid(const PolygonWall& wall,
   angles.push_back(angles.front() + 2.0 * kPi);
   // 2. Whether a ray leaves x into the fluid: certain off the wall, decided per sector on it.
   const bool on_wall = wall.signed_distance(x) <= 1e-12 * R;
-  QuadratureResult<T> total;
-  total.value = detail::zero_like<T>();
-  total.converged = true;
-  CompensatedSum<T> value;
-  std::vector<Crossed> crossed;
+  std::vector<Sector> sectors;
   for (std::size_t i = 0; i + 1 < angles.size(); ++i) {
     const Scalar a = angles[i], b = angles[i + 1];
     if (!(b > a)) continue;
@@ -84,35 +92,85 @@ QuadratureResult<T> integrate_over_fluid(const PolygonWall& wall,
     for (const PieceInSupport& p : near) {
       const WallPiece& w = *p.piece;
       const Scalar d = (x - w.origin).dot(w.normal), en = em.dot(w.normal);
-      if (std::abs(en) < 1e-14) continue;
+      if (en == 0.0) continue;
       const Scalar r = -d / en;
-      if (!(r > 1e-14 * R && r < R)) continue;
+      if (!(r > 0.0 && r < R)) continue;
       const Scalar s = (x + r * em - w.origin).dot(w.tangent);
       if (s >= p.s_lo && s <= p.s_hi) hits.push_back({r, {w.normal, d}});
     }
     std::sort(hits.begin(), hits.end(),
               [](const auto& u, const auto& v) { return u.first < v.first; });
-    const bool starts_inside =
-        on_wall ? wall.contains(x + 0.5 * (hits.empty() ? R : hits.front().first) * em) : true;
-    crossed.clear();
-    for (const auto& h : hits) crossed.push_back(h.second);
-    auto along = [&](Scalar theta) -> T {
-      const Vec2 e(std::cos(theta), std::sin(theta));
-      T sum = detail::zero_like<T>();
-      Scalar from = 0;
-      bool inside = starts_inside;
-      for (const Crossed& c : crossed) {
-        const Scalar r = std::clamp(-c.d / e.dot(c.normal), from, R);
-        if (inside && r > from) sum += radial(e, from, r);
-        from = r;
-        inside = !inside;
+    // On the wall, the side of the longest interval of the middle ray is asked (its middle is
+    // the point farthest from the pieces it crosses) and the parity of the crossings before it
+    // gives the side of the first: a point a round-off away from x would be no answer.
+    bool starts_inside = true;
+    if (on_wall) {
+      std::size_t longest = 0;
+      Scalar length = -1, middle = 0;
+      for (std::size_t j = 0; j <= hits.size(); ++j) {
+        const Scalar from = j == 0 ? 0.0 : hits[j - 1].first;
+        const Scalar to = j == hits.size() ? R : hits[j].first;
+        if (to - from > length) {
+          length = to - from;
+          longest = j;
+          middle = 0.5 * (from + to);
+        }
       }
-      if (inside && R > from) sum += radial(e, from, R);
-      return sum;
+      starts_inside = wall.contains(x + middle * em) != (longest % 2 == 1);
+    }
+    Sector sector{a, b, {}, starts_inside};
+    for (const auto& h : hits) sector.crossed.push_back(h.second);
+    sectors.push_back(std::move(sector));
+  }
+  return sectors;
+}
+
+/// The integral over the fluid in the support of f(y) r dr dtheta, y = x + r e(theta), where
+/// `radial(e, a, b)` integrates over r in [a, b] along e. The target is an absolute error of
+/// kAngularTolerance times the integral of |f| over the whole support (a first pass of the
+/// initial panels estimates it): a relative target per sector would ask a thin sector near a
+/// vertex for more digits than its angles carry, and an oscillating field for more than the
+/// cancelling radial integrals have.
+template <class T, class RadialFn>
+QuadratureResult<T> integrate_over_fluid(const PolygonWall& wall,
+                                         const std::vector<PieceInSupport>& near, const Vec2& x,
+                                         Scalar R, Scalar k, const RadialFn& radial) {
+  const std::vector<Sector> sectors = sectors_of(wall, near, x, R);
+  auto along = [&](const Sector& sector, Scalar theta) -> Radial<T> {
+    const Vec2 e(std::cos(theta), std::sin(theta));
+    Radial<T> sum{detail::zero_like<T>(), 0.0};
+    Scalar from = 0;
+    bool inside = sector.starts_inside;
+    auto add = [&](Scalar to) {
+      const Radial<T> piece = radial(e, from, to);
+      sum.value += piece.value;
+      sum.l1 += piece.l1;
     };
-    // The sector's initial panels resolve the field along the arc of radius R.
-    const auto q = integrate_adaptive_panels(along, uniform_breaks(a, b, k * R * (b - a) + (b - a)),
-                                             kAngularTolerance, 0, 4000);
+    for (const Crossed& c : sector.crossed) {
+      const Scalar r = std::clamp(-c.d / e.dot(c.normal), from, R);
+      if (inside && r > from) add(r);
+      from = r;
+      inside = !inside;
+    }
+    if (inside && R > from) add(R);
+    return sum;
+  };
+  // The sector's initial panels resolve the field along the arc of radius R.
+  auto breaks_of = [&](const Sector& s) {
+    return uniform_breaks(s.a, s.b, k * R * (s.b - s.a) + (s.b - s.a));
+  };
+  Scalar scale = 0;
+  for (const Sector& sector : sectors) {
+    auto l1 = [&](Scalar theta) { return along(sector, theta).l1; };
+    scale += integrate_adaptive_panels(l1, breaks_of(sector), 1.0, 0, 0).value;
+  }
+  const Scalar abs_tol = kAngularTolerance * scale / static_cast<Scalar>(sectors.size());
+  QuadratureResult<T> total;
+  total.converged = true;
+  CompensatedSum<T> value;
+  for (const Sector& sector : sectors) {
+    auto f = [&](Scalar theta) { return along(sector, theta).value; };
+    const auto q = integrate_adaptive_panels(f, breaks_of(sector), kAngularTolerance, abs_tol, 4000);
     value.add(q.value);
     total.error_estimate += q.error_estimate;
     total.l1 += q.l1;
@@ -129,7 +187,7 @@ auto integrate_radial(const G& g, Scalar a, Scalar b, Scalar k, bool& converged)
   const auto q = integrate_adaptive_panels(g, uniform_breaks(a, b, k * (b - a)), kRadialTolerance,
                                            0, 400);
   converged = converged && q.converged;
-  return q.value;
+  return Radial<std::decay_t<decltype(q.value)>>{q.value, q.l1};
 }
 
 }  // namespace
@@ -278,12 +336,13 @@ VectorReference fluid_reference(const Kernel& kernel, const Field& field, Operat
     const Scalar phi_i = f.value(x);
     bool converged = true;
     // grad_x W(|x - y|) = W'(r) (x - y) / r = -W'(r) e: the integrand is -c W'(r) r e.
-    auto radial = [&](const Vec2& e, Scalar a, Scalar b) -> Vec2 {
+    auto radial = [&](const Vec2& e, Scalar a, Scalar b) -> Radial<Vec2> {
       auto g = [&](Scalar r) {
         const Vec2 y = x + r * e;
         return -Combine::apply(f.value(y.x(), y.y()), phi_i) * kern.grad_factor(r) * r * r;
       };
-      return integrate_radial(g, a, b, k, converged) * e;
+      const Radial<Scalar> q = integrate_radial(g, a, b, k, converged);
+      return {q.value * e, q.l1};
     };
     const auto q = integrate_over_fluid<Vec2>(wall, near, x, kern.support_radius(), k, radial);
     require_converged(q.converged && converged, "fluid");
@@ -302,16 +361,19 @@ VectorReference boundary_reference(const Kernel& kernel, const Field& field, Ope
     bool converged = true;
     for (const PieceInSupport& p : near) {
       const WallPiece& w = *p.piece;
+      // Along the piece from the foot of x, u = s - foot: the distance hypot(d, u) is then
+      // exact at every node, also where the piece's vertex lies far away (|origin| >> R).
       const Scalar d = (x - w.origin).dot(w.normal), foot = (x - w.origin).dot(w.tangent);
-      auto g = [&](Scalar s) {
-        const Vec2 y = w.origin + s * w.tangent;
-        return Combine::apply(f.value(y.x(), y.y()), phi_i) * kern.W(std::hypot(d, s - foot));
+      const Vec2 foot_point = x - d * w.normal;
+      auto g = [&](Scalar u) {
+        const Vec2 y = foot_point + u * w.tangent;
+        return Combine::apply(f.value(y.x(), y.y()), phi_i) * kern.W(std::hypot(d, u));
       };
-      // W(|y - x|) has a kink at the foot of x when x lies on the piece's line.
-      std::vector<Scalar> breaks = uniform_breaks(p.s_lo, p.s_hi, k * (p.s_hi - p.s_lo));
-      if (foot > p.s_lo && foot < p.s_hi) {
-        breaks.insert(std::upper_bound(breaks.begin(), breaks.end(), foot), foot);
-      }
+      const Scalar u_lo = p.s_lo - foot, u_hi = p.s_hi - foot;
+      // W(|y - x|) has a kink at the foot when x lies on the piece's line.
+      std::vector<Scalar> breaks = uniform_breaks(u_lo, u_hi, k * (u_hi - u_lo));
+      if (u_lo < 0.0 && u_hi > 0.0)
+        breaks.insert(std::upper_bound(breaks.begin(), breaks.end(), 0.0), 0.0);
       const auto q = integrate_adaptive_panels(g, breaks, kRadialTolerance, 0, 2000);
       sum.add(-w.normal * q.value);
       error += q.error_estimate;
@@ -329,7 +391,7 @@ VectorReference smoothed_reference(const Kernel& kernel, const Field& field,
   return std::visit(
       [&](const auto& kern, const auto& f) {
         bool converged = true;
-        auto radial = [&](const Vec2& e, Scalar a, Scalar b) -> Vec2 {
+        auto radial = [&](const Vec2& e, Scalar a, Scalar b) -> Radial<Vec2> {
           auto g = [&](Scalar r) -> Vec2 {
             return (kern.W(r) * r) * f.gradient(Vec2(x + r * e));
           };
@@ -347,7 +409,7 @@ Scalar gamma_by_quadrature(const Kernel& kernel, const PolygonWall& wall,
   return std::visit(
       [&](const auto& kern) {
         bool converged = true;
-        auto radial = [&](const Vec2&, Scalar a, Scalar b) -> Scalar {
+        auto radial = [&](const Vec2&, Scalar a, Scalar b) -> Radial<Scalar> {
           return integrate_radial([&](Scalar r) { return kern.W(r) * r; }, a, b, 0.0, converged);
         };
         const auto q =
@@ -356,6 +418,21 @@ Scalar gamma_by_quadrature(const Kernel& kernel, const PolygonWall& wall,
         return std::clamp(q.value, 0.0, 1.0);
       },
       kernel);
+}
+
+Scalar max_linear_over_fluid_support(const PolygonWall& wall,
+                                     const std::vector<PieceInSupport>& near, const Vec2& x,
+                                     Scalar R, const Vec2& k) {
+  // The fluid part of the support is bounded by pieces and arcs: k . y is largest at a chord
+  // end, or inside an arc at x + R k/|k|.
+  const Scalar norm = k.norm();
+  Scalar best = k.dot(x) - norm * R;
+  const Vec2 top = norm > 0.0 ? Vec2(x + R * k / norm) : x;
+  if (near.empty() || wall.contains(top)) best = k.dot(top);
+  for (const PieceInSupport& p : near)
+    for (const Scalar s : {p.s_lo, p.s_hi})
+      best = std::max(best, k.dot(p.piece->origin + s * p.piece->tangent));
+  return best;
 }
 
 Scalar wall_factor_at(const Scene& scene, const Kernel& kernel, const PolygonWall& wall,

@@ -93,6 +93,12 @@ VectorReference smoothed_reference(const Kernel& kernel, const Field& field,
 Scalar gamma_by_quadrature(const Kernel& kernel, const PolygonWall& wall,
                            const std::vector<PieceInSupport>& near, const Vec2& x);
 
+/// The largest k . y over the fluid in the support of x: the bound of an exponential field's
+/// exponent that the sums and references reach.
+Scalar max_linear_over_fluid_support(const PolygonWall& wall,
+                                     const std::vector<PieceInSupport>& near, const Vec2& x,
+                                     Scalar R, const Vec2& k);
+
 /// gamma at x: the plane's closed form for a planar wall, the per-segment closed form for
 /// Wendland C2 (polygon_wall_factor), the polar quadrature otherwise.
 Scalar wall_factor_at(const Scene& scene, const Kernel& kernel, const PolygonWall& wall,

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
+#include "general_wall.hpp"
 #include "scene_geometry.hpp"
 
 namespace sphbim {
@@ -203,16 +205,30 @@ void validate_general(const Scene& s, const Limits& limits) {
   if (face_points > static_cast<Scalar>(limits.max_faces))
     throw InvalidScene("faces.R_over_dl",
                        "needs more faces than the limit of " + std::to_string(limits.max_faces));
+  // |phi| where the sums reach: a polynomial bound over the box of the supports, and for an
+  // exponential the exact largest exponent over the fluid in each support (a boundary layer
+  // decays into the fluid and would overflow only behind the wall, which nothing reaches).
   const Scalar xm = extent.x() + R, ym = extent.y() + R;
+  auto check = [&](const Field& field, const std::string& key) {
+    Scalar log_bound = log_field_bound(field, xm, ym, 2, true);
+    if (const auto* e = std::get_if<ExponentialField>(&field)) {
+      std::vector<detail::PieceInSupport> near;
+      Scalar top = -std::numeric_limits<Scalar>::infinity();
+      for (const Vec2& x : points) {
+        detail::pieces_in_support(wall, x, R, near);
+        top = std::max(top, detail::max_linear_over_fluid_support(wall, near, x, R, e->k.head<2>()));
+      }
+      log_bound = std::log(std::abs(e->A)) + top;
+    }
+    validate_field_range(field, key, log_bound, R, 2);
+  };
   if (s.quantity == Quantity::divergence) {
     validate_field(s.vector_field.x, "field.x");
     validate_field(s.vector_field.y, "field.y");
-    validate_field_range(s.vector_field.x, "field.x",
-                         log_field_bound(s.vector_field.x, xm, ym, 2, true), R, 2);
-    validate_field_range(s.vector_field.y, "field.y",
-                         log_field_bound(s.vector_field.y, xm, ym, 2, true), R, 2);
+    check(s.vector_field.x, "field.x");
+    check(s.vector_field.y, "field.y");
   } else {
-    validate_field_range(s.field, "field", log_field_bound(s.field, xm, ym, 2, true), R, 2);
+    check(s.field, "field");
   }
 }
 
