@@ -22,7 +22,12 @@ constexpr NameTable<Operator, 3> kOperatorNames = {{{"plain", Operator::plain},
                                                     {"symmetric", Operator::symmetric}}};
 constexpr NameTable<SigmaRelativeTo, 2> kRelativeToNames = {
     {{"R", SigmaRelativeTo::R}, {"dx", SigmaRelativeTo::dx}}};
-constexpr NameTable<WallType, 1> kWallNames = {{{"plane", WallType::plane}}};
+constexpr NameTable<WallType, 2> kWallNames = {
+    {{"plane", WallType::plane}, {"polygon", WallType::polygon}}};
+constexpr NameTable<FluidSide, 2> kFluidSideNames = {
+    {{"inside", FluidSide::inside}, {"outside", FluidSide::outside}}};
+constexpr NameTable<Quantity, 2> kQuantityNames = {
+    {{"gradient", Quantity::gradient}, {"divergence", Quantity::divergence}}};
 
 /// The outputs a scene may ask for, with the OutputSet flag each one sets.
 constexpr std::array<std::pair<const char*, bool OutputSet::*>, 5> kOutputNames = {{
@@ -70,6 +75,21 @@ Vec3Param read_vector(const Json& value, const std::string& path, int n) {
   return v;
 }
 
+/// A point of the plane: exactly 2 numbers.
+Vec2 read_point(const Json& value, const std::string& path) {
+  return read_vector(value, path, 2).head<2>();
+}
+
+/// A list of points, each "path[i]".
+std::vector<Vec2> read_points(const Json& value, const std::string& path) {
+  const Json& array = read_array(value, path);
+  std::vector<Vec2> points;
+  for (std::size_t i = 0; i < array.size(); ++i) {
+    points.push_back(read_point(array[i], index_key(path, i)));
+  }
+  return points;
+}
+
 /// n rows of n numbers, symmetric (the quadratic field's Hessian).
 Mat3Param read_symmetric_matrix(const Json& value, const std::string& path, int n) {
   const Json& rows = read_array(value, path);
@@ -85,6 +105,16 @@ Mat3Param read_symmetric_matrix(const Json& value, const std::string& path, int 
 Json vector_json(const Vec3Param& v, int n) {
   Json array = Json::array();
   for (int i = 0; i < n; ++i) array.push_back(v[i]);
+  return array;
+}
+
+Json point_json(const Vec2& p) {
+  return Json::array({p.x(), p.y()});
+}
+
+Json points_json(const std::vector<Vec2>& points) {
+  Json array = Json::array();
+  for (const Vec2& p : points) array.push_back(point_json(p));
   return array;
 }
 
@@ -108,12 +138,49 @@ KernelSpec read_kernel(const Json& value, const std::string& path) {
   return kernel;
 }
 
-WallType read_wall(const Json& value, const std::string& path) {
-  const ObjectReader r(value, path, {"type"});
-  WallType wall = WallType::plane;
-  r.optional("type",
-             [&](const Json& v, const std::string& k) { wall = read_name(v, k, kWallNames); });
-  return wall;
+/// The value of `type` in the object at `path` (`fallback` when absent), read before the other
+/// keys because it decides which of them exist.
+template <class E, std::size_t N>
+E read_type_first(const Json& value, const std::string& path, const NameTable<E, N>& table,
+                  E fallback) {
+  if (!value.is_object()) throw InputError(path, "expected an object");
+  const auto it = value.find("type");
+  return it == value.end() ? fallback : read_name(*it, join_key(path, "type"), table);
+}
+
+/// Refuses the keys of `value` that exist only for another choice, before ObjectReader would
+/// call them unknown: they are known keys in the wrong place.
+void refuse_keys(const Json& value, const std::string& path,
+                 std::initializer_list<std::string_view> keys, const std::string& reason) {
+  for (const std::string_view key : keys) {
+    if (value.contains(key)) throw InputError(join_key(path, key), reason);
+  }
+}
+
+PolygonSpec read_polygon(const ObjectReader& r) {
+  PolygonSpec polygon;
+  const Json* vertices = r.find("vertices");
+  if (vertices == nullptr) throw InputError(r.path_of("vertices"), "a polygon wall needs them");
+  polygon.vertices = read_points(*vertices, r.path_of("vertices"));  // validate counts them
+  r.optional("closed",
+             [&](const Json& v, const std::string& k) { polygon.closed = read_bool(v, k); });
+  r.optional("fluid", [&](const Json& v, const std::string& k) {
+    if (!polygon.closed) throw InputError(k, "applies to a closed wall only (\"closed\": true)");
+    polygon.fluid = read_name(v, k, kFluidSideNames);
+  });
+  return polygon;
+}
+
+/// The wall's type decides which other keys exist, so it is read first (as the field's is).
+void read_wall(const Json& value, const std::string& path, Scene& s) {
+  s.wall = read_type_first(value, path, kWallNames, WallType::plane);
+  if (s.wall == WallType::plane) {
+    refuse_keys(value, path, {"vertices", "closed", "fluid"},
+                "applies to \"type\": \"polygon\" only");
+    const ObjectReader checks_the_keys(value, path, {"type"});
+    return;
+  }
+  s.polygon = read_polygon(ObjectReader(value, path, {"type", "vertices", "closed", "fluid"}));
 }
 
 template <class F>
@@ -178,6 +245,40 @@ Field read_field(const Json& value, const std::string& path, int dim) {
                    "unknown value \"" + type + "\" (known: affine, quadratic, sine, exponential)");
 }
 
+/// The divergence's field {"type": "vector", "x": {...}, "y": {...}}, each component a scalar
+/// field (read_field).
+VectorField read_vector_field(const Json& value, const std::string& path, int dim) {
+  const ObjectReader r(value, path, {"type", "x", "y"});
+  VectorField u;
+  r.optional("x", [&](const Json& v, const std::string& k) { u.x = read_field(v, k, dim); });
+  r.optional("y", [&](const Json& v, const std::string& k) { u.y = read_field(v, k, dim); });
+  return u;
+}
+
+/// `field`, a scalar field for the gradient or a vector field for the divergence: the scene's
+/// quantity (read before) decides which.
+void read_scene_field(const Json& value, const std::string& path, Scene& s) {
+  if (!value.is_object()) throw InputError(path, "expected an object");
+  const bool typed = value.contains("type");
+  const std::string type_key = typed ? join_key(path, "type") : path;
+  const bool is_vector = typed && read_string(value["type"], type_key) == "vector";
+  if (s.quantity == Quantity::divergence) {
+    if (!is_vector) {
+      throw InputError(type_key,
+                       "\"quantity\": \"divergence\" takes a vector field: {\"type\": "
+                       "\"vector\", \"x\": {...}, \"y\": {...}}");
+    }
+    s.vector_field = read_vector_field(value, path, s.dimension);
+  } else {
+    if (is_vector) {
+      throw InputError(type_key,
+                       "a vector field needs \"quantity\": \"divergence\"; the gradient "
+                       "takes a scalar field");
+    }
+    s.field = read_field(value, path, s.dimension);
+  }
+}
+
 DisorderSpec read_disorder(const Json& value, const std::string& path) {
   const ObjectReader r(value, path, {"sigma", "relative_to", "seed", "realizations"});
   DisorderSpec d;
@@ -217,18 +318,65 @@ FaceSpec read_faces(const Json& value, const std::string& path) {
   return f;
 }
 
-std::vector<Scalar> read_probes(const Json& value, const std::string& path) {
-  const ObjectReader r(value, path, {"d_over_R"});
-  std::vector<Scalar> probes = Scene{}.probes_d_over_R;
-  r.optional("d_over_R", [&](const Json& v, const std::string& k) {
-    const Json& array = read_array(v, k);
-    if (array.empty()) throw InputError(k, "needs at least one probe");
-    probes.clear();
-    for (std::size_t i = 0; i < array.size(); ++i) {
-      probes.push_back(read_number(array[i], index_key(k, i)));
-    }
-  });
+/// The most probes a segment expands into (as many as the largest document holds as points).
+constexpr std::int64_t kMaxSegmentProbes = 1'000'000;
+
+/// `count` points evenly spaced from `from` to `to`, both ends included.
+std::vector<Vec2> read_segment(const Json& value, const std::string& path) {
+  const ObjectReader r(value, path, {"from", "to", "count"});
+  const auto required = [&](std::string_view key) -> const Json& {
+    const Json* v = r.find(key);
+    if (v == nullptr) throw InputError(r.path_of(key), "a segment needs from, to and count");
+    return *v;
+  };
+  const Vec2 from = read_point(required("from"), r.path_of("from"));
+  const Vec2 to = read_point(required("to"), r.path_of("to"));
+  const auto count = read_integer(required("count"), r.path_of("count"), 1, kMaxSegmentProbes);
+  std::vector<Vec2> points;
+  for (std::int64_t i = 0; i < count; ++i) {
+    const Scalar t = count == 1 ? 0.0 : static_cast<Scalar>(i) / static_cast<Scalar>(count - 1);
+    points.push_back((1.0 - t) * from + t * to);  // this form gives both ends exactly
+  }
+  return points;
+}
+
+std::vector<Scalar> read_d_over_R(const Json& value, const std::string& path) {
+  const Json& array = read_array(value, path);
+  if (array.empty()) throw InputError(path, "needs at least one probe");
+  std::vector<Scalar> probes;
+  for (std::size_t i = 0; i < array.size(); ++i) {
+    probes.push_back(read_number(array[i], index_key(path, i)));
+  }
   return probes;
+}
+
+/// Exactly one of d_over_R, points and segment (d_over_R = [0] when none is given), and the
+/// direction. Points, segments and directions are 2D only.
+void read_probes(const Json& value, const std::string& path, Scene& s) {
+  const ObjectReader r(value, path, {"d_over_R", "points", "segment", "direction"});
+  const char* given = nullptr;
+  for (const char* kind : {"d_over_R", "points", "segment"}) {
+    if (r.find(kind) == nullptr) continue;
+    if (given != nullptr) {
+      throw InputError(r.path_of(kind), std::string("give one of d_over_R, points and segment (") +
+                                            given + " is given too)");
+    }
+    given = kind;
+  }
+  for (const char* key : {"points", "segment", "direction"}) {
+    if (s.dimension != 2 && r.find(key) != nullptr)
+      throw InputError(r.path_of(key), "2D only in this engine version (\"dimension\": 2)");
+  }
+  r.optional("d_over_R",
+             [&](const Json& v, const std::string& k) { s.probes_d_over_R = read_d_over_R(v, k); });
+  r.optional("points", [&](const Json& v, const std::string& k) {
+    s.probe_points = read_points(v, k);
+    if (s.probe_points.empty()) throw InputError(k, "needs at least one probe");
+  });
+  r.optional("segment",
+             [&](const Json& v, const std::string& k) { s.probe_points = read_segment(v, k); });
+  r.optional("direction",
+             [&](const Json& v, const std::string& k) { s.direction = read_point(v, k); });
 }
 
 OutputSet read_outputs(const Json& value, const std::string& path) {
@@ -271,6 +419,36 @@ Json field_json(const Field& field, int dim) {
         }
       },
       field);
+}
+
+/// The scalar field, or for the divergence the vector field.
+Json scene_field_json(const Scene& s) {
+  if (s.quantity == Quantity::gradient) return field_json(s.field, s.dimension);
+  return {{"type", "vector"},
+          {"x", field_json(s.vector_field.x, s.dimension)},
+          {"y", field_json(s.vector_field.y, s.dimension)}};
+}
+
+Json wall_json(const Scene& s) {
+  if (s.wall == WallType::plane) return {{"type", "plane"}};
+  Json j = {{"type", "polygon"},
+            {"vertices", points_json(s.polygon.vertices)},
+            {"closed", s.polygon.closed}};
+  if (s.polygon.closed) j["fluid"] = name_of(s.polygon.fluid, kFluidSideNames);
+  return j;
+}
+
+/// A segment is written as its points. The default direction is left out, so that the text of
+/// a scene without the new keys (and its point hash) is what it was before they existed.
+Json probes_json(const Scene& s) {
+  Json j = Json::object();
+  if (s.probe_points.empty()) {
+    j["d_over_R"] = s.probes_d_over_R;
+  } else {
+    j["points"] = points_json(s.probe_points);
+  }
+  if (s.direction != Vec2(1.0, 0.0)) j["direction"] = point_json(s.direction);
+  return j;
 }
 
 Json outputs_json(const OutputSet& outputs) {
@@ -331,50 +509,67 @@ Json probe_json(const ProbeResult& p, const OutputSet& outputs) {
   return j;
 }
 
+/// An engine refusal under its JSON key. The engine names the scene's values; two are spelled
+/// otherwise in the JSON: the closed wall's side, and a segment's probes (its expanded points).
+InputError refusal_of(const std::string& key, const std::string& reason, bool from_segment) {
+  if (key == "wall.fluid_side") return InputError("wall.fluid", reason);
+  constexpr std::string_view points = "probes.points[";
+  if (from_segment && key.starts_with(points)) {
+    const std::string index = key.substr(points.size(), key.find(']') - points.size());
+    return InputError("probes.segment", "probe " + index + " of the segment " + reason);
+  }
+  return InputError(key, reason);
+}
+
 }  // namespace
 
 Scene scene_from_json(const Json& j, const Limits& limits) {
   const ObjectReader r(j, "",
-                       {"dimension", "kernel", "wall", "field", "particles", "faces", "operator",
-                        "probes", "origin_along_wall", "outputs"});
+                       {"dimension", "kernel", "wall", "quantity", "field", "particles", "faces",
+                        "operator", "probes", "origin_along_wall", "outputs"});
   Scene s;
+  // The dimension and the quantity first: they decide how `field` and `probes` read.
   r.optional("dimension", [&](const Json& v, const std::string& k) {
     s.dimension = static_cast<int>(read_integer(v, k, 2, 3));
   });
+  r.optional("quantity", [&](const Json& v, const std::string& k) {
+    s.quantity = read_name(v, k, kQuantityNames);
+  });
   r.optional("kernel", [&](const Json& v, const std::string& k) { s.kernel = read_kernel(v, k); });
-  r.optional("wall", [&](const Json& v, const std::string& k) { s.wall = read_wall(v, k); });
-  r.optional("field",
-             [&](const Json& v, const std::string& k) { s.field = read_field(v, k, s.dimension); });
+  r.optional("wall", [&](const Json& v, const std::string& k) { read_wall(v, k, s); });
+  r.optional("field", [&](const Json& v, const std::string& k) { read_scene_field(v, k, s); });
   r.optional("particles", [&](const Json& v, const std::string& k) {
     s.particles = read_particles(v, k, s.dimension);
   });
   r.optional("faces", [&](const Json& v, const std::string& k) { s.faces = read_faces(v, k); });
   r.optional("operator",
              [&](const Json& v, const std::string& k) { s.op = read_name(v, k, kOperatorNames); });
-  r.optional("probes",
-             [&](const Json& v, const std::string& k) { s.probes_d_over_R = read_probes(v, k); });
+  r.optional("probes", [&](const Json& v, const std::string& k) { read_probes(v, k, s); });
   r.optional("origin_along_wall",
              [&](const Json& v, const std::string& k) { s.origin_along_wall = read_number(v, k); });
   r.optional("outputs",
              [&](const Json& v, const std::string& k) { s.outputs = read_outputs(v, k); });
+  // Refusals of a segment's expanded points are reported under the segment.
+  const bool from_segment = j.contains("probes") && j["probes"].contains("segment");
   try {
     validate(s, limits);
   } catch (const InvalidScene& e) {
     // The engine's message is "key: reason"; keep the reason, the key travels separately.
     const std::string what = e.what();
     const std::string prefix = e.key() + ": ";
-    throw InputError(e.key(), what.starts_with(prefix) ? what.substr(prefix.size()) : what);
+    throw refusal_of(e.key(), what.starts_with(prefix) ? what.substr(prefix.size()) : what,
+                     from_segment);
   }
   return s;
 }
 
 Json scene_to_json(const Scene& s) {
   const DisorderSpec& d = s.particles.disorder;
-  return {
+  Json j = {
       {"dimension", s.dimension},
       {"kernel", {{"type", name_of(s.kernel.type, kKernelNames)}, {"R", s.kernel.R}}},
-      {"wall", {{"type", name_of(s.wall, kWallNames)}}},
-      {"field", field_json(s.field, s.dimension)},
+      {"wall", wall_json(s)},
+      {"field", scene_field_json(s)},
       {"particles",
        {{"R_over_dx", s.particles.R_over_dx},
         {"offset", vector_json(s.particles.offset, s.dimension)},
@@ -388,10 +583,13 @@ Json scene_to_json(const Scene& s) {
         {"offset", s.faces.offset},
         {"points_per_face", s.faces.points_per_face}}},
       {"operator", name_of(s.op, kOperatorNames)},
-      {"probes", {{"d_over_R", s.probes_d_over_R}}},
+      {"probes", probes_json(s)},
       {"origin_along_wall", s.origin_along_wall},
       {"outputs", outputs_json(s.outputs)},
   };
+  // Only when not the default, like the direction: the gradient's texts stay as they were.
+  if (s.quantity != Quantity::gradient) j["quantity"] = name_of(s.quantity, kQuantityNames);
+  return j;
 }
 
 Scalar* number_member(Scene& s, std::string_view key) {

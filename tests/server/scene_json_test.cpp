@@ -228,8 +228,7 @@ TEST(SceneJsonValidate, ThreeDimensionsTakeThreeComponentsAndRefuseDisorder) {
   const Scene s = scene_from_json(Json::parse(R"({"dimension": 3})"));
   EXPECT_EQ(scene_to_json(s).at("particles").at("offset").size(), 3u);
   const auto disorder = error_of([] {
-    scene_from_json(
-        Json::parse(R"({"dimension": 3, "particles": {"disorder": {"sigma": 0.01}}})"));
+    scene_from_json(Json::parse(R"({"dimension": 3, "particles": {"disorder": {"sigma": 0.01}}})"));
   });
   EXPECT_EQ(disorder.key(), "particles.disorder.sigma") << disorder.what();
   const auto dimension = error_of([] { scene_from_json(Json::parse(R"({"dimension": 4})")); });
@@ -242,6 +241,341 @@ TEST(SceneJsonValidate, ParticleCapIsEnforced) {
   const auto e = error_of(
       [&] { scene_from_json(Json::parse(R"({"particles": {"R_over_dx": 64}})"), limits); });
   EXPECT_EQ(e.key().rfind("particles", 0), 0u) << e.what();
+}
+
+// ---- polygon walls, point probes, a direction, the divergence ------------------------------
+
+// The canonical texts of scenes without the new keys, as the codec wrote them before the keys
+// existed: the point hashes of stored sweeps depend on them byte for byte.
+constexpr const char* kDefaultSceneText =
+    R"({"dimension":2,"faces":{"R_over_dl":4.0,"offset":0.0,"points_per_face":1},)"
+    R"("field":{"c":1.0,"g":[1.0,0.0],"type":"affine"},"kernel":{"R":1.0,"type":"wendland_c2"},)"
+    R"("operator":"plain","origin_along_wall":0.0,)"
+    R"("outputs":["terms","E_dx","E_dl","E_discr","E_smooth"],)"
+    R"("particles":{"R_over_dx":4.0,"disorder":{"realizations":1,"relative_to":"R","seed":1,)"
+    R"("sigma":0.0},"offset":[0.5,0.0]},"probes":{"d_over_R":[0.0]},"wall":{"type":"plane"}})";
+constexpr const char* kPlaneSceneText =
+    R"({"dimension":2,"faces":{"R_over_dl":3.5,"offset":0.5,"points_per_face":3},)"
+    R"("field":{"A":0.5,"k":[1.5,-2.0],"p":0.25,"type":"sine"},)"
+    R"("kernel":{"R":0.25,"type":"wendland_c4"},"operator":"difference",)"
+    R"("origin_along_wall":1000000.5,"outputs":["E_dl","E_smooth"],)"
+    R"("particles":{"R_over_dx":6.5,"disorder":{"realizations":16,"relative_to":"dx","seed":7,)"
+    R"("sigma":0.01},"offset":[0.25,0.125]},"probes":{"d_over_R":[0.0,0.25,1.0]},)"
+    R"("wall":{"type":"plane"}})";
+constexpr const char* k3dSceneText =
+    R"({"dimension":3,"faces":{"R_over_dl":4.0,"offset":0.0,"points_per_face":1},)"
+    R"("field":{"c":1.0,"g":[1.0,0.0,0.0],"type":"affine"},)"
+    R"("kernel":{"R":1.0,"type":"wendland_c2"},"operator":"plain","origin_along_wall":0.0,)"
+    R"("outputs":["terms","E_dx","E_dl","E_discr","E_smooth"],)"
+    R"("particles":{"R_over_dx":4.0,"disorder":{"realizations":1,"relative_to":"R","seed":1,)"
+    R"("sigma":0.0},"offset":[0.5,0.0,0.0]},"probes":{"d_over_R":[0.0]},"wall":{"type":"plane"}})";
+
+TEST(SceneJsonText, ScenesWithoutTheNewKeysKeepTheirCanonicalText) {
+  EXPECT_EQ(scene_to_json(Scene{}).dump(), kDefaultSceneText);
+  for (const char* text : {kDefaultSceneText, kPlaneSceneText, k3dSceneText}) {
+    EXPECT_EQ(canonical(Json::parse(text)).dump(), text);
+  }
+}
+
+/// A fluid quadrant x > 0, y > 0: down the y axis, then along the x axis (fluid on the left).
+constexpr const char* kOpenWall =
+    R"("wall": {"type": "polygon", "vertices": [[0, 2], [0, 0], [2, 0]]})";
+/// The square [0, 2]^2, counter-clockwise: the fluid inside.
+constexpr const char* kSquareInside =
+    R"("wall": {"type": "polygon", "vertices": [[0, 0], [2, 0], [2, 2], [0, 2]], "closed": true,
+                "fluid": "inside"})";
+/// The same square clockwise: the fluid outside.
+constexpr const char* kSquareOutside =
+    R"("wall": {"type": "polygon", "vertices": [[0, 0], [0, 2], [2, 2], [2, 0]], "closed": true,
+                "fluid": "outside"})";
+
+Json scene_text(const std::string& members) {
+  return Json::parse("{" + members + "}");
+}
+
+/// A scene given by its members and the canonical JSON it must have.
+struct TextCase {
+  std::string members;
+  std::string canonical_parts;  ///< members the canonical JSON must hold exactly
+};
+void PrintTo(const TextCase& c, std::ostream* os) {
+  *os << c.members;
+}
+
+class GeneralSceneRoundTrip : public ::testing::TestWithParam<TextCase> {};
+
+TEST_P(GeneralSceneRoundTrip, CanonicalJsonHoldsTheKeysAndIsAFixedPoint) {
+  const Json once = canonical(scene_text(GetParam().members));
+  const Json parts = scene_text(GetParam().canonical_parts);
+  for (const auto& [key, value] : parts.items()) {
+    EXPECT_EQ(once.at(key), value) << key << " in " << once.dump();
+  }
+  EXPECT_EQ(canonical(once), once);
+  EXPECT_EQ(canonical(once).dump(), once.dump());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    NewKeys, GeneralSceneRoundTrip,
+    ::testing::Values(
+        TextCase{std::string(kOpenWall) + R"(, "probes": {"points": [[0.5, 0.5], [1, 0.25]]})",
+                 R"("wall": {"type": "polygon", "vertices": [[0, 2], [0, 0], [2, 0]],
+                             "closed": false},
+                    "probes": {"points": [[0.5, 0.5], [1, 0.25]]})"},
+        TextCase{std::string(kSquareInside) + R"(, "probes": {"points": [[1, 1]]})",
+                 R"("wall": {"type": "polygon", "vertices": [[0, 0], [2, 0], [2, 2], [0, 2]],
+                             "closed": true, "fluid": "inside"})"},
+        TextCase{std::string(kSquareOutside) + R"(, "probes": {"points": [[3, 1]]})",
+                 R"("wall": {"type": "polygon", "vertices": [[0, 0], [0, 2], [2, 2], [2, 0]],
+                             "closed": true, "fluid": "outside"})"},
+        // "closed": true without "fluid": inside, written out.
+        TextCase{R"("wall": {"type": "polygon", "vertices": [[0, 0], [2, 0], [2, 2], [0, 2]],
+                             "closed": true}, "probes": {"points": [[1, 1]]})",
+                 R"("wall": {"type": "polygon", "vertices": [[0, 0], [2, 0], [2, 2], [0, 2]],
+                             "closed": true, "fluid": "inside"})"},
+        TextCase{R"("probes": {"points": [[0.5, -3], [0, 7]]})",
+                 R"("wall": {"type": "plane"}, "probes": {"points": [[0.5, -3], [0, 7]]})"},
+        TextCase{R"("probes": {"d_over_R": [0.5], "direction": [0, -1]})",
+                 R"("probes": {"d_over_R": [0.5], "direction": [0, -1]})"},
+        TextCase{R"("probes": {"points": [[0.25, 0]], "direction": [0.6, 0.8]})",
+                 R"("probes": {"points": [[0.25, 0]], "direction": [0.6, 0.8]})"},
+        // The order of the keys does not matter: the quantity decides how the field reads.
+        TextCase{R"("field": {"type": "vector", "x": {"type": "sine", "A": 2, "k": [1, 0.5]},
+                              "y": {"c": 0.5, "g": [0, 2]}},
+                    "quantity": "divergence", "probes": {"d_over_R": [0.25]})",
+                 R"("quantity": "divergence",
+                    "field": {"type": "vector",
+                              "x": {"type": "sine", "A": 2, "k": [1, 0.5], "p": 0},
+                              "y": {"type": "affine", "c": 0.5, "g": [0, 2]}})"},
+        TextCase{R"("quantity": "divergence", "field": {"type": "vector"})",
+                 R"("quantity": "divergence",
+                    "field": {"type": "vector", "x": {"type": "affine", "c": 1, "g": [1, 0]},
+                              "y": {"type": "affine", "c": 0, "g": [0, 1]}})"},
+        TextCase{R"("quantity": "gradient")", R"("probes": {"d_over_R": [0]})"}));
+
+TEST(SceneJsonGeneral, DefaultsOfTheNewKeysAreLeftOutOfTheText) {
+  const Json j = canonical(scene_text(R"("quantity": "gradient",
+                                         "probes": {"d_over_R": [0], "direction": [1, 0]})"));
+  EXPECT_EQ(j.dump(), kDefaultSceneText);
+}
+
+TEST(SceneJsonGeneral, ValuesReachTheScene) {
+  const Scene s = scene_from_json(
+      scene_text(std::string(kSquareOutside) +
+                 R"(, "probes": {"points": [[3, 1], [-0.5, 0.25]], "direction": [0, 1]})"));
+  EXPECT_EQ(s.wall, WallType::polygon);
+  ASSERT_EQ(s.polygon.vertices.size(), 4u);
+  EXPECT_EQ(s.polygon.vertices[1], Vec2(0.0, 2.0));
+  EXPECT_TRUE(s.polygon.closed);
+  EXPECT_EQ(s.polygon.fluid, FluidSide::outside);
+  ASSERT_EQ(s.probe_points.size(), 2u);
+  EXPECT_EQ(s.probe_points[1], Vec2(-0.5, 0.25));
+  EXPECT_EQ(s.direction, Vec2(0.0, 1.0));
+  EXPECT_EQ(s.quantity, Quantity::gradient);
+
+  const Scene d = scene_from_json(scene_text(
+      R"("quantity": "divergence", "field": {"type": "vector", "y": {"type": "exponential"}})"));
+  EXPECT_EQ(d.quantity, Quantity::divergence);
+  EXPECT_TRUE(std::holds_alternative<AffineField>(d.vector_field.x));
+  EXPECT_TRUE(std::holds_alternative<ExponentialField>(d.vector_field.y));
+}
+
+TEST(SceneJsonGeneral, SegmentExpandsIntoEvenlySpacedPointsWithBothEnds) {
+  const Scene s = scene_from_json(
+      scene_text(R"("probes": {"segment": {"from": [0.25, -1], "to": [0.25, 1], "count": 5}})"));
+  const std::vector<Vec2> expected = {Vec2(0.25, -1.0), Vec2(0.25, -0.5), Vec2(0.25, 0.0),
+                                      Vec2(0.25, 0.5), Vec2(0.25, 1.0)};
+  EXPECT_EQ(s.probe_points, expected);  // dyadic values: every point is exact
+  const Json j = scene_to_json(s);
+  EXPECT_FALSE(j["probes"].contains("segment"));  // canonical: written as its points
+  EXPECT_EQ(j["probes"]["points"],
+            Json::parse("[[0.25, -1], [0.25, -0.5], [0.25, 0], [0.25, 0.5], [0.25, 1]]"));
+  EXPECT_EQ(canonical(j), j);
+}
+
+TEST(SceneJsonGeneral, SegmentEndsAreExactAndInnerPointsEven) {
+  const Scene s = scene_from_json(
+      scene_text(R"("probes": {"segment": {"from": [0.1, 0.3], "to": [0.7, -0.2], "count": 7}})"));
+  ASSERT_EQ(s.probe_points.size(), 7u);
+  // The ends are the given numbers themselves, not from + (to - from) rounded.
+  EXPECT_EQ(s.probe_points.front(), Vec2(0.1, 0.3));
+  EXPECT_EQ(s.probe_points.back(), Vec2(0.7, -0.2));
+  for (std::size_t i = 0; i < 7; ++i) {
+    const double t = static_cast<double>(i) / 6.0;
+    EXPECT_TRUE(test::near(s.probe_points[i].x(), 0.1 + t * 0.6, test::kFewUlps, test::kFewUlps));
+    EXPECT_TRUE(test::near(s.probe_points[i].y(), 0.3 - t * 0.5, test::kFewUlps, test::kFewUlps));
+  }
+}
+
+TEST(SceneJsonGeneral, SegmentOfOnePointIsItsStart) {
+  const Scene s = scene_from_json(
+      scene_text(R"("probes": {"segment": {"from": [0.5, 2], "to": [9, 9], "count": 1}})"));
+  EXPECT_EQ(s.probe_points, std::vector<Vec2>{Vec2(0.5, 2.0)});
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    GeneralKeys, SceneRefusal,
+    ::testing::Values(
+        // Unknown keys, at every level.
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]], "side": 1}})",
+                    "wall.side", "unknown key"},
+        RefusalCase{R"({"probes": {"points": [[0.5, 0]], "dir": [1, 0]}})", "probes.dir",
+                    "unknown key"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1], "count": 2,
+                                                "step": 1}}})",
+                    "probes.segment.step", "unknown key"},
+        RefusalCase{R"({"quantity": "divergence", "field": {"type": "vector", "z": {}}})",
+                    "field.z", "unknown key"},
+        RefusalCase{R"({"quantity": "divergence", "field": {"type": "vector", "x": {"cc": 1}}})",
+                    "field.x.cc", "unknown key"},
+        // The wall.
+        RefusalCase{R"({"wall": {"type": "polygon"}})", "wall.vertices", "needs"},
+        RefusalCase{R"({"wall": {"type": "plane", "vertices": [[0, 1], [0, -1]]}})",
+                    "wall.vertices", "\"polygon\" only"},
+        RefusalCase{R"({"wall": {"closed": true}})", "wall.closed", "\"polygon\" only"},
+        RefusalCase{R"({"wall": {"fluid": "inside"}})", "wall.fluid", "\"polygon\" only"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]],
+                                 "fluid": "inside"}})",
+                    "wall.fluid", "closed wall only"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]],
+                                 "closed": false, "fluid": "outside"}})",
+                    "wall.fluid", "closed wall only"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 0], [1, 0], [1, 1]],
+                                 "closed": true, "fluid": "left"}})",
+                    "wall.fluid", "unknown value"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]],
+                                 "closed": 1}})",
+                    "wall.closed", "true or false"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, -1, 2]]}})",
+                    "wall.vertices[1]", "expected 2 numbers"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1], 5]}})", "wall.vertices[1]",
+                    "expected an array"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, "-1"]]}})",
+                    "wall.vertices[1][1]", "expected a number"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": {"a": 1}}})", "wall.vertices",
+                    "expected an array"},
+        RefusalCase{R"({"wall": {"type": 2}})", "wall.type", "expected a string"},
+        RefusalCase{R"({"wall": "polygon"})", "wall", "expected an object"},
+        // The quantity and the field.
+        RefusalCase{R"({"quantity": "curl"})", "quantity", "unknown value"},
+        RefusalCase{R"({"field": {"type": "vector", "x": {"c": 1}}})", "field.type",
+                    "needs \"quantity\": \"divergence\""},
+        RefusalCase{R"({"quantity": "divergence", "field": {"type": "affine", "c": 1}})",
+                    "field.type", "takes a vector field"},
+        RefusalCase{R"({"quantity": "divergence", "field": {"c": 1}})", "field",
+                    "takes a vector field"},
+        RefusalCase{R"({"quantity": "divergence", "field": {"type": 3}})", "field.type",
+                    "expected a string"},
+        RefusalCase{R"({"quantity": "divergence", "field": {"type": "vector",
+                                                             "x": {"type": "vector"}}})",
+                    "field.x.type", "unknown value"},
+        RefusalCase{R"({"quantity": "divergence", "field": {"type": "vector", "y": {"g": [1]}}})",
+                    "field.y.g", "expected 2 numbers"},
+        // The probes.
+        RefusalCase{R"({"probes": {"d_over_R": [0], "points": [[0.5, 0]]}})", "probes.points",
+                    "one of d_over_R, points and segment"},
+        RefusalCase{R"({"probes": {"points": [[0.5, 0]], "segment": {}}})", "probes.segment",
+                    "points is given too"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1], "count": 2},
+                                   "d_over_R": [0]}})",
+                    "probes.segment", "d_over_R is given too"},
+        RefusalCase{R"({"probes": {"points": []}})", "probes.points", "at least one"},
+        RefusalCase{R"({"probes": {"points": [[0.5, 0], [0.5]]}})", "probes.points[1]",
+                    "expected 2 numbers"},
+        RefusalCase{R"({"probes": {"points": [[0.5, 0], [0.5, null]]}})", "probes.points[1][1]",
+                    "expected a number"},
+        RefusalCase{R"({"probes": {"points": [0.5, 0]}})", "probes.points[0]", "expected an array"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1]}}})",
+                    "probes.segment.count", "needs from, to and count"},
+        RefusalCase{R"({"probes": {"segment": {"to": [0.5, 1], "count": 3}}})",
+                    "probes.segment.from", "needs from, to and count"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1], "count": 0}}})",
+                    "probes.segment.count", "must be in [1, 1000000]"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1],
+                                               "count": 2.5}}})",
+                    "probes.segment.count", "expected an integer"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1],
+                                               "count": 1e12}}})",
+                    "probes.segment.count", "must be in"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0, 0], "to": [0.5, 1],
+                                               "count": 2}}})",
+                    "probes.segment.from", "expected 2 numbers"},
+        RefusalCase{R"({"probes": {"direction": [1]}})", "probes.direction", "expected 2 numbers"},
+        RefusalCase{R"({"probes": {"direction": "x"}})", "probes.direction", "expected an array"},
+        // 2D only.
+        RefusalCase{R"({"dimension": 3, "probes": {"points": [[0.5, 0]]}})", "probes.points",
+                    "2D only"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1], "count": 2}},
+                        "dimension": 3})",
+                    "probes.segment", "2D only"},
+        RefusalCase{R"({"dimension": 3, "probes": {"direction": [1, 0]}})", "probes.direction",
+                    "2D only"}));
+
+// The value checks of the general path are the engine's, under the JSON keys.
+INSTANTIATE_TEST_SUITE_P(
+    GeneralValues, SceneRefusal,
+    ::testing::Values(
+        RefusalCase{R"({"probes": {"d_over_R": [0.5], "direction": [2, 0]}})", "probes.direction",
+                    "unit"},
+        RefusalCase{
+            std::string("{") + kSquareInside + R"(, "probes": {"points": [[1, 1], [3, 1]]}})",
+            "probes.points[1]", "outside the fluid"},
+        RefusalCase{std::string("{") + kSquareOutside + R"(, "probes": {"points": [[1, 1]]}})",
+                    "probes.points[0]", "outside the fluid"},
+        // A segment's probes are named by the segment, with the probe's index.
+        RefusalCase{std::string("{") + kOpenWall +
+                        R"(, "probes": {"segment": {"from": [1, 1], "to": [-1, 1], "count": 3}}})",
+                    "probes.segment", "probe 2 of the segment lies outside the fluid"},
+        RefusalCase{std::string("{") + kSquareInside + R"(})", "probes", "probes.points"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 0], [1, 0], [1, 1]],
+                                 "closed": true, "fluid": "outside"},
+                        "probes": {"points": [[5, 5]]}})",
+                    "wall.fluid", "counter-clockwise"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1]]},
+                        "probes": {"points": [[5, 5]]}})",
+                    "wall.vertices", "at least 2"},
+        RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, 1]]},
+                        "probes": {"points": [[5, 5]]}})",
+                    "wall.vertices[1]", "zero-length"},
+        RefusalCase{
+            R"({"dimension": 3, "wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]]}})",
+            "wall.type", "2D only"},
+        RefusalCase{R"({"dimension": 3, "quantity": "divergence"})", "quantity", "2D only"},
+        RefusalCase{R"({"quantity": "divergence",
+                        "field": {"type": "vector", "y": {"type": "sine", "k": [2000, 0]}}})",
+                    "field.y.k", "oscillations"},
+        RefusalCase{R"({"quantity": "divergence",
+                        "field": {"type": "vector", "x": {"type": "exponential", "k": [900, 0]}}})",
+                    "field.x", "overflow"}));
+
+TEST(SceneJsonGeneral, SelfIntersectingWallIsRefusedUnderWall) {
+  // A bow tie: the first and the last segment cross.
+  const auto e = error_of([] {
+    scene_from_json(Json::parse(R"({"wall": {"type": "polygon",
+                                             "vertices": [[0, 0], [2, 2], [2, 0], [0, 2]]},
+                                    "probes": {"points": [[1, 1.5]]}})"));
+  });
+  EXPECT_EQ(e.key().rfind("wall", 0), 0u) << e.key() << ": " << e.what();
+  EXPECT_NE(std::string(e.what()).find("intersects itself"), std::string::npos) << e.what();
+}
+
+TEST(SceneJsonGeneral, NonFiniteNumbersBuiltInCodeAreRefused) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Json j = scene_text(kOpenWall);
+  j["wall"]["vertices"][1][0] = nan;
+  EXPECT_EQ(error_of([&] { scene_from_json(j); }).key(), "wall.vertices[1][0]");
+  j = scene_text(R"("probes": {"points": [[0.5, 0], [0.5, 1]]})");
+  j["probes"]["points"][1][1] = -inf;
+  EXPECT_EQ(error_of([&] { scene_from_json(j); }).key(), "probes.points[1][1]");
+  j = scene_text(R"("probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1], "count": 2}})");
+  j["probes"]["segment"]["to"][0] = nan;
+  EXPECT_EQ(error_of([&] { scene_from_json(j); }).key(), "probes.segment.to[0]");
+  j = scene_text(R"("probes": {"direction": [1, 0]})");
+  j["probes"]["direction"][0] = inf;
+  EXPECT_EQ(error_of([&] { scene_from_json(j); }).key(), "probes.direction[0]");
+  j = scene_text(R"("quantity": "divergence", "field": {"type": "vector", "y": {"c": 0}})");
+  j["field"]["y"]["c"] = nan;
+  EXPECT_EQ(error_of([&] { scene_from_json(j); }).key(), "field.y.c");
 }
 
 // ---- result_to_json ------------------------------------------------------------------------
