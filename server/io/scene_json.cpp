@@ -490,12 +490,31 @@ Json cost_json(const Cost& c) {
           {"boundary_reused", c.boundary_reused}};
 }
 
-Json probe_json(const ProbeResult& p, const OutputSet& outputs) {
+/// A term's vectors, null where the term left the part out (as term_json).
+Json term_vectors_json(const Term& t, const Vec2& exact, const Vec2& discrete) {
+  return {{"exact", t.has_exact ? point_json(exact) : Json(nullptr)},
+          {"discrete", t.has_discrete ? point_json(discrete) : Json(nullptr)}};
+}
+
+Json vectors_json(const ProbeResult& p, const OutputSet& outputs) {
+  const GradientVectors& v = *p.vectors;
+  Json j = {{"exact_gradient", point_json(v.exact_gradient)}};
+  if (outputs.terms) {
+    j["fluid"] = term_vectors_json(p.fluid, v.fluid_exact, v.fluid_discrete);
+    j["boundary"] = term_vectors_json(p.boundary, v.boundary_exact, v.boundary_discrete);
+  }
+  return j;
+}
+
+Json probe_json(const ProbeResult& p, const Scene& scene) {
+  const OutputSet& outputs = scene.outputs;
   Json j = {{"d_over_R", p.d_over_R}, {"gamma", p.gamma}, {"exact_gradient", p.exact_gradient}};
+  if (reports_position(scene)) j["position"] = point_json(p.position);
   if (outputs.terms) {
     j["fluid"] = term_json(p.fluid);
     j["boundary"] = term_json(p.boundary);
   }
+  if (p.vectors) j["vectors"] = vectors_json(p, outputs);
   Json errors = Json::object();
   const std::array<std::pair<const char*, const ErrorValue*>, 4> all = {
       {{"E_dx", &p.E_dx}, {"E_dl", &p.E_dl}, {"E_discr", &p.E_discr}, {"E_smooth", &p.E_smooth}}};
@@ -592,6 +611,11 @@ Json scene_to_json(const Scene& s) {
   return j;
 }
 
+bool reports_position(const Scene& s) {
+  return s.wall == WallType::polygon || !s.probe_points.empty() ||
+         s.quantity == Quantity::divergence || s.direction != Vec2(1.0, 0.0);
+}
+
 Scalar* number_member(Scene& s, std::string_view key) {
   // Each one is read in scene_from_json by one read_number into this member and written by
   // scene_to_json from it; keep the list in step with both (a test compares the two paths).
@@ -606,7 +630,7 @@ Scalar* number_member(Scene& s, std::string_view key) {
 
 Json stored_result_to_json(const Scene& scene, const SceneResult& result) {
   Json probes = Json::array();
-  for (const ProbeResult& p : result.probes) probes.push_back(probe_json(p, scene.outputs));
+  for (const ProbeResult& p : result.probes) probes.push_back(probe_json(p, scene));
   return {{"engine_version", engine_version()}, {"probes", std::move(probes)}};
 }
 

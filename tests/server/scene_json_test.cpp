@@ -642,5 +642,86 @@ TEST(ResultJson, OnlyTheRequestedOutputsAppear) {
   EXPECT_TRUE(p.contains("cost"));
 }
 
+// The result of a plane scene, as the codec wrote it before positions and vectors existed.
+constexpr const char* kPlaneResultText =
+    R"({"engine_version":"0.1.0","probes":[{"boundary":{"discrete":null,"exact":null,)"
+    R"("exact_error_estimate":null},"cost":{"boundary_reused":false,"boundary_seconds":0.0,)"
+    R"("faces":0,"fluid_reused":false,"fluid_seconds":0.0,"particles":0,"realizations":1},)"
+    R"("d_over_R":0.25,"errors":{"E_discr":null,"E_dl":null,"E_dx":null,"E_smooth":null},)"
+    R"("exact_gradient":0.0,"fluid":{"discrete":0.91,"exact":0.9,"exact_error_estimate":1e-15},)"
+    R"("gamma":0.5}]})";
+
+TEST(ResultJson, PlaneScenesKeepTheirProbeText) {
+  ProbeResult p;
+  p.d_over_R = 0.25;
+  p.position = Vec2(0.25, 0.0);  // set by the engine, not reported for the plane's probes
+  p.gamma = 0.5;
+  p.fluid = {0.9, 0.91, true, true, 1e-15};
+  Json j = result_to_json(Scene{}, {{p}});
+  j.erase("scene");
+  j["engine_version"] = "0.1.0";  // the version the text was captured with
+  EXPECT_EQ(j.dump(), kPlaneResultText);
+}
+
+/// A probe of the general path: its position and the terms as vectors.
+SceneResult general_result() {
+  SceneResult result = sample_result();
+  ProbeResult& p = result.probes[0];
+  p.position = Vec2(0.5, -0.25);
+  GradientVectors v;
+  v.fluid_exact = Vec2(0.9, 0.125);
+  v.fluid_discrete = Vec2(0.91, 0.0625);
+  v.boundary_exact = Vec2(0.1, -0.125);
+  v.boundary_discrete = Vec2(7.0, 7.0);  // not reported: boundary.has_discrete is false
+  v.exact_gradient = Vec2(1.0, 0.0);
+  p.vectors = v;
+  return result;
+}
+
+TEST(ResultJson, GeneralScenesCarryThePositionAndTheVectors) {
+  const Scene scene = scene_from_json(Json::parse(R"({"probes": {"points": [[0.5, -0.25]]}})"));
+  const Json p = result_to_json(scene, general_result())["probes"][0];
+  EXPECT_EQ(p["position"], Json::parse("[0.5, -0.25]"));
+  EXPECT_EQ(p["vectors"], Json::parse(R"({
+      "fluid": {"exact": [0.9, 0.125], "discrete": [0.91, 0.0625]},
+      "boundary": {"exact": [0.1, -0.125], "discrete": null},
+      "exact_gradient": [1, 0]})"));
+  EXPECT_EQ(p["fluid"]["discrete"], 0.91);  // the scalars stay beside the vectors
+  EXPECT_EQ(p["d_over_R"], 0.25);
+}
+
+TEST(ResultJson, VectorsFollowTheRequestedTerms) {
+  const Scene scene = scene_from_json(
+      Json::parse(R"({"probes": {"points": [[0.5, -0.25]]}, "outputs": ["E_dx"]})"));
+  const Json p = result_to_json(scene, general_result())["probes"][0];
+  EXPECT_EQ(p["vectors"], Json::parse(R"({"exact_gradient": [1, 0]})"));
+  EXPECT_FALSE(p.contains("fluid"));
+}
+
+TEST(ResultJson, EveryGeneralSceneReportsPositions) {
+  for (const char* text : {
+           R"({"probes": {"d_over_R": [0.5], "direction": [0, 1]}})",
+           R"({"quantity": "divergence"})",
+           R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]]},
+               "probes": {"points": [[0.5, 0]]}})",
+       }) {
+    const Scene scene = scene_from_json(Json::parse(text));
+    EXPECT_TRUE(reports_position(scene)) << text;
+    const Json p = result_to_json(scene, sample_result())["probes"][0];
+    EXPECT_EQ(p["position"], Json::parse("[0, 0]")) << text;
+    EXPECT_FALSE(p.contains("vectors")) << text;  // only when the engine set them
+  }
+  EXPECT_FALSE(reports_position(Scene{}));
+  EXPECT_FALSE(reports_position(scene_from_json(Json::parse(R"({"dimension": 3})"))));
+}
+
+TEST(SceneJsonGeneral, NumbersBeyondDoubleInTextAreRefusedByTheParser) {
+  const auto e = error_of([] {
+    parse_json_text(R"({"wall": {"type": "polygon", "vertices": [[0, 1e400], [0, -1]]}})");
+  });
+  EXPECT_EQ(e.key(), "");
+  EXPECT_NE(std::string(e.what()).find("malformed JSON"), std::string::npos) << e.what();
+}
+
 }  // namespace
 }  // namespace sphbim::io
