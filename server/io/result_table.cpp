@@ -25,6 +25,11 @@ std::vector<std::string> make_columns() {
   return columns;
 }
 
+std::vector<std::string> with_position(std::vector<std::string> columns) {
+  columns.insert(columns.begin() + 1, {"position_x", "position_y"});  // after d_over_R
+  return columns;
+}
+
 /// j[key] or null, for results that left a part out.
 Json member(const Json& j, const char* key) {
   if (!j.is_object()) return nullptr;
@@ -44,6 +49,10 @@ void flatten_errors(const Json& errors, Json& row) {
 Json flatten_probe(const Json& parameters, const Json& probe) {
   Json row = parameters.is_object() ? parameters : Json::object();
   row["d_over_R"] = member(probe, "d_over_R");
+  if (const Json position = member(probe, "position"); position.is_array()) {
+    row["position_x"] = position.size() == 2 ? position[0] : Json(nullptr);
+    row["position_y"] = position.size() == 2 ? position[1] : Json(nullptr);
+  }
   row["gamma"] = member(probe, "gamma");
   for (const char* term : {"fluid", "boundary"}) {
     const Json t = member(probe, term);
@@ -89,6 +98,11 @@ std::string quoted(const std::string& text) {
 
 const std::vector<std::string>& result_columns() {
   static const std::vector<std::string> columns = make_columns();
+  return columns;
+}
+
+const std::vector<std::string>& result_columns_with_position() {
+  static const std::vector<std::string> columns = with_position(result_columns());
   return columns;
 }
 

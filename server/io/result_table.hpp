@@ -15,8 +15,15 @@ namespace sphbim::io {
 /// boundary_seconds, realizations.
 const std::vector<std::string>& result_columns();
 
+/// result_columns() with position_x, position_y after d_over_R: the columns of the results
+/// of scenes whose probes have positions (io::reports_position: polygon walls, probe points, a
+/// direction, the divergence). result_columns() leaves them out, so that the tables of plane
+/// scenes keep their columns.
+const std::vector<std::string>& result_columns_with_position();
+
 /// One flat JSON object per probe of `result` (the output of result_to_json), each starting
-/// with the point's parameters (axis key -> value). Missing values are null.
+/// with the point's parameters (axis key -> value). Missing values are null; position_x and
+/// position_y are there when the probe has a "position".
 std::vector<Json> flatten_result(const Json& parameters, const Json& result);
 
 /// CSV with RFC 4180 quoting. `columns` gives the order; a null or absent value is empty.

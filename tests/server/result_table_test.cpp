@@ -57,6 +57,36 @@ TEST(FlattenResult, NumbersStatisticsAndNulls) {
   for (const auto& column : result_columns()) EXPECT_TRUE(row.contains(column)) << column;
 }
 
+TEST(ResultColumns, WithPositionAddsTheCoordinatesAfterDOverR) {
+  std::vector<std::string> expected = result_columns();
+  expected.insert(expected.begin() + 1, {"position_x", "position_y"});
+  EXPECT_EQ(result_columns_with_position(), expected);
+  const auto& plain = result_columns();
+  EXPECT_EQ(std::find(plain.begin(), plain.end(), "position_x"), plain.end());
+}
+
+TEST(FlattenResult, ProbesWithAPositionFillItsColumns) {
+  const Json result = Json::parse(R"({"probes": [
+    {"d_over_R": 0.5, "position": [0.5, -0.25], "gamma": 1, "errors": {}, "cost": {},
+     "vectors": {"exact_gradient": [1, 0]}}]})");
+  const Json row = flatten_result(Json::object(), result)[0];
+  EXPECT_EQ(row["position_x"], 0.5);
+  EXPECT_EQ(row["position_y"], -0.25);
+  EXPECT_EQ(row["d_over_R"], 0.5);
+  for (const auto& column : result_columns_with_position()) {
+    EXPECT_TRUE(row.contains(column)) << column;
+  }
+  EXPECT_EQ(csv_row({"d_over_R", "position_x", "position_y"}, row), "0.5,0.5,-0.25\n");
+}
+
+TEST(FlattenResult, ProbesWithoutAPositionKeepTheirRow) {
+  for (const Json& row : flatten_result(Json::object(), kResult)) {
+    EXPECT_FALSE(row.contains("position_x"));
+    EXPECT_FALSE(row.contains("position_y"));
+    EXPECT_EQ(row.size(), result_columns().size());
+  }
+}
+
 TEST(Csv, HeaderAndRowsFollowTheColumns) {
   const std::vector<std::string> columns = {"a", "b", "c"};
   EXPECT_EQ(csv_header(columns), "a,b,c\n");
