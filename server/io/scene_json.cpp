@@ -340,7 +340,7 @@ std::vector<Vec2> read_segment(const Json& value, const std::string& path) {
   return points;
 }
 
-std::vector<Scalar> read_d_over_R(const Json& value, const std::string& path) {
+std::vector<Scalar> read_probe_distances(const Json& value, const std::string& path) {
   const Json& array = read_array(value, path);
   if (array.empty()) throw InputError(path, "needs at least one probe");
   std::vector<Scalar> probes;
@@ -350,10 +350,8 @@ std::vector<Scalar> read_d_over_R(const Json& value, const std::string& path) {
   return probes;
 }
 
-/// Exactly one of d_over_R, points and segment (d_over_R = [0] when none is given), and the
-/// direction. Points, segments and directions are 2D only.
-void read_probes(const Json& value, const std::string& path, Scene& s) {
-  const ObjectReader r(value, path, {"d_over_R", "points", "segment", "direction"});
+/// Refuses a second of the probe kinds d_over_R, points and segment, and in 3D the 2D-only keys.
+void check_probe_keys(const ObjectReader& r, int dim) {
   const char* given = nullptr;
   for (const char* kind : {"d_over_R", "points", "segment"}) {
     if (r.find(kind) == nullptr) continue;
@@ -364,11 +362,19 @@ void read_probes(const Json& value, const std::string& path, Scene& s) {
     given = kind;
   }
   for (const char* key : {"points", "segment", "direction"}) {
-    if (s.dimension != 2 && r.find(key) != nullptr)
+    if (dim != 2 && r.find(key) != nullptr)
       throw InputError(r.path_of(key), "2D only in this engine version (\"dimension\": 2)");
   }
-  r.optional("d_over_R",
-             [&](const Json& v, const std::string& k) { s.probes_d_over_R = read_d_over_R(v, k); });
+}
+
+/// Exactly one of d_over_R, points and segment (d_over_R = [0] when none is given), and the
+/// direction.
+void read_probes(const Json& value, const std::string& path, Scene& s) {
+  const ObjectReader r(value, path, {"d_over_R", "points", "segment", "direction"});
+  check_probe_keys(r, s.dimension);
+  r.optional("d_over_R", [&](const Json& v, const std::string& k) {
+    s.probes_d_over_R = read_probe_distances(v, k);
+  });
   r.optional("points", [&](const Json& v, const std::string& k) {
     s.probe_points = read_points(v, k);
     if (s.probe_points.empty()) throw InputError(k, "needs at least one probe");
