@@ -1,10 +1,11 @@
 #include "sphbim/stability.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
 #include <optional>
+#include <string>
 
 #include "discrete_sums.hpp"
 #include "scene_geometry.hpp"
@@ -18,14 +19,22 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-std::string format(const char* f, ...) __attribute__((format(printf, 1, 2)));
-std::string format(const char* f, ...) {
+/// x as the C formats "%.*e", "%.*f" and "%.*g" write it (std::to_chars is specified so), for
+/// the observations: the engine includes no I/O header. 512 characters hold any double in
+/// fixed notation at the few digits asked for here.
+std::string to_text(Scalar x, std::chars_format style, int precision) {
   char buffer[512];
-  va_list args;
-  va_start(args, f);
-  std::vsnprintf(buffer, sizeof buffer, f, args);
-  va_end(args);
-  return buffer;
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, x, style, precision);
+  return error == std::errc{} ? std::string(buffer, end) : std::string("(unprintable)");
+}
+std::string sci(Scalar x, int digits) {
+  return to_text(x, std::chars_format::scientific, digits);
+}
+std::string fixed(Scalar x, int digits) {
+  return to_text(x, std::chars_format::fixed, digits);
+}
+std::string general(Scalar x, int digits) {
+  return to_text(x, std::chars_format::general, digits);
 }
 
 ProbeResult probe(Scene scene, Scalar d_over_R) {
@@ -116,9 +125,9 @@ StabilityOutcome exp_layer(Scalar lambda, Scalar d) {
   const Scalar smooth = p.exact_gradient - T / p.gamma;
   const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
   return {c.difference <= c.bound && b_diff <= 1e-12 && s_diff <= 1e-10,
-          format("(F+B)gamma rel diff %.1e (bound %.1e), B %.1e, E_smooth %.6g rel diff %.1e",
-                 c.difference / std::abs(T), c.bound / std::abs(T), b_diff, value_of(p.E_smooth),
-                 s_diff)};
+          "(F+B)gamma rel diff " + sci(c.difference / std::abs(T), 1) + " (bound " +
+              sci(c.bound / std::abs(T), 1) + "), B " + sci(b_diff, 1) + ", E_smooth " +
+              general(value_of(p.E_smooth), 6) + " rel diff " + sci(s_diff, 1)};
 }
 
 StabilityOutcome sine_x(Scalar kR, Scalar d) {
@@ -132,8 +141,9 @@ StabilityOutcome sine_x(Scalar kR, Scalar d) {
   const Scalar smooth = p.exact_gradient - T / p.gamma;
   const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
   return {c.difference <= c.bound && s_diff <= 1e-12,
-          format("(F+B)gamma = %.6e, rel diff %.1e (bound %.1e); E_smooth %.10g rel diff %.1e", T,
-                 c.difference / std::abs(T), c.bound / std::abs(T), value_of(p.E_smooth), s_diff)};
+          "(F+B)gamma = " + sci(T, 6) + ", rel diff " + sci(c.difference / std::abs(T), 1) +
+              " (bound " + sci(c.bound / std::abs(T), 1) + "); E_smooth " +
+              general(value_of(p.E_smooth), 10) + " rel diff " + sci(s_diff, 1)};
 }
 
 StabilityOutcome cosine_y(Scalar kR) {
@@ -157,10 +167,10 @@ StabilityOutcome cosine_y(Scalar kR) {
   const Scalar f_bound = 1e-10 * std::abs(B) + p.fluid.exact_error_estimate + p.boundary.exact_error_estimate;
   const Scalar smooth = std::abs(value_of(p.E_smooth));
   return {b_diff <= b_bound && f_diff <= f_bound && smooth <= 1e-15,
-          format("B gamma = %.6e, rel diff %.1e (bound %.1e); |F + B| / |B| %.1e (bound %.1e); "
-                 "|E_smooth| %.1e",
-                 B, b_diff / std::abs(B), b_bound / std::abs(B), f_diff * p.gamma / std::abs(B),
-                 f_bound * p.gamma / std::abs(B), smooth)};
+          "B gamma = " + sci(B, 6) + ", rel diff " + sci(b_diff / std::abs(B), 1) + " (bound " +
+              sci(b_bound / std::abs(B), 1) + "); |F + B| / |B| " +
+              sci(f_diff * p.gamma / std::abs(B), 1) + " (bound " +
+              sci(f_bound * p.gamma / std::abs(B), 1) + "); |E_smooth| " + sci(smooth, 1)};
 }
 
 /// The smoothing error does not depend on the particles; the discretization error does, at
@@ -178,8 +188,9 @@ StabilityOutcome exp_layer_orders() {
   const Scalar order = observed_order(h, e);
   const bool same = smooth[0] == smooth[1] && smooth[1] == smooth[2];  // bitwise: no particles
   return {std::abs(order - 2.0) <= 0.3 && same && std::isfinite(smooth[0]),
-          format("E_dx %.2e %.2e %.2e: order %.3f; E_smooth %.10g at every R/dx%s", e[0], e[1],
-                 e[2], order, smooth[0], same ? "" : " (NOT identical)")};
+          "E_dx " + sci(e[0], 2) + " " + sci(e[1], 2) + " " + sci(e[2], 2) + ": order " +
+              fixed(order, 3) + "; E_smooth " + general(smooth[0], 10) + " at every R/dx" +
+              (same ? "" : " (NOT identical)")};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -195,9 +206,9 @@ StabilityOutcome one_particle_per_support() {
   const Scalar expected = 1.5 * G * -0.5 / p.gamma;
   const Scalar diff = rel(p.fluid.discrete, expected);
   return {p.cost.particles == 1 && diff <= 1e-14,
-          format("%lld particle, fluid sum %.15g, rel diff %.1e, E_dx %.4g",
-                 static_cast<long long>(p.cost.particles), p.fluid.discrete, diff,
-                 value_of(p.E_dx))};
+          std::to_string(p.cost.particles) + " particle, fluid sum " +
+              general(p.fluid.discrete, 15) + ", rel diff " + sci(diff, 1) + ", E_dx " +
+              general(value_of(p.E_dx), 4)};
 }
 
 StabilityOutcome fine_lattice_order() {
@@ -214,8 +225,8 @@ StabilityOutcome fine_lattice_order() {
   }
   const Scalar order = observed_order(h, e);
   return {std::abs(order - 2.0) <= 0.2 && e[2] < 1e-6,
-          format("E_dx %.3e %.3e %.3e (%lld particles at 4096): order %.3f", e[0], e[1], e[2],
-                 static_cast<long long>(particles), order)};
+          "E_dx " + sci(e[0], 3) + " " + sci(e[1], 3) + " " + sci(e[2], 3) + " (" +
+              std::to_string(particles) + " particles at 4096): order " + fixed(order, 3)};
 }
 
 StabilityOutcome long_faces(Scalar offset, Scalar expected_E_dl, std::int64_t expected_faces) {
@@ -226,8 +237,7 @@ StabilityOutcome long_faces(Scalar offset, Scalar expected_E_dl, std::int64_t ex
   const ProbeResult p = probe(s, 0.0);
   const Scalar E = value_of(p.E_dl);
   return {p.cost.faces == expected_faces && rel(E, expected_E_dl) <= 1e-13,
-          format("%lld face point(s) in the support, E_dl %.15g", static_cast<long long>(p.cost.faces),
-                 E)};
+          std::to_string(p.cost.faces) + " face point(s) in the support, E_dl " + general(E, 15)};
 }
 
 StabilityOutcome fine_faces() {
@@ -236,9 +246,9 @@ StabilityOutcome fine_faces() {
   s.outputs = OutputSet{false, false, true, false, false};
   const ProbeResult p = probe(s, 0.0);
   const Scalar E = value_of(p.E_dl);
-  return {std::isfinite(E) && E <= 1e-12,
-          format("E_dl %.2e with %lld faces (1/2 (dl/R)^4 = 5e-21 is below round-off)", E,
-                 static_cast<long long>(p.cost.faces))};
+  return {std::isfinite(E) && E <= 1e-12, "E_dl " + sci(E, 2) + " with " +
+                                              std::to_string(p.cost.faces) +
+                                              " faces (1/2 (dl/R)^4 = 5e-21 is below round-off)"};
 }
 
 StabilityOutcome strong_disorder() {
@@ -253,7 +263,9 @@ StabilityOutcome strong_disorder() {
     const auto& st = p.E_dx.stats;
     ok = ok && st && st->count == 32 && st->undefined == 0 && std::isfinite(st->rms) &&
          st->rms < 1.0 && std::isfinite(st->standard_error);
-    if (st) observed += format("d/R %.1f: E_dx rms %.3f +- %.3f; ", p.d_over_R, st->rms, st->standard_error);
+    if (st)
+      observed += "d/R " + fixed(p.d_over_R, 1) + ": E_dx rms " + fixed(st->rms, 3) + " +- " +
+                  fixed(st->standard_error, 3) + "; ";
   }
   return {ok, observed};
 }
@@ -267,7 +279,8 @@ StabilityOutcome near_wall() {
   const Scalar worst = std::max({rel(b.fluid.exact, a.fluid.exact), rel(b.fluid.discrete, a.fluid.discrete),
                                  rel(b.boundary.exact, a.boundary.exact),
                                  rel(b.boundary.discrete, a.boundary.discrete)});
-  return {worst <= 1e-12, format("terms at d/R = 1e-14 differ from d/R = 0 by %.1e relative", worst)};
+  return {worst <= 1e-12,
+          "terms at d/R = 1e-14 differ from d/R = 0 by " + sci(worst, 1) + " relative"};
 }
 
 StabilityOutcome edge_of_support() {
@@ -282,9 +295,9 @@ StabilityOutcome edge_of_support() {
   const Scalar E = value_of(p.E_dl);
   const Scalar fluid = rel(p.fluid.exact, q.fluid.exact);
   return {rel(E, asymptote) <= 1e-6 && p.boundary.exact < 0.0 && fluid <= 1e-12 && !q.E_dl.value,
-          format("B %.3e, E_dl %.10g (asymptote %.10g); fluid term within %.1e of d = R; E_dl at "
-                 "d = R: %s",
-                 p.boundary.exact, E, asymptote, fluid, q.E_dl.value ? "a number" : "null")};
+          "B " + sci(p.boundary.exact, 3) + ", E_dl " + general(E, 10) + " (asymptote " +
+              general(asymptote, 10) + "); fluid term within " + sci(fluid, 1) +
+              " of d = R; E_dl at d = R: " + (q.E_dl.value ? "a number" : "null")};
 }
 
 StabilityOutcome undefined_relative_errors() {
@@ -295,8 +308,9 @@ StabilityOutcome undefined_relative_errors() {
   const ProbeResult q = probe(t, 1.0);  // the boundary term vanishes at d = R
   const bool ok = !p.E_dl.value && !q.E_dl.value && p.E_dx.value && q.E_dx.value &&
                   p.boundary.exact == 0.0 && q.boundary.exact == 0.0;
-  return {ok, format("difference form at the wall: E_dl %s; plain form at d = R: E_dl %s",
-                     p.E_dl.value ? "a number" : "null", q.E_dl.value ? "a number" : "null")};
+  return {ok, std::string("difference form at the wall: E_dl ") +
+                  (p.E_dl.value ? "a number" : "null") + "; plain form at d = R: E_dl " +
+                  (q.E_dl.value ? "a number" : "null")};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -319,9 +333,9 @@ StabilityOutcome scaled(Scalar R) {
     smooth = std::max(smooth, std::abs(value_of(b.E_smooth)) * R);  // relative to |grad phi|
   }
   return {relative <= 1.0 && discr <= 1e-9 && smooth <= 1e-13,
-          format("E_dx, E_dl differ from R = 1 by %.2f of their bound, E_discr R by %.1e "
-                 "relative; |E_smooth| R %.1e",
-                 relative, discr, smooth)};
+          "E_dx, E_dl differ from R = 1 by " + fixed(relative, 2) +
+              " of their bound, E_discr R by " + sci(discr, 1) + " relative; |E_smooth| R " +
+              sci(smooth, 1)};
 }
 
 StabilityOutcome translated() {
@@ -396,8 +410,8 @@ StabilityOutcome long_sum(Scalar R_over_dx, Scalar c, Scalar d) {
   const Scalar ref = exact.value();
   const Scalar e_engine = rel(engine.value, ref), e_naive = rel(naive, ref);
   return {n >= 1'000'000 && e_engine <= 1e-13 && e_naive > 1e-13,
-          format("%lld terms: compensated sum within %.1e of the exact sum, a naive loop %.1e",
-                 static_cast<long long>(n), e_engine, e_naive)};
+          std::to_string(n) + " terms: compensated sum within " + sci(e_engine, 1) +
+              " of the exact sum, a naive loop " + sci(e_naive, 1)};
 }
 
 // ---------------------------------------------------------------------------------------------
