@@ -37,6 +37,14 @@ std::string general(Scalar x, int digits) {
   return to_text(x, std::chars_format::general, digits);
 }
 
+/// The default scene (phi = 1 + x, R/dx = R/dl = 4, Wendland C2) in 2 or 3 dimensions.
+Scene scene_in(int dimension, OutputSet outputs = {}) {
+  Scene s;
+  s.dimension = dimension;
+  s.outputs = outputs;
+  return s;
+}
+
 ProbeResult probe(Scene scene, Scalar d_over_R) {
   scene.probes_d_over_R = {d_over_R};
   return evaluate(scene).probes.at(0);
@@ -47,20 +55,23 @@ Scalar rel(Scalar a, Scalar b) {
   return b == 0.0 ? std::abs(a - b) : std::abs(a - b) / std::abs(b);
 }
 
-/// The line integral of the 2D Wendland C2 kernel of support R along a line at distance s:
-/// |grad gamma| of a planar wall at that distance (formulas.md's closed form up to 3/4, a
-/// cancellation-free quadrature beyond).
-Scalar line_integral_c2(Scalar s, Scalar R) {
-  static const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
+/// S(s): the integral of the Wendland C2 kernel of support R over the line (2D) or the plane
+/// (3D) at distance s, |grad gamma| of a planar wall at that distance (formulas.md's closed
+/// forms up to 3/4, a cancellation-free quadrature beyond).
+Scalar wall_integral_c2(Scalar s, Scalar R, int dimension) {
+  static const Kernel kernel_2d = make_kernel(KernelType::wendland_c2, 1.0, 2);
+  static const Kernel kernel_3d = make_kernel(KernelType::wendland_c2, 1.0, 3);
+  const Kernel& kernel = dimension == 2 ? kernel_2d : kernel_3d;
   return plane_wall_factor(kernel, std::min(std::abs(s) / R, 1.0)).grad_gamma_normal / R;
 }
 
 /// int_Omega W grad phi . e_x for a field phi(x) of x alone, as a 1D integral: the kernel
-/// integrated along each line x = const is line_integral_c2, so the 2D reference reduces to
-/// int_0^{d+R} phi'(x) S(|x - d|) dx. Panels: at x = d (|s|^4 log|s| there), at x = 0 and on
-/// `scale` (a layer's thickness or an oscillation's 1/k), so each panel is smooth.
+/// integrated over each line (3D: plane) x = const is wall_integral_c2, so the reference
+/// reduces to int_0^{d+R} phi'(x) S(|x - d|) dx. Panels: at x = d (|s|^4 log|s| there in 2D), at
+/// x = 0 and on `scale` (a layer's thickness or an oscillation's 1/k), so each panel is smooth.
 template <class Dphi>
-Scalar smoothed_gradient_1d(const Dphi& dphi, Scalar d, Scalar R, Scalar scale, bool graded) {
+Scalar smoothed_gradient_1d(const Dphi& dphi, Scalar d, Scalar R, Scalar scale, bool graded,
+                            int dimension) {
   std::vector<Scalar> breaks = {0.0};
   const Scalar end = d + R;
   if (graded) {
@@ -74,7 +85,8 @@ Scalar smoothed_gradient_1d(const Dphi& dphi, Scalar d, Scalar R, Scalar scale, 
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
   const auto res = integrate_adaptive_panels(
-      [&](Scalar x) { return dphi(x) * line_integral_c2(x - d, R); }, breaks, 1e-15, 0.0, 20000);
+      [&](Scalar x) { return dphi(x) * wall_integral_c2(x - d, R, dimension); }, breaks, 1e-15, 0.0,
+      20000);
   if (!res.converged) throw NumericalError("stability: 1D reference did not converge");
   return res.value;
 }
@@ -89,12 +101,13 @@ SmoothCheck smoothed_check(const ProbeResult& p, Scalar expected, Scalar rel_tol
   return {std::abs(got - expected), rel_tol * std::abs(expected) + estimates};
 }
 
-/// Least-squares slope of log e against log h.
-Scalar observed_order(const std::vector<Scalar>& h, const std::vector<Scalar>& e) {
+/// Least-squares order p of e ~ ratio^-p, ratio = R/dx or R/dl (the slope of log e against
+/// log h, h = 1/ratio).
+Scalar observed_order(const std::vector<Scalar>& ratios, const std::vector<Scalar>& e) {
   Scalar sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const auto n = static_cast<Scalar>(h.size());
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    const Scalar x = std::log(h[i]), y = std::log(std::abs(e[i]));
+  const auto n = static_cast<Scalar>(ratios.size());
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    const Scalar x = -std::log(ratios[i]), y = std::log(std::abs(e[i]));
     sx += x, sy += y, sxx += x * x, sxy += x * y;
   }
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
@@ -104,8 +117,38 @@ Scalar value_of(const ErrorValue& e) {
   return e.value ? *e.value : std::nan("");
 }
 
-Scene exponential_layer(Scalar lambda_over_R) {
-  Scene s;
+void set_R_over_dx(Scene& s, Scalar ratio) {
+  s.particles.R_over_dx = ratio;
+}
+
+/// The probe at the wall once per ratio, `refine` (set_R_over_dx or set_R_over_dl) applying it.
+std::vector<ProbeResult> refined_at_wall(Scene s, const std::vector<Scalar>& ratios,
+                                         void (*refine)(Scene&, Scalar)) {
+  std::vector<ProbeResult> results;
+  for (const Scalar ratio : ratios) {
+    refine(s, ratio);
+    results.push_back(probe(s, 0.0));
+  }
+  return results;
+}
+
+/// One error of every result, NaN where it has no value.
+std::vector<Scalar> errors_of(const std::vector<ProbeResult>& results,
+                              ErrorValue ProbeResult::*error) {
+  std::vector<Scalar> e;
+  for (const ProbeResult& p : results) e.push_back(value_of(p.*error));
+  return e;
+}
+
+/// The numbers, each as sci(x, digits), separated by spaces.
+std::string list(const std::vector<Scalar>& xs, int digits) {
+  std::string text;
+  for (const Scalar x : xs) text.append(text.empty() ? "" : " ").append(sci(x, digits));
+  return text;
+}
+
+Scene exponential_layer(Scalar lambda_over_R, int dimension) {
+  Scene s = scene_in(dimension);
   s.field = ExponentialField{1.0, Vec3Param(-1.0 / lambda_over_R, 0.0, 0.0)};
   return s;
 }
@@ -113,13 +156,13 @@ Scene exponential_layer(Scalar lambda_over_R) {
 // ---------------------------------------------------------------------------------------------
 // Stiff fields: the continuous references against 1D closed-form integrals
 
-StabilityOutcome exp_layer(Scalar lambda, Scalar d) {
-  const ProbeResult p = probe(exponential_layer(lambda), d);
+StabilityOutcome exp_layer(Scalar lambda, Scalar d, int dimension) {
+  const ProbeResult p = probe(exponential_layer(lambda, dimension), d);
   auto dphi = [&](Scalar x) { return -std::exp(-x / lambda) / lambda; };
-  const Scalar T = smoothed_gradient_1d(dphi, d, 1.0, lambda, true);
+  const Scalar T = smoothed_gradient_1d(dphi, d, 1.0, lambda, true, dimension);
   const SmoothCheck c = smoothed_check(p, T, 1e-10);
   // The boundary term alone is closed form: phi = 1 on the wall, B gamma = -S(d).
-  const Scalar B = -line_integral_c2(d, 1.0);
+  const Scalar B = -wall_integral_c2(d, 1.0, dimension);
   const Scalar b_diff = rel(p.boundary.exact * p.gamma, B);
   // E_smooth from its own reference, against the same closed form.
   const Scalar smooth = p.exact_gradient - T / p.gamma;
@@ -136,7 +179,7 @@ StabilityOutcome sine_x(Scalar kR, Scalar d) {
   s.outputs = OutputSet{true, false, false, false, true};
   const ProbeResult p = probe(s, d);
   auto dphi = [&](Scalar x) { return kR * std::cos(kR * x); };
-  const Scalar T = smoothed_gradient_1d(dphi, d, 1.0, 1.0 / kR, false);
+  const Scalar T = smoothed_gradient_1d(dphi, d, 1.0, 1.0 / kR, false, 2);
   const SmoothCheck c = smoothed_check(p, T, 1e-10);
   const Scalar smooth = p.exact_gradient - T / p.gamma;
   const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
@@ -176,33 +219,28 @@ StabilityOutcome cosine_y(Scalar kR) {
 /// The smoothing error does not depend on the particles; the discretization error does, at
 /// second order, even across a layer of 1/10 of the support.
 StabilityOutcome exp_layer_orders() {
-  Scene s = exponential_layer(0.1);
-  std::vector<Scalar> h, e, smooth;
-  for (const Scalar rdx : {32.0, 64.0, 128.0}) {
-    s.particles.R_over_dx = rdx;
-    const ProbeResult p = probe(s, 0.0);
-    h.push_back(1.0 / rdx);
-    e.push_back(value_of(p.E_dx));
-    smooth.push_back(value_of(p.E_smooth));
-  }
-  const Scalar order = observed_order(h, e);
+  const std::vector<Scalar> ratios = {32.0, 64.0, 128.0};
+  const auto results = refined_at_wall(exponential_layer(0.1, 2), ratios, set_R_over_dx);
+  const auto e = errors_of(results, &ProbeResult::E_dx);
+  const auto smooth = errors_of(results, &ProbeResult::E_smooth);
+  const Scalar order = observed_order(ratios, e);
   const bool same = smooth[0] == smooth[1] && smooth[1] == smooth[2];  // bitwise: no particles
   return {std::abs(order - 2.0) <= 0.3 && same && std::isfinite(smooth[0]),
-          "E_dx " + sci(e[0], 2) + " " + sci(e[1], 2) + " " + sci(e[2], 2) + ": order " +
-              fixed(order, 3) + "; E_smooth " + general(smooth[0], 10) + " at every R/dx" +
-              (same ? "" : " (NOT identical)")};
+          "E_dx " + list(e, 2) + ": order " + fixed(order, 3) + "; E_smooth " +
+              general(smooth[0], 10) + " at every R/dx" + (same ? "" : " (NOT identical)")};
 }
 
 // ---------------------------------------------------------------------------------------------
 // Extreme ratios
 
-StabilityOutcome one_particle_per_support() {
-  Scene s;
+StabilityOutcome one_particle_per_support(int dimension) {
+  Scene s = scene_in(dimension);
   s.particles.R_over_dx = 1.0;
   const ProbeResult p = probe(s, 0.0);
-  // One site, (dx/2, 0), in the support of the probe at the wall: phi = 1.5,
-  // grad_x W = W'(r)/r (0 - 1/2), W'(r)/r = -20 (7/pi) (1 - r)^3.
-  const Scalar G = -20.0 * 7.0 / kPi * std::pow(0.5, 3);
+  // One site, (dx/2, 0[, 0]), in the support of the probe at the wall: phi = 1.5, volume 1,
+  // grad_x W = W'(r)/r (0 - 1/2), W'(r)/r = -20 alpha (1 - r)^3, alpha pi = 7 or 21/2.
+  const Scalar alpha_pi = dimension == 2 ? 7.0 : 10.5;
+  const Scalar G = -20.0 * alpha_pi / kPi * std::pow(0.5, 3);
   const Scalar expected = 1.5 * G * -0.5 / p.gamma;
   const Scalar diff = rel(p.fluid.discrete, expected);
   return {p.cost.particles == 1 && diff <= 1e-14,
@@ -214,23 +252,18 @@ StabilityOutcome one_particle_per_support() {
 StabilityOutcome fine_lattice_order() {
   Scene s;
   s.outputs = OutputSet{false, true, false, false, false};
-  std::vector<Scalar> h, e;
-  std::int64_t particles = 0;
-  for (const Scalar rdx : {1024.0, 2048.0, 4096.0}) {
-    s.particles.R_over_dx = rdx;
-    const ProbeResult p = probe(s, 0.0);
-    h.push_back(1.0 / rdx);
-    e.push_back(value_of(p.E_dx));
-    particles = p.cost.particles;
-  }
-  const Scalar order = observed_order(h, e);
+  const std::vector<Scalar> ratios = {1024.0, 2048.0, 4096.0};
+  const auto results = refined_at_wall(s, ratios, set_R_over_dx);
+  const auto e = errors_of(results, &ProbeResult::E_dx);
+  const Scalar order = observed_order(ratios, e);
   return {std::abs(order - 2.0) <= 0.2 && e[2] < 1e-6,
-          "E_dx " + sci(e[0], 3) + " " + sci(e[1], 3) + " " + sci(e[2], 3) + " (" +
-              std::to_string(particles) + " particles at 4096): order " + fixed(order, 3)};
+          "E_dx " + list(e, 3) + " (" + std::to_string(results.back().cost.particles) +
+              " particles at 4096): order " + fixed(order, 3)};
 }
 
-StabilityOutcome long_faces(Scalar offset, Scalar expected_E_dl, std::int64_t expected_faces) {
-  Scene s;
+StabilityOutcome long_faces(int dimension, Scalar offset, Scalar expected_E_dl,
+                            std::int64_t expected_faces) {
+  Scene s = scene_in(dimension);
   s.faces.R_over_dl = 0.1;
   s.faces.offset = offset;
   s.outputs = OutputSet{true, false, true, false, false};
@@ -273,8 +306,8 @@ StabilityOutcome strong_disorder() {
 // ---------------------------------------------------------------------------------------------
 // Probes at the wall and at the edge of the support
 
-StabilityOutcome near_wall() {
-  const Scene s;
+StabilityOutcome near_wall(int dimension) {
+  const Scene s = scene_in(dimension);
   const ProbeResult a = probe(s, 0.0), b = probe(s, 1e-14);
   const Scalar worst = std::max({rel(b.fluid.exact, a.fluid.exact), rel(b.fluid.discrete, a.fluid.discrete),
                                  rel(b.boundary.exact, a.boundary.exact),
@@ -283,28 +316,43 @@ StabilityOutcome near_wall() {
           "terms at d/R = 1e-14 differ from d/R = 0 by " + sci(worst, 1) + " relative"};
 }
 
-StabilityOutcome edge_of_support() {
-  const Scene s;  // R/dl = 4, a face centre on the probe line
-  const Scalar delta = 1.0 - 1e-14;
-  const ProbeResult p = probe(s, delta), q = probe(s, 1.0);
-  // One face point inside the chord 2L: E_dl -> dl / (L 256/315) - 1 as delta -> 1, since
-  // W ~ 5 g^4 (1 - s^2)^4 along it (g = 1 - delta, t = L s).
-  const Scalar d = delta * s.kernel.R, R = s.kernel.R;
-  const Scalar L = std::sqrt((R - d) * (R + d));
-  const Scalar asymptote = (1.0 / s.faces.R_over_dl) / (L * 256.0 / 315.0) - 1.0;
-  const Scalar E = value_of(p.E_dl);
-  const Scalar fluid = rel(p.fluid.exact, q.fluid.exact);
-  return {rel(E, asymptote) <= 1e-6 && p.boundary.exact < 0.0 && fluid <= 1e-12 && !q.E_dl.value,
-          "B " + sci(p.boundary.exact, 3) + ", E_dl " + general(E, 10) + " (asymptote " +
-              general(asymptote, 10) + "); fluid term within " + sci(fluid, 1) +
-              " of d = R; E_dl at d = R: " + (q.E_dl.value ? "a number" : "null")};
+/// No NaN anywhere: gamma, the terms and every error that has a value are finite.
+bool all_finite(const ProbeResult& p) {
+  bool ok = std::isfinite(p.gamma) && std::isfinite(p.exact_gradient);
+  for (const Term* t : {&p.fluid, &p.boundary})
+    ok = ok && std::isfinite(t->exact) && std::isfinite(t->discrete);
+  for (const ErrorValue* e : {&p.E_dx, &p.E_dl, &p.E_discr, &p.E_smooth})
+    ok = ok && (!e->value || std::isfinite(*e->value));
+  return ok;
 }
 
-StabilityOutcome undefined_relative_errors() {
-  Scene s;
+StabilityOutcome edge_of_support(int dimension) {
+  const Scene s = scene_in(dimension);  // R/dl = 4, a face centre on the probe line
+  const Scalar delta = 1.0 - 1e-14;
+  const ProbeResult p = probe(s, delta), q = probe(s, 1.0);
+  // One face point inside the chord 2L (3D: the disc of radius L): W ~ 5 alpha g^4 (1 - t^2/L^2)^4
+  // there (g = 1 - delta), of integral 5 alpha g^4 L 256/315 (3D: pi L^2 / 5), so E_dl tends to
+  // dl / (L 256/315) - 1 (3D: dl^2 / (pi L^2 / 5) - 1) as delta -> 1.
+  const Scalar d = delta * s.kernel.R, R = s.kernel.R, dl = R / s.faces.R_over_dl;
+  const Scalar L = std::sqrt((R - d) * (R + d));
+  const Scalar asymptote =
+      dimension == 2 ? dl / (L * 256.0 / 315.0) - 1.0 : dl * dl / (kPi * L * L / 5.0) - 1.0;
+  const Scalar E = value_of(p.E_dl);
+  const Scalar fluid = rel(p.fluid.exact, q.fluid.exact);
+  const Scalar gamma_gap = std::max(std::abs(1.0 - p.gamma), std::abs(1.0 - q.gamma));
+  return {rel(E, asymptote) <= 1e-6 && p.boundary.exact < 0.0 && fluid <= 1e-12 && !q.E_dl.value &&
+              gamma_gap <= 1e-12 && all_finite(p) && all_finite(q),
+          "B " + sci(p.boundary.exact, 3) + ", E_dl " + general(E, 10) + " (asymptote " +
+              general(asymptote, 10) + "); fluid term within " + sci(fluid, 1) +
+              " of d = R; E_dl at d = R: " + (q.E_dl.value ? "a number" : "null") +
+              "; |1 - gamma| " + sci(gamma_gap, 1)};
+}
+
+StabilityOutcome undefined_relative_errors(int dimension) {
+  Scene s = scene_in(dimension);
   s.op = Operator::difference;  // phi = 1 + x: phi_s - phi_i = 0 on the wall at d = 0
   const ProbeResult p = probe(s, 0.0);
-  Scene t;
+  const Scene t = scene_in(dimension);
   const ProbeResult q = probe(t, 1.0);  // the boundary term vanishes at d = R
   const bool ok = !p.E_dl.value && !q.E_dl.value && p.E_dx.value && q.E_dx.value &&
                   p.boundary.exact == 0.0 && q.boundary.exact == 0.0;
@@ -317,8 +365,9 @@ StabilityOutcome undefined_relative_errors() {
 // Lengths and translations
 
 /// Every length times R: the kernel and the field phi = 1 + x/R (so grad phi scales as 1/R).
-StabilityOutcome scaled(Scalar R) {
-  Scene base, s;
+StabilityOutcome scaled(int dimension, Scalar R) {
+  const Scene base = scene_in(dimension);
+  Scene s = base;
   s.kernel.R = R;
   s.field = AffineField{1.0, Vec3Param(1.0 / R, 0.0, 0.0)};
   // A relative error is compared to 1e-10 of itself plus 1e-14: E_dl = 6e-6 at d = 0.5 is
@@ -338,8 +387,8 @@ StabilityOutcome scaled(Scalar R) {
               sci(smooth, 1)};
 }
 
-StabilityOutcome translated() {
-  Scene base, s;
+StabilityOutcome translated(int dimension) {
+  Scene base = scene_in(dimension), s = base;
   s.origin_along_wall = 1e8;
   base.probes_d_over_R = s.probes_d_over_R = {0.0, 0.5, 1.0};
   const SceneResult a = evaluate(base), b = evaluate(s);
@@ -441,11 +490,11 @@ std::vector<StabilityCase> make_catalogue() {
   add("exp_layer_1e-3_wall", "stiff", K::value,
       "phi = exp(-x/lambda), lambda/R = 1e-3, d = 0: (F+B) gamma = int phi' S dx (1D closed form) "
       "to 1e-10 + estimates; B exact; E_smooth to 1e-10",
-      [] { return exp_layer(1e-3, 0.0); });
+      [] { return exp_layer(1e-3, 0.0, 2); });
   add("exp_layer_1e-3_mid", "stiff", K::value, "the same layer, d/R = 0.5",
-      [] { return exp_layer(1e-3, 0.5); });
+      [] { return exp_layer(1e-3, 0.5, 2); });
   add("exp_layer_1e-2_edge", "stiff", K::value, "lambda/R = 1e-2, d/R = 0.9",
-      [] { return exp_layer(1e-2, 0.9); });
+      [] { return exp_layer(1e-2, 0.9, 2); });
   add("sine_x_kR_100_wall", "stiff", K::value,
       "phi = sin(kx), kR = 100, d = 0: (F+B) gamma = int phi' S dx to 1e-10 + estimates; E_smooth "
       "to 1e-12",
@@ -461,38 +510,39 @@ std::vector<StabilityCase> make_catalogue() {
       exp_layer_orders);
   add("R_over_dx_1", "ratios", K::value,
       "R/dx = 1: one particle in the support; the fluid sum is its term to 1e-14",
-      one_particle_per_support);
+      [] { return one_particle_per_support(2); });
   add("R_over_dx_4096", "ratios", K::order,
       "E_dx of order 2 +- 0.2 over R/dx = 1024, 2048, 4096 and below 1e-6", fine_lattice_order);
   add("R_over_dl_0.1_no_face", "ratios", K::value,
       "R/dl = 0.1, faces offset 1/2: no face point in the support, E_dl = 1",
-      [] { return long_faces(0.5, 1.0, 0); });
+      [] { return long_faces(2, 0.5, 1.0, 0); });
   add("R_over_dl_0.1_one_face", "ratios", K::value,
       "R/dl = 0.1, a face centre at the probe: E_dl = dl W(0) / |grad gamma| - 1 = 14",
-      [] { return long_faces(0.0, 14.0, 1); });
+      [] { return long_faces(2, 0.0, 14.0, 1); });
   add("R_over_dl_1e5", "ratios", K::bound,
       "R/dl = 1e5: E_dl <= 1e-12 (the round-off floor, not a discretization error)", fine_faces);
   add("sigma_0.5_dx", "ratios", K::bound,
       "disorder sigma = 0.5 dx, 32 realizations at d/R = 0, 0.5, 1: every E_dx defined and finite, "
       "RMS < 1",
       strong_disorder);
-  add("probe_d_1e-14", "probes", K::value,
-      "d/R = 1e-14: every term within 1e-12 of d = 0", near_wall);
+  add("probe_d_1e-14", "probes", K::value, "d/R = 1e-14: every term within 1e-12 of d = 0",
+      [] { return near_wall(2); });
   add("probe_d_1_minus_1e-14", "probes", K::value,
       "d/R = 1 - 1e-14: B < 0, E_dl = dl / (L 256/315) - 1 to 1e-6; fluid term within 1e-12 of "
-      "d = R",
-      edge_of_support);
+      "d = R; E_dl null at d = R; gamma within 1e-12 of 1; no NaN",
+      [] { return edge_of_support(2); });
   add("undefined_relative_errors", "probes", K::value,
       "a zero reference gives E_dl = null (difference form at the wall, d = R), never NaN",
-      undefined_relative_errors);
+      [] { return undefined_relative_errors(2); });
   add("R_1e-8", "lengths", K::value,
-      "R = 1e-8, phi = 1 + x/R: E_dx, E_dl within 1e-10 |E| + 1e-14 of R = 1; E_discr R within 1e-9 (F and B, "
-      "of size 3/R, cancel in it: the plain form's own conditioning); |E_smooth| R <= 1e-13 (its "
-      "reference does not cancel)",
-      [] { return scaled(1e-8); });
-  add("R_1e8", "lengths", K::value, "R = 1e8: the same", [] { return scaled(1e8); });
+      "R = 1e-8, phi = 1 + x/R: E_dx, E_dl within 1e-10 |E| + 1e-14 of R = 1; E_discr R within "
+      "1e-9 (F and B, of size 3/R, cancel in it: the plain form's own conditioning); |E_smooth| R "
+      "<= 1e-13 (its reference does not cancel)",
+      [] { return scaled(2, 1e-8); });
+  add("R_1e8", "lengths", K::value, "R = 1e8: the same", [] { return scaled(2, 1e8); });
   add("translated_1e8", "lengths", K::value,
-      "origin_along_wall = 1e8: every term identical to the untranslated scene", translated);
+      "origin_along_wall = 1e8: every term identical to the untranslated scene",
+      [] { return translated(2); });
   add("long_sum_3e6_terms", "round-off", K::bound,
       "R/dx = 1024, d = R, phi = 100 + x (3.3e6 terms that cancel): the engine's fluid sum within "
       "1e-13 of the exact sum of its terms, where a naive loop is not",
