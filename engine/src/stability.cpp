@@ -120,6 +120,9 @@ Scalar value_of(const ErrorValue& e) {
 void set_R_over_dx(Scene& s, Scalar ratio) {
   s.particles.R_over_dx = ratio;
 }
+void set_R_over_dl(Scene& s, Scalar ratio) {
+  s.faces.R_over_dl = ratio;
+}
 
 /// The probe at the wall once per ratio, `refine` (set_R_over_dx or set_R_over_dl) applying it.
 std::vector<ProbeResult> refined_at_wall(Scene s, const std::vector<Scalar>& ratios,
@@ -259,6 +262,23 @@ StabilityOutcome fine_lattice_order() {
   return {std::abs(order - 2.0) <= 0.2 && e[2] < 1e-6,
           "E_dx " + list(e, 3) + " (" + std::to_string(results.back().cost.particles) +
               " particles at 4096): order " + fixed(order, 3)};
+}
+
+/// One error at the wall over refinements: the fitted order and the local order of every
+/// refinement within [low, high].
+StabilityOutcome order_in_band(Scene s, const std::vector<Scalar>& ratios,
+                               void (*refine)(Scene&, Scalar), ErrorValue ProbeResult::*error,
+                               Scalar low, Scalar high) {
+  const auto e = errors_of(refined_at_wall(std::move(s), ratios, refine), error);
+  const Scalar order = observed_order(ratios, e);
+  bool ok = low <= order && order <= high;  // false for a NaN
+  std::string local;
+  for (std::size_t i = 1; i < e.size(); ++i) {
+    const Scalar o = observed_order({ratios[i - 1], ratios[i]}, {e[i - 1], e[i]});
+    ok = ok && low <= o && o <= high;
+    local.append(" ").append(fixed(o, 2));
+  }
+  return {ok, "errors " + list(e, 3) + ": order " + fixed(order, 3) + " (local" + local + ")"};
 }
 
 StabilityOutcome long_faces(int dimension, Scalar offset, Scalar expected_E_dl,
@@ -479,6 +499,77 @@ StabilityOutcome refused(Spoil spoil, const std::string& key) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The 3D planar wall: the same helpers, Scene::dimension = 3
+
+template <class Add>
+void add_3d_cases(Add& add) {
+  using K = ExpectationKind;
+  add("3d_exp_layer_1e-3_wall", "3d", K::value,
+      "3D, phi = exp(-x/lambda), lambda/R = 1e-3, d = 0: (F+B) gamma = int phi' S dx (S the "
+      "plane integral of W) to 1e-10 + estimates; B exact; E_smooth to 1e-10",
+      [] { return exp_layer(1e-3, 0.0, 3); });
+  add("3d_exp_layer_1e-2_edge", "3d", K::value, "3D, lambda/R = 1e-2, d/R = 0.9",
+      [] { return exp_layer(1e-2, 0.9, 3); });
+  add("3d_R_over_dx_1", "3d", K::value,
+      "3D, R/dx = 1: one particle in the support; the fluid sum is its term to 1e-14",
+      [] { return one_particle_per_support(3); });
+  add("3d_E_dx_order", "3d", K::order,
+      "3D: E_dx at the wall of order 1.8..2.2 over R/dx = 8, 16, 32, 64 (fitted and local)", [] {
+        const Scene s = scene_in(3, OutputSet{false, true, false, false, false});
+        return order_in_band(s, {8, 16, 32, 64}, set_R_over_dx, &ProbeResult::E_dx, 1.8, 2.2);
+      });
+  add("3d_E_dl_order", "3d", K::order,
+      "3D: E_dl at the wall of order 4.5..5.5 over R/dl = 2, 4, 8, 16, 32 (fitted and local)", [] {
+        const Scene s = scene_in(3, OutputSet{false, false, true, false, false});
+        return order_in_band(s, {2, 4, 8, 16, 32}, set_R_over_dl, &ProbeResult::E_dl, 4.5, 5.5);
+      });
+  add("3d_R_over_dl_0.1_no_face", "3d", K::value,
+      "3D, R/dl = 0.1, faces offset 1/2: no face point in the support, E_dl = 1",
+      [] { return long_faces(3, 0.5, 1.0, 0); });
+  add("3d_R_over_dl_0.1_one_face", "3d", K::value,
+      "3D, R/dl = 0.1, a face centre at the probe: E_dl = dl^2 W(0) / |grad gamma| - 1 "
+      "= 700/pi - 1",
+      [] { return long_faces(3, 0.0, 700.0 / kPi - 1.0, 1); });
+  add("3d_probe_d_1e-14", "3d", K::value, "3D, d/R = 1e-14: every term within 1e-12 of d = 0",
+      [] { return near_wall(3); });
+  add("3d_probe_d_1_minus_1e-14", "3d", K::value,
+      "3D, d/R = 1 - 1e-14: B < 0, E_dl = dl^2 / (pi L^2 / 5) - 1 to 1e-6; fluid term within "
+      "1e-12 of d = R; E_dl null at d = R; gamma within 1e-12 of 1; no NaN",
+      [] { return edge_of_support(3); });
+  add("3d_undefined_relative_errors", "3d", K::value,
+      "3D: a zero reference gives E_dl = null (difference form at the wall, d = R), never NaN",
+      [] { return undefined_relative_errors(3); });
+  add("3d_R_1e-8", "3d", K::value,
+      "3D, R = 1e-8, phi = 1 + x/R: E_dx, E_dl within 1e-10 |E| + 1e-14 of R = 1; E_discr R "
+      "within 1e-9; |E_smooth| R <= 1e-13",
+      [] { return scaled(3, 1e-8); });
+  add("3d_R_1e8", "3d", K::value, "3D, R = 1e8: the same", [] { return scaled(3, 1e8); });
+  add("3d_translated_1e8", "3d", K::value,
+      "3D, origin_along_wall = 1e8: every term identical to the untranslated scene",
+      [] { return translated(3); });
+  add("3d_disorder_refused", "3d", K::refusal,
+      "3D, sigma = 0.01 R: InvalidScene \"particles.disorder.sigma\" (disorder is 2D only)", [] {
+        return refused(
+            [](Scene& s) {
+              s.dimension = 3;
+              s.particles.disorder.sigma = 0.01;
+            },
+            "particles.disorder.sigma");
+      });
+  add("3d_R_over_dx_400_refused", "3d", K::refusal,
+      "3D, R/dx = 400 (1.3e8 particles in the half ball): InvalidScene \"particles.R_over_dx\" "
+      "(the engine's count is above the 1e8 cap)",
+      [] {
+        return refused(
+            [](Scene& s) {
+              s.dimension = 3;
+              s.particles.R_over_dx = 400;
+            },
+            "particles.R_over_dx");
+      });
+}
+
+// ---------------------------------------------------------------------------------------------
 
 std::vector<StabilityCase> make_catalogue() {
   using K = ExpectationKind;
@@ -574,6 +665,7 @@ std::vector<StabilityCase> make_catalogue() {
     return refused([](Scene& s) { s.field = AffineField{std::nan(""), Vec3Param(1, 0, 0)}; },
                    "field.c");
   });
+  add_3d_cases(add);
   return c;
 }
 
