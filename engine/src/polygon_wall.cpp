@@ -111,7 +111,7 @@ PolygonWall PolygonWall::closed(std::vector<Vec2> vertices, FluidSide fluid,
   const bool counter_clockwise = wall.signed_area_ > 0.0;
   if (counter_clockwise != (fluid == FluidSide::inside)) {
     throw InvalidScene(
-        key + ".fluid_side",
+        key + ".fluid",
         std::string("the vertices run ") + (counter_clockwise ? "counter-clockwise" : "clockwise") +
             " (signed area " + std::to_string(wall.signed_area_) + "), which puts the fluid " +
             (counter_clockwise ? "inside" : "outside") + " (it lies left of each segment), but " +

@@ -179,12 +179,26 @@ void validate_general(const Scene& s, const Limits& limits) {
                          "a polygon wall has no single normal line: give probes.points or "
                          "probes.segment");
   }
+  // Positions are absolute: beyond 1e8 R their round-off exceeds 1e-8 R, and a lattice index
+  // or a face index would lose its exactness long before a coordinate overflows.
+  const Scalar far = kMaxCoordinateOverR * R;
+  const std::string far_reason =
+      "lies beyond 1e8 R of the origin: positions are absolute and their round-off would "
+      "reach the scale of the support (translate the scene instead)";
+  if (s.wall == WallType::polygon) {
+    for (std::size_t v = 0; v < s.polygon.vertices.size(); ++v) {
+      const std::string key = "wall.vertices[" + std::to_string(v) + "]";
+      require_finite_all(s.polygon.vertices[v], key);
+      if (s.polygon.vertices[v].cwiseAbs().maxCoeff() > far) throw InvalidScene(key, far_reason);
+    }
+  }
   const PolygonWall wall = detail::wall_of(s);  // refuses a bad polygon, keys under "wall"
   Vec2 extent = Vec2::Zero();
   const auto points = detail::probe_positions(s);
   for (std::size_t p = 0; p < points.size(); ++p) {
     const std::string key = "probes.points[" + std::to_string(p) + "]";
     require_finite_all(points[p], key);
+    if (points[p].cwiseAbs().maxCoeff() > far) throw InvalidScene(key, far_reason);
     if (wall.signed_distance(points[p]) < -1e-12 * R)
       throw InvalidScene(key, "lies outside the fluid");
     extent = extent.cwiseMax(points[p].cwiseAbs());

@@ -537,7 +537,6 @@ Json probe_json(const ProbeResult& p, const Scene& scene) {
 /// An engine refusal under its JSON key. The engine names the scene's values; two are spelled
 /// otherwise in the JSON: the closed wall's side, and a segment's probes (its expanded points).
 InputError refusal_of(const std::string& key, const std::string& reason, bool from_segment) {
-  if (key == "wall.fluid_side") return InputError("wall.fluid", reason);
   constexpr std::string_view points = "probes.points[";
   if (from_segment && key.starts_with(points)) {
     const std::string index = key.substr(points.size(), key.find(']') - points.size());

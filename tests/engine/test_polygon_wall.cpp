@@ -364,12 +364,12 @@ INSTANTIATE_TEST_SUITE_P(
                 [] {
                   PolygonWall::closed(V{{0, 0}, {0, 1}, {1, 1}, {1, 0}}, FluidSide::inside);
                 },
-                "wall.fluid_side", "clockwise"},
+                "wall.fluid", "clockwise"},
         Refusal{"CounterClockwiseButOutside",
                 [] {
                   PolygonWall::closed(V{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, FluidSide::outside);
                 },
-                "wall.fluid_side", "counter-clockwise"},
+                "wall.fluid", "counter-clockwise"},
         Refusal{"KeyPrefix",
                 [] {
                   PolygonWall::open(V{{0, 0}}, "walls[2]");

@@ -132,6 +132,48 @@ TEST_F(Cli, EvalReadsStandardInput) {
   EXPECT_FALSE(result["probes"][0].contains("fluid"));
 }
 
+TEST_F(Cli, EvalAtACornerGivesPositionsVectorsAndTheDivergence) {
+  // A 90-degree corner (fluid in x > 0, y > 0), probes along its bisector.
+  const auto scene = dir_.write("corner.json", R"({
+      "wall": {"type": "polygon", "vertices": [[0, 4], [0, 0], [4, 0]]},
+      "field": {"type": "quadratic", "c": 1, "g": [1, 0.5], "H": [[1, 0], [0, 1]]},
+      "probes": {"segment": {"from": [0, 0], "to": [0.5, 0.5], "count": 3},
+                 "direction": [0, 1]}})");
+  const RunOutput run = run_sphbim(dir_, "eval '" + scene.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json result = Json::parse(run.out);
+  ASSERT_EQ(result["probes"].size(), 3u);
+  const Json& mid = result["probes"][1];
+  EXPECT_EQ(mid["position"], Json::parse("[0.25, 0.25]"));
+  EXPECT_NEAR(mid["d_over_R"].get<double>(), 0.25, 1e-15);  // distance to the wall over R
+  // The reported scalars are the y components of the vectors.
+  EXPECT_EQ(mid["fluid"]["exact"], mid["vectors"]["fluid"]["exact"][1]);
+  EXPECT_NEAR(mid["exact_gradient"].get<double>(), 0.5 + 0.25, 1e-15);
+  EXPECT_TRUE(result["probes"][0]["errors"]["E_dx"].is_number());
+
+  const auto div = dir_.write("div.json", R"({
+      "wall": {"type": "polygon", "vertices": [[0, 4], [0, 0], [4, 0]]},
+      "quantity": "divergence",
+      "field": {"type": "vector", "x": {"type": "affine", "c": 0, "g": [2, 0]},
+                "y": {"type": "affine", "c": 1, "g": [0, 3]}},
+      "probes": {"points": [[0.3, 0.2]]}})");
+  const RunOutput d = run_sphbim(dir_, "eval '" + div.string() + "'");
+  ASSERT_EQ(d.status, 0) << d.err;
+  const Json p = Json::parse(d.out)["probes"][0];
+  EXPECT_EQ(p["exact_gradient"], 5.0);                        // div u = 2 + 3
+  EXPECT_NEAR(p["errors"]["E_smooth"].get<double>(), 0, 1e-12);  // affine: smoothed exactly
+  EXPECT_FALSE(p.contains("vectors"));
+}
+
+TEST_F(Cli, EvalRefusesAProbeOutsideAPolygonNamingIt) {
+  const auto scene = dir_.write("outside.json", R"({
+      "wall": {"type": "polygon", "vertices": [[0, 4], [0, 0], [4, 0]]},
+      "probes": {"points": [[0.2, 0.2], [-0.1, 0.5]]}})");
+  const RunOutput run = run_sphbim(dir_, "eval '" + scene.string() + "'");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("probes.points[1]"), std::string::npos) << run.err;
+}
+
 // ---- sweep ---------------------------------------------------------------------------------
 
 constexpr const char* kSpec = R"({
@@ -148,6 +190,24 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 std::size_t files_in(const std::filesystem::path& dir) {
   return static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(dir), {}));
+}
+
+TEST_F(Cli, SweepAtACornerWritesThePositions) {
+  const auto spec = dir_.write("corner_spec.json", R"({
+      "base": {"wall": {"type": "polygon", "vertices": [[0, 4], [0, 0], [4, 0]]},
+               "probes": {"points": [[0.25, 0.25], [0.5, 0.1]]}},
+      "axes": [{"key": "particles.R_over_dx", "list": [4, 8]},
+               {"key": "faces.R_over_dl", "list": [2, 4]}]})");
+  const auto out = dir_.path() / "corner.csv";
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto lines = lines_of(read_file(out));
+  ASSERT_EQ(lines.size(), 1u + 4 * 2);
+  EXPECT_EQ(lines[0].rfind("particles.R_over_dx,faces.R_over_dl,d_over_R,position_x,position_y,", 0),
+            0u)
+      << lines[0];
+  EXPECT_NE(lines[2].find(",0.5,0.10000000000000001,"), std::string::npos) << lines[2];
 }
 
 TEST_F(Cli, SweepWritesOneCsvRowPerPointAndProbe) {

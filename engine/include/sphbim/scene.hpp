@@ -135,6 +135,9 @@ inline constexpr Scalar kMaxOscillationKR = 1000;
 /// beyond it, phi times the kernel and its gradient could overflow to infinity.
 inline constexpr Scalar kMaxFieldMagnitude = 1e250;
 
+/// Largest |coordinate| / R of a polygon vertex or a probe point (the general 2D path).
+inline constexpr Scalar kMaxCoordinateOverR = 1e8;
+
 /// Throws InvalidScene naming the key of the first bad value: non-finite numbers, zero or
 /// negative spacings, probes outside [0, 1], an unsupported dimension or wall (or, in 3D,
 /// disorder, which this engine version has only in 2D), a particle
