@@ -278,6 +278,92 @@ TEST(GeneralWall, AProbeMovedAlongThePlaneByWholeLatticeAndFaceSpacingsGivesTheS
   }
 }
 
+// ---- extreme cases ---------------------------------------------------------------------------
+
+TEST(GeneralWall, TermsAreContinuousIntoTheTipOfAWedgeAndOntoTheWall) {
+  // The references are continuous in the probe: 1e-14 R from the tip, or from the wall, must
+  // give the tip's (the wall's) values, though the sectors seen from there are a round-off
+  // wide.
+  const double a = 10 * kPiTest / 180;
+  for (const auto& [at, near] : std::vector<std::pair<Vec2, Vec2>>{
+           {Vec2(0, 0), Vec2(1e-14, 0)},
+           {Vec2(0, 0), Vec2(1e-14 * std::cos(a / 2), 1e-14 * std::sin(a / 2))},
+           {Vec2(0.5, 0), Vec2(0.5, 1e-14)}}) {
+    Scene s = polygon_scene(wedge(10), {at, near});
+    s.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+    s.particles.R_over_dx = 16;
+    const auto p = evaluate(s).probes;
+    const double scale = std::abs(p[0].fluid.exact) + std::abs(p[0].boundary.exact);
+    EXPECT_LE(std::abs(p[1].fluid.exact - p[0].fluid.exact), 1e-10 * scale) << near.transpose();
+    EXPECT_LE(std::abs(p[1].boundary.exact - p[0].boundary.exact), 1e-10 * scale);
+    EXPECT_LE(std::abs(value_of(p[1].E_smooth) - value_of(p[0].E_smooth)), 1e-10 * scale);
+    EXPECT_NEAR(p[1].gamma, p[0].gamma, 1e-12);
+  }
+}
+
+TEST(GeneralWall, StiffFieldsAtACornerKeepTheIntegrationByPartsIdentity) {
+  // A boundary layer exp(-x / lambda), lambda = R / 1000, across the corner, and sin(100 x): the
+  // references resolve what the lattice cannot. F + B = smoothed holds to 1e-10 of the terms.
+  for (const Field& field : {Field(ExponentialField{1.0, Vec3Param(-1000, 0, 0)}),
+                             Field(SineField{1.0, Vec3Param(100, 0, 0), 0.3})}) {
+    Scene s = polygon_scene(quadrant(), {Vec2(0.25, 0.25)});
+    s.field = field;
+    const ProbeResult p = evaluate(s).probes.at(0);
+    const double smoothed = p.exact_gradient - value_of(p.E_smooth);
+    const double scale = std::abs(p.fluid.exact) + std::abs(p.boundary.exact);
+    EXPECT_LE(std::abs(p.fluid.exact + p.boundary.exact - smoothed), 1e-10 * scale)
+        << field_type_name(field);
+    EXPECT_TRUE(std::isfinite(p.fluid.discrete));
+  }
+}
+
+TEST(GeneralWall, ErrorsAreScaleInvariantFrom1eMinus8To1e8) {
+  for (const auto& c : corner_cases()) {
+    const ProbeResult unit = evaluate(c.scene).probes.at(0);
+    for (const double L : {1e-8, 1e8}) {
+      Scene s = c.scene;
+      s.kernel.R = L;
+      for (Vec2& v : s.polygon.vertices) v *= L;
+      for (Vec2& x : s.probe_points) x *= L;
+      // phi(x) = phi_1(x / L): the same field in units of R.
+      const auto& q = std::get<QuadraticField>(c.scene.field);
+      s.field = QuadraticField{q.c, q.g / L, q.H / (L * L)};
+      const ProbeResult p = evaluate(s).probes.at(0);
+      EXPECT_NEAR(p.gamma, unit.gamma, 1e-13) << c.name << " L " << L;
+      EXPECT_EQ(p.cost.particles, unit.cost.particles) << c.name << " L " << L;
+      EXPECT_NEAR(value_of(p.E_dx), value_of(unit.E_dx), 1e-9) << c.name << " L " << L;
+      EXPECT_NEAR(value_of(p.E_dl), value_of(unit.E_dl), 1e-9) << c.name << " L " << L;
+      EXPECT_NEAR(value_of(p.E_discr) * L, value_of(unit.E_discr), 1e-9) << c.name;
+    }
+  }
+}
+
+TEST(GeneralWall, OtherKernelsGetGammaByQuadratureAndStillCancelAConstant) {
+  for (const KernelType k : {KernelType::wendland_c4, KernelType::wendland_c6}) {
+    for (auto c : corner_cases()) {
+      c.scene.kernel.type = k;
+      c.scene.field = AffineField{2.0, Vec3Param(0.5, -1, 0)};
+      for (const ProbeResult& p : evaluate(c.scene).probes) {
+        EXPECT_GT(p.gamma, 0.0);
+        EXPECT_LE(std::abs(value_of(p.E_smooth)), 1e-11) << c.name;  // gamma and int W agree
+      }
+    }
+  }
+}
+
+TEST(GeneralWall, RefusesPositionsSoFarThatTheirRoundOffReachesTheSupport) {
+  Scene s;
+  s.probe_points = {Vec2(0.5, 2e8)};
+  EXPECT_THROW(validate(s), InvalidScene);
+  Scene p = polygon_scene({Vec2(0, 1e9), Vec2(0, 0), Vec2(5, 0)}, {Vec2(0.2, 0.2)});
+  try {
+    validate(p);
+    ADD_FAILURE() << "a vertex at 1e9 R was accepted";
+  } catch (const InvalidScene& e) {
+    EXPECT_EQ(e.key(), "wall.vertices[0]");
+  }
+}
+
 // ---- the divergence --------------------------------------------------------------------------
 
 TEST(GeneralWall, TheDivergenceIsTheSumOfTheComponentsGradients) {
