@@ -8,6 +8,7 @@
 #include <string>
 
 #include "discrete_sums.hpp"
+#include "general_wall.hpp"
 #include "scene_geometry.hpp"
 #include "sphbim/evaluator.hpp"
 #include "sphbim/quadrature.hpp"
@@ -570,6 +571,129 @@ void add_3d_cases(Add& add) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Walls beyond the plane: the general 2D path at corners, tips and vertices
+
+/// An open polygon wall with its probes, the quadratic field of the corner tests.
+Scene wall_scene(std::vector<Vec2> vertices, std::vector<Vec2> probes, bool closed = false,
+                 FluidSide fluid = FluidSide::inside) {
+  Scene s;
+  s.wall = WallType::polygon;
+  s.polygon = {std::move(vertices), closed, fluid};
+  s.probe_points = std::move(probes);
+  s.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+  s.particles.R_over_dx = 16;
+  s.faces.R_over_dl = 8;
+  return s;
+}
+
+const std::vector<Vec2> kQuadrant = {Vec2(0, 4), Vec2(0, 0), Vec2(4, 0)};
+
+std::vector<Vec2> wedge_of(Scalar degrees) {
+  const Scalar a = degrees * kPi / 180.0;
+  return {Vec2(4 * std::cos(a), 4 * std::sin(a)), Vec2(0, 0), Vec2(4, 0)};
+}
+
+StabilityOutcome wedge_tip_continuity() {
+  const Scalar half = 5.0 * kPi / 180.0;
+  const Scene s =
+      wall_scene(wedge_of(10), {Vec2(0, 0), Vec2(1e-14 * std::cos(half), 1e-14 * std::sin(half))});
+  const auto p = evaluate(s).probes;
+  const Scalar scale = std::abs(p[0].fluid.exact) + std::abs(p[0].boundary.exact);
+  const Scalar worst = std::max({std::abs(p[1].fluid.exact - p[0].fluid.exact),
+                                 std::abs(p[1].boundary.exact - p[0].boundary.exact),
+                                 std::abs(p[1].gamma - p[0].gamma)}) / scale;
+  return {worst <= 1e-10, "terms 1e-14 R inside the tip differ from the tip's by " +
+                              sci(worst, 1) + " of |F| + |B| (gamma " + fixed(p[0].gamma, 6) +
+                              " = 10/360)"};
+}
+
+StabilityOutcome vertex_of_polygon_of_diameter_R() {
+  std::vector<Vec2> v;
+  for (int i = 0; i < 64; ++i) {
+    const Scalar t = -2.0 * kPi * i / 64;
+    v.emplace_back(0.5 * std::cos(t), 0.5 * std::sin(t));
+  }
+  Scene s = wall_scene(v, {Vec2(0.5, 0)}, true, FluidSide::outside);
+  const Scalar closed = evaluate(s).probes.at(0).gamma;  // the per-segment closed form (C2)
+  const PolygonWall wall = detail::wall_of(s);
+  std::vector<detail::PieceInSupport> near;
+  detail::pieces_in_support(wall, Vec2(0.5, 0), 1.0, near);
+  // The polar quadrature of the general path, independent of the closed form.
+  const Scalar quadrature = detail::gamma_by_quadrature(make_kernel(KernelType::wendland_c2, 1.0, 2),
+                                                        wall, near, Vec2(0.5, 0));
+  return {std::abs(closed - quadrature) <= 1e-11,
+          "gamma " + general(closed, 15) + " closed form, " + general(quadrature, 15) +
+              " polar quadrature"};
+}
+
+StabilityOutcome corner_integration_by_parts(const Field& field) {
+  Scene s = wall_scene(kQuadrant, {Vec2(0.25, 0.25), Vec2(0, 0)});
+  s.field = field;
+  Scalar worst = 0;
+  for (const ProbeResult& p : evaluate(s).probes) {
+    const Scalar smoothed = p.exact_gradient - value_of(p.E_smooth);
+    worst = std::max(worst, std::abs(p.fluid.exact + p.boundary.exact - smoothed) /
+                                (std::abs(p.fluid.exact) + std::abs(p.boundary.exact)));
+  }
+  return {worst <= 1e-10, "|F + B - smoothed| " + sci(worst, 1) + " of |F| + |B|"};
+}
+
+StabilityOutcome corner_long_faces() {
+  Scene s = wall_scene(kQuadrant, {Vec2(0.25, 0.25)});
+  s.faces.R_over_dl = 0.1;  // each 4 R segment is one face, its centre 2 R from the corner
+  const ProbeResult p = evaluate(s).probes.at(0);
+  const Scalar E = value_of(p.E_dl);
+  return {p.cost.faces == 0 && E == 1.0,
+          std::to_string(p.cost.faces) + " face points in the support, E_dl " + general(E, 15)};
+}
+
+template <class Add>
+void add_wall_cases(Add& add) {
+  using K = ExpectationKind;
+  add("wedge_10_tip", "walls", K::value,
+      "10-degree wedge: the terms 1e-14 R from the tip within 1e-10 of the tip's",
+      [] { return wedge_tip_continuity(); });
+  add("vertex_of_64gon_diameter_R", "walls", K::value,
+      "at a vertex of a 64-gon of diameter R (the opposite vertex on the support circle): "
+      "closed-form gamma = polar quadrature to 1e-11",
+      [] { return vertex_of_polygon_of_diameter_R(); });
+  add("corner_exp_layer_1e-3", "walls", K::value,
+      "90-degree corner, phi = exp(-1000 x): F + B = int W grad phi / gamma to 1e-10",
+      [] { return corner_integration_by_parts(ExponentialField{1.0, Vec3Param(-1000, 0, 0)}); });
+  add("corner_sine_kR_100", "walls", K::value, "90-degree corner, phi = sin(100 x): the same",
+      [] { return corner_integration_by_parts(SineField{1.0, Vec3Param(100, 0, 0), 0.3}); });
+  add("corner_R_over_dl_0.1", "walls", K::value,
+      "90-degree corner, R/dl = 0.1: no face point in the support, E_dl = 1",
+      [] { return corner_long_faces(); });
+  add("corner_E_dl_order_2", "walls", K::order,
+      "90-degree corner: E_dl of order 1.9..2.1 over R/dl = 8, 16, 32, 64 (the plane's is 4)", [] {
+        Scene s = wall_scene(kQuadrant, {Vec2(0.25, 0.25)});
+        s.outputs = OutputSet{false, false, true, false, false};
+        return order_in_band(s, {8, 16, 32, 64}, set_R_over_dl, &ProbeResult::E_dl, 1.9, 2.1);
+      });
+  add("polygon_probe_outside_refused", "walls", K::refusal,
+      "a probe behind the wall: InvalidScene \"probes.points[0]\"", [] {
+        return refused([](Scene& s) { s = wall_scene(kQuadrant, {Vec2(-0.1, 0.5)}); },
+                       "probes.points[0]");
+      });
+  add("polygon_self_intersecting_refused", "walls", K::refusal,
+      "a bow-tie polygon: InvalidScene \"wall.vertices\"", [] {
+        return refused(
+            [](Scene& s) {
+              s = wall_scene({Vec2(0, 0), Vec2(1, 0), Vec2(0, 1), Vec2(1, 1)}, {Vec2(0.5, 0.2)},
+                             true);
+            },
+            "wall.vertices");
+      });
+  add("polygon_far_vertex_refused", "walls", K::refusal,
+      "a vertex at 1e9 R: InvalidScene \"wall.vertices[0]\" (its round-off would reach R)", [] {
+        return refused(
+            [](Scene& s) { s = wall_scene({Vec2(0, 1e9), Vec2(0, 0), Vec2(4, 0)}, {Vec2(1, 1)}); },
+            "wall.vertices[0]");
+      });
+}
+
+// ---------------------------------------------------------------------------------------------
 
 std::vector<StabilityCase> make_catalogue() {
   using K = ExpectationKind;
@@ -666,6 +790,7 @@ std::vector<StabilityCase> make_catalogue() {
                    "field.c");
   });
   add_3d_cases(add);
+  add_wall_cases(add);
   return c;
 }
 

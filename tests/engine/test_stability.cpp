@@ -50,7 +50,7 @@ TEST(StabilityCatalogueShape, NamesAreUniqueAndEveryKindAndGroupAppears) {
     kinds.insert(c.kind);
   }
   EXPECT_EQ(kinds.size(), 4u);
-  for (const char* g : {"stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d"})
+  for (const char* g : {"stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d", "walls"})
     EXPECT_EQ(groups.count(g), 1u) << g;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The stability catalogue: scenes at the edges of what the engine accepts (stiff fields,
 // extreme ratios, long sums, probes at the wall and at the edge of the support, huge and tiny
-// lengths; the 3D planar wall in a group of its own), each with the behaviour it must show: a
+// lengths; the 3D planar wall and the polygon walls in groups of their own), each with the behaviour it must show: a
 // value within a tolerance, a bound, an observed order, or a refusal with a named reason.
 // `sphbim stability` prints it case by case and the engine tests assert that every case passes.
 
@@ -26,7 +26,7 @@ struct StabilityOutcome {
 
 struct StabilityCase {
   std::string name;         ///< snake_case, unique
-  std::string group;  ///< "stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d"
+  std::string group;  ///< "stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d", "walls"
   ExpectationKind kind = ExpectationKind::value;
   std::string expectation;  ///< in words, with its tolerance
   std::function<StabilityOutcome()> run;
