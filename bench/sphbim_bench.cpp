@@ -154,6 +154,39 @@ Outcome bench_highres(int reps, const std::optional<Json>& ref) {
   return o;
 }
 
+/// The map through the general 2D path, timed side by side with the planar path in this run:
+/// the plane with its probe given as a point (the same numbers by the other path) and the
+/// corner of a fluid quadrant. No NumPy counterpart.
+Outcome bench_corner(int reps) {
+  using sphbim::bench::MapWall;
+  sphbim::bench::MapResult planar, plane_general, corner;
+  const Scalar t_planar = median_seconds(reps, [&] { planar = sphbim::bench::run_map(); });
+  const Scalar t_general = median_seconds(
+      reps, [&] { plane_general = sphbim::bench::run_map_general(MapWall::plane_as_point); });
+  const Scalar t_corner =
+      median_seconds(reps, [&] { corner = sphbim::bench::run_map_general(MapWall::corner); });
+  Outcome o{"corner", t_corner, {}, true, "", {}};
+  // E_discr cancels F + B of size |F|: the paths' references agree to ~1e-10 of |F|.
+  const Scalar diff = std::abs(plane_general.checksum - planar.checksum) /
+                      (planar.points * std::abs(planar.F));
+  o.agree = diff <= 1e-9 && plane_general.points == planar.points;
+  o.ours = {{"points", corner.points},
+            {"checksum", corner.checksum},
+            {"fluid_terms_computed", corner.fluid_terms},
+            {"boundary_terms_computed", corner.boundary_terms},
+            {"planar_map_seconds", t_planar},
+            {"plane_on_general_path_seconds", t_general},
+            {"general_over_planar", t_general / t_planar}};
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "7371-point map at a 90-degree corner, the probe at the corner; the plane's map "
+                "on the general path %.2fx the planar path's time (%.2f vs %.2f ms), same "
+                "E_discr sum to %.1e of |F| (limit 1e-9)",
+                t_general / t_planar, 1e3 * t_general, 1e3 * t_planar, diff);
+  o.agreement = text;
+  return o;
+}
+
 /// Peak resident set size of this process so far, in bytes (Linux reports kilobytes).
 long long peak_rss_bytes() {
   rusage usage{};
@@ -185,12 +218,13 @@ Outcome bench_plane3d(int reps) {
 
 int main(int argc, char** argv) {
   CLI::App app{"sphbim-bench: the NumPy reference's workloads, side by side with it"};
-  std::vector<std::string> workloads{"map", "disorder", "highres", "plane3d"};
+  std::vector<std::string> workloads{"map", "disorder", "highres", "plane3d", "corner"};
   int repetitions = 5;
   std::string reference = SPHBIM_NUMPY_REFERENCE, python;
   bool no_reference = false, json = false;
-  app.add_option("--workload", workloads, "map, disorder, highres, plane3d (default: all)")
-      ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d"}));
+  app.add_option("--workload", workloads,
+                 "map, disorder, highres, plane3d, corner (default: all)")
+      ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d", "corner"}));
   app.add_option("--repetitions", repetitions, "runs of each workload; the median is reported")
       ->check(CLI::Range(1, 1000));
   app.add_option("--reference", reference, "path of numpy_reference.py");
@@ -208,8 +242,9 @@ int main(int argc, char** argv) {
   Json report = Json::array();
   bool all_agree = true, all_fast = true;
   for (const auto& w : workloads) {
-    if (w == "plane3d") {  // no NumPy counterpart: our time alone, said so
-      const Outcome o = bench_plane3d(repetitions);
+    if (w == "plane3d" || w == "corner") {  // no NumPy counterpart: our time alone, said so
+      const Outcome o = w == "plane3d" ? bench_plane3d(repetitions) : bench_corner(repetitions);
+      all_agree = all_agree && o.agree;
       report.push_back({{"workload", o.workload},
                         {"sphbim_seconds", o.ours_seconds},
                         {"result", o.ours},
@@ -217,7 +252,7 @@ int main(int argc, char** argv) {
                         {"note", o.agreement}});
       if (!json)
         std::printf(
-            "%-9s sphbim %9.3f ms (median of %d)   numpy -   (no 3D workload in the "
+            "%-9s sphbim %9.3f ms (median of %d)   numpy -   (no such workload in the "
             "reference)\n             %s\n",
             w.c_str(), 1e3 * o.ours_seconds, repetitions, o.agreement.c_str());
       continue;

@@ -11,13 +11,10 @@ Scalar linspace(Scalar a, Scalar b, int n, int i) {
   return a + (b - a) * i / (n - 1);
 }
 
-}  // namespace
-
-MapResult run_map() {
+MapResult map_of(Scene scene) {
   // One evaluator for the whole map, as a sweep uses it: 81 fluid and 91 boundary sums.
   Evaluator evaluator;
   MapResult out;
-  Scene scene;
   scene.outputs = OutputSet{false, false, false, true, false};
   for (int a = 0; a < 81; ++a) {
     for (int b = 0; b < 91; ++b) {
@@ -33,6 +30,22 @@ MapResult run_map() {
   out.fluid_terms = evaluator.counters().fluid_discrete;
   out.boundary_terms = evaluator.counters().boundary_discrete;
   return out;
+}
+
+}  // namespace
+
+MapResult run_map() {
+  return map_of(Scene{});
+}
+
+MapResult run_map_general(MapWall wall) {
+  Scene scene;
+  scene.probe_points = {Vec2(0.0, 0.0)};
+  if (wall == MapWall::corner) {
+    scene.wall = WallType::polygon;
+    scene.polygon.vertices = {Vec2(0, 4), Vec2(0, 0), Vec2(4, 0)};
+  }
+  return map_of(scene);
 }
 
 std::vector<DisorderRow> run_disorder() {

@@ -17,6 +17,12 @@ struct MapResult {
 };
 MapResult run_map();
 
+/// The map's points on the general 2D path: the plane with its probe given as the point (0, 0)
+/// (the same numbers as run_map, by another path), or the corner of the fluid quadrant x > 0,
+/// y > 0 with the probe at the corner. No NumPy counterpart.
+enum class MapWall { plane_as_point, corner };
+MapResult run_map_general(MapWall wall);
+
 /// disorder: mean |eps_dx| over 200 realizations and 11 probes, for R/dx x sigma/R.
 struct DisorderRow {
   Scalar R_over_dx = 0, sigma = 0;
