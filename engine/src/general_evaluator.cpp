@@ -117,25 +117,54 @@ SceneResult GeneralEvaluator::evaluate(const Scene& s, const Kernel& kernel,
     if (want.needs_fluid_discrete()) {
       TermKey fk = key;
       fk.add(s.particles.R_over_dx).add(lattice.offset.x()).add(lattice.offset.y());
+      const bool disordered = is_disordered(s);
+      if (disordered) {
+        fk.add(sigma_absolute(s))
+            .add(static_cast<std::uint64_t>(s.particles.disorder.seed))
+            .add(s.particles.disorder.realizations);
+      }
       fluid = &fluid_[fk];
       fluid_reused = fluid->computed;
       if (fluid_reused) {
         ++counters.cache_hits;
       } else {
         Discrete d;
+        const int realizations = effective_realizations(s);
+        d.values.assign(realizations, PerField{});
+        std::int64_t points = 0;
         const Timed t = time_repeated(timing, [&] {
-          fluid_sites(geometry, near_, lattice, x, R, sites_);
-          for (int c = 0; c < fields; ++c) {
-            const VectorSample v = fluid_sum(kernel, field_of(s, c), s.op, sites_, dx, x);
-            d.value[c] = v.value;
-            d.points = v.points;
+          points = 0;
+          if (!disordered) {
+            fluid_sites(geometry, near_, lattice, x, R, sites_);
+            for (int c = 0; c < fields; ++c) {
+              const VectorSample v = fluid_sum(kernel, field_of(s, c), s.op, sites_, dx, x);
+              d.values[0][c] = v.value;
+              points = v.points;
+            }
+            return;
+          }
+          // The sites within reach of the support once, then each realization displaces them.
+          const Scalar margin = kDisorderReachInSigmas * sigma_absolute(s);
+          pieces_in_support(geometry, x, R + margin, near_reach_);
+          fluid_sites(geometry, near_reach_, lattice, x, R + margin, sites_, &indices_);
+          for (int r = 0; r < realizations; ++r) {
+            const DisorderDraw draw{sigma_absolute(s), s.particles.disorder.seed,
+                                    static_cast<std::uint64_t>(r), margin};
+            displace_sites(geometry, s.wall == WallType::plane, sites_, indices_, draw,
+                           particles_);
+            for (int c = 0; c < fields; ++c) {
+              const VectorSample v = fluid_sum(kernel, field_of(s, c), s.op, particles_, dx, x);
+              d.values[r][c] = v.value;
+              if (c == 0) points += v.points;
+            }
           }
         });
+        d.points = static_cast<Scalar>(points) / realizations;
         d.seconds = t.seconds;
         d.repetitions = t.repetitions;
         d.computed = true;
         *fluid = d;
-        counters.particles_generated += d.points;
+        counters.particles_generated += points;
         ++counters.fluid_discrete;
       }
     }
@@ -150,20 +179,21 @@ SceneResult GeneralEvaluator::evaluate(const Scene& s, const Kernel& kernel,
         ++counters.cache_hits;
       } else {
         Discrete d;
+        d.values.assign(1, PerField{});
         const Timed t = time_repeated(timing, [&] {
           pieces_in_support(faces_wall, x, R, near_faces_);
           face_points(near_faces_, faces, x, R, face_points_);
           for (int c = 0; c < fields; ++c) {
             const VectorSample v = boundary_sum(kernel, field_of(s, c), s.op, face_points_, x);
-            d.value[c] = v.value;
-            d.points = v.points;
+            d.values[0][c] = v.value;
+            d.points = static_cast<Scalar>(v.points);
           }
         });
         d.seconds = t.seconds;
         d.repetitions = t.repetitions;
         d.computed = true;
         *boundary = d;
-        counters.faces_generated += d.points;
+        counters.faces_generated += static_cast<std::int64_t>(d.points);
         ++counters.boundary_discrete;
       }
     }
@@ -178,7 +208,7 @@ SceneResult GeneralEvaluator::evaluate(const Scene& s, const Kernel& kernel,
 ProbeResult GeneralEvaluator::assemble(const Scene& s, const Vec2& x, Scalar d_over_R,
                                        const Reference& ref, const Discrete* fluid,
                                        bool fluid_reused, const Discrete* boundary,
-                                       bool boundary_reused) const {
+                                       bool boundary_reused) {
   // The reported scalar of a term: the gradient's component along the direction, or the
   // divergence.
   const bool divergence = s.quantity == Quantity::divergence;
@@ -195,27 +225,37 @@ ProbeResult GeneralEvaluator::assemble(const Scene& s, const Vec2& x, Scalar d_o
   if (ref.boundary)
     out.boundary = {scalar(*ref.boundary) / g, 0, true, false, ref.boundary_error / g};
   if (fluid) {
-    out.fluid.discrete = scalar(fluid->value) / g;
+    CompensatedSum<Scalar> mean;
+    for (const PerField& v : fluid->values) mean.add(scalar(v) / g);
+    out.fluid.discrete = mean.value() / static_cast<Scalar>(fluid->values.size());
     out.fluid.has_discrete = true;
-    out.cost.particles = fluid->points;
+    out.cost.particles = std::llround(fluid->points);
     out.cost.fluid_seconds = fluid->seconds;
     out.cost.timing_repetitions = fluid->repetitions;
     out.cost.fluid_reused = fluid_reused;
+    out.cost.realizations = static_cast<int>(fluid->values.size());
   }
   if (boundary) {
-    out.boundary.discrete = scalar(boundary->value) / g;
+    out.boundary.discrete = scalar(boundary->values[0]) / g;
     out.boundary.has_discrete = true;
-    out.cost.faces = boundary->points;
+    out.cost.faces = std::llround(boundary->points);
     out.cost.boundary_seconds = boundary->seconds;
     out.cost.boundary_reused = boundary_reused;
   }
   const auto& want = s.outputs;
-  const Scalar F = out.fluid.exact, B = out.boundary.exact;
-  const Scalar Fd = out.fluid.discrete, Bd = out.boundary.discrete;
-  if (want.E_dx && fluid && ref.fluid) out.E_dx = single(relative_error(F, Fd));
+  const Scalar F = out.fluid.exact, B = out.boundary.exact, Bd = out.boundary.discrete;
+  // An error over the realizations: a value for one, statistics for several.
+  auto over_realizations = [&](auto&& error_of) {
+    samples_.clear();
+    for (const PerField& v : fluid->values) samples_.push_back(error_of(scalar(v) / g));
+    return statistics(samples_);
+  };
+  if (want.E_dx && fluid && ref.fluid)
+    out.E_dx = over_realizations([&](Scalar v) { return relative_error(F, v); });
   if (want.E_dl && boundary && ref.boundary) out.E_dl = single(relative_error(B, Bd));
   if (want.E_discr && fluid && boundary && ref.fluid && ref.boundary)
-    out.E_discr = single((F + B) - (Fd + Bd));
+    out.E_discr = over_realizations(
+        [&](Scalar v) -> std::optional<Scalar> { return (F + B) - (v + Bd); });
   if (want.E_smooth && ref.smoothed)
     out.E_smooth = single(out.exact_gradient - scalar(*ref.smoothed) / g);
   if (!divergence) {
@@ -223,8 +263,12 @@ ProbeResult GeneralEvaluator::assemble(const Scene& s, const Vec2& x, Scalar d_o
     v.exact_gradient = ref.exact_gradient[0];
     if (ref.fluid) v.fluid_exact = (*ref.fluid)[0] / g;
     if (ref.boundary) v.boundary_exact = (*ref.boundary)[0] / g;
-    if (fluid) v.fluid_discrete = fluid->value[0] / g;
-    if (boundary) v.boundary_discrete = boundary->value[0] / g;
+    if (fluid) {
+      CompensatedSum<Vec2> mean;
+      for (const PerField& f : fluid->values) mean.add(f[0] / g);
+      v.fluid_discrete = mean.value() / static_cast<Scalar>(fluid->values.size());
+    }
+    if (boundary) v.boundary_discrete = boundary->values[0][0] / g;
     out.vectors = v;
   }
   return out;

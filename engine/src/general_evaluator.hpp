@@ -37,8 +37,8 @@ class GeneralEvaluator {
   };
   struct Discrete {
     bool computed = false;  ///< false while (or if) computing it threw
-    PerField value{};
-    std::int64_t points = 0;
+    std::vector<PerField> values;  ///< per realization of the disorder (one when ordered)
+    Scalar points = 0;             ///< mean over the realizations
     Scalar seconds = 0;
     int repetitions = 1;
   };
@@ -46,7 +46,7 @@ class GeneralEvaluator {
   bool same_wall(const Scene& scene) const;
   ProbeResult assemble(const Scene& scene, const Vec2& x, Scalar d_over_R, const Reference& ref,
                        const Discrete* fluid, bool fluid_reused, const Discrete* boundary,
-                       bool boundary_reused) const;
+                       bool boundary_reused);
 
   std::optional<WallType> wall_type_;
   PolygonSpec polygon_;
@@ -54,8 +54,10 @@ class GeneralEvaluator {
   std::unordered_map<TermKey, Discrete, TermKeyHash> fluid_;
   std::unordered_map<TermKey, Discrete, TermKeyHash> boundary_;
   // Scratch, reused across probes and scenes.
-  std::vector<PieceInSupport> near_, near_faces_;
-  std::vector<Vec2> sites_;
+  std::vector<PieceInSupport> near_, near_faces_, near_reach_;
+  std::vector<Vec2> sites_, particles_;
+  std::vector<SiteIndex> indices_;
+  std::vector<std::optional<Scalar>> samples_;
   std::vector<FacePoint> face_points_;
 };
 

@@ -206,9 +206,10 @@ void pieces_in_support(const PolygonWall& wall, const Vec2& x, Scalar R,
 }
 
 void fluid_sites(const PolygonWall& wall, const std::vector<PieceInSupport>& near,
-                 const LatticeGeometry& lattice, const Vec2& x, Scalar R,
-                 std::vector<Vec2>& sites) {
+                 const LatticeGeometry& lattice, const Vec2& x, Scalar R, std::vector<Vec2>& sites,
+                 std::vector<SiteIndex>* indices) {
   sites.clear();
+  if (indices) indices->clear();
   const Scalar dx = lattice.dx, ox = lattice.offset.x(), oy = lattice.offset.y();
   const auto first = static_cast<std::int64_t>(std::ceil((x.x() - R) / dx - ox));
   const auto last = static_cast<std::int64_t>(std::floor((x.x() + R) / dx - ox));
@@ -244,10 +245,36 @@ void fluid_sites(const PolygonWall& wall, const std::vector<PieceInSupport>& nea
           if (!(y.y() > lower && y.y() < upper) || (y - x).squaredNorm() >= R * R) continue;
           if (along_wall && !wall.contains(y)) continue;
           sites.push_back(y);
+          if (indices) indices->push_back({i, k});
         }
       }
       lower = upper;
     }
+  }
+}
+
+void displace_sites(const PolygonWall& wall, bool plane, const std::vector<Vec2>& sites,
+                    const std::vector<SiteIndex>& indices, const DisorderDraw& draw,
+                    std::vector<Vec2>& particles) {
+  particles.clear();
+  constexpr int kMaxDraws = 64;
+  for (std::size_t j = 0; j < sites.size(); ++j) {
+    SiteRandom random(draw.seed, draw.realization, indices[j][0], indices[j][1]);
+    const Vec2& site = sites[j];
+    Scalar ey = random.normal();
+    Vec2 p(site.x() + draw.sigma * random.normal(), site.y() + draw.sigma * ey);
+    if (plane) {
+      while (!(p.x() > 0.0)) p.x() = site.x() + draw.sigma * random.normal();
+    } else {
+      int draws = 1;
+      while (!wall.contains(p) && draws < kMaxDraws) {
+        ey = random.normal();
+        p = Vec2(site.x() + draw.sigma * random.normal(), site.y() + draw.sigma * ey);
+        ++draws;
+      }
+      if (!wall.contains(p)) p = site;
+    }
+    particles.push_back(p);
   }
 }
 

@@ -21,6 +21,7 @@
 // -d_s / (e(theta) . n_s) are smooth: adaptive Gauss-Kronrod in theta over each sector, and in r
 // over each interval, converge to the tolerance, near corners and on the wall as well.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -56,8 +57,20 @@ struct GeneralFaces {
 
 /// Lattice sites strictly inside the fluid with |y - x| < R (the lattice in the scene frame:
 /// ((i + ox) dx, (k + oy) dx)). Only the support's columns are visited; `sites` is scratch.
+/// With `indices`, also the lattice index (i, k) of each site.
+using SiteIndex = std::array<std::int64_t, 2>;
 void fluid_sites(const PolygonWall& wall, const std::vector<PieceInSupport>& near,
-                 const LatticeGeometry& lattice, const Vec2& x, Scalar R, std::vector<Vec2>& sites);
+                 const LatticeGeometry& lattice, const Vec2& x, Scalar R, std::vector<Vec2>& sites,
+                 std::vector<SiteIndex>* indices = nullptr);
+
+/// The sites displaced by sigma N(0, 1) per coordinate, drawn from SiteRandom(seed,
+/// realization, i, k) as on the planar path (y first, then x). A displacement that would leave
+/// the fluid is redrawn: on the plane its x component only, exactly as the planar path does
+/// (so the plane through either path is the same realization); at a polygon both components,
+/// at most 64 times, after which the particle stays on its site. `particles` is scratch.
+void displace_sites(const PolygonWall& wall, bool plane, const std::vector<Vec2>& sites,
+                    const std::vector<SiteIndex>& indices, const DisorderDraw& draw,
+                    std::vector<Vec2>& particles);
 
 /// Face points of the faces that reach into the support (points outside it carry W = 0 and are
 /// left out). `points` is scratch.

@@ -162,10 +162,14 @@ void validate_general(const Scene& s, const Limits& limits) {
     throw InvalidScene(general_path_key(s),
                        "polygon walls, point probes, a direction and the divergence are 2D only "
                        "in this engine version");
-  if (s.particles.disorder.sigma > 0.0)
-    throw InvalidScene("particles.disorder.sigma",
-                       "disorder is evaluated for the planar wall with probes.d_over_R and the "
-                       "gradient along e_x only, in this engine version (use sigma = 0)");
+  const auto& dis = s.particles.disorder;
+  if (dis.sigma < 0.0) throw InvalidScene("particles.disorder.sigma", "must be >= 0");
+  if (detail::sigma_absolute(s) > R)
+    throw InvalidScene("particles.disorder.sigma", "must not exceed the support radius R");
+  if (dis.realizations < 1) throw InvalidScene("particles.disorder.realizations", "must be >= 1");
+  if (dis.realizations > limits.max_realizations)
+    throw InvalidScene("particles.disorder.realizations",
+                       "exceeds the limit of " + std::to_string(limits.max_realizations));
   require_finite_all(s.direction, "probes.direction");
   if (std::abs(s.direction.norm() - 1.0) > 1e-12)
     throw InvalidScene("probes.direction", "must be a unit vector");
@@ -204,7 +208,11 @@ void validate_general(const Scene& s, const Limits& limits) {
     extent = extent.cwiseMax(points[p].cwiseAbs());
   }
   // Limits before any work: a disc of lattice sites, and the face points of every piece.
-  const Scalar per_probe = kPi * (s.particles.R_over_dx + 1.5) * (s.particles.R_over_dx + 1.5);
+  // With disorder the sites within R + 8 sigma are generated.
+  const Scalar reach_over_dx = s.particles.R_over_dx *
+                                   (1.0 + detail::kDisorderReachInSigmas * detail::sigma_absolute(s) / R) +
+                               1.5;
+  const Scalar per_probe = kPi * reach_over_dx * reach_over_dx;
   if (per_probe > static_cast<Scalar>(limits.max_particles))
     throw InvalidScene("particles.R_over_dx",
                        "needs about " + std::to_string(static_cast<long long>(per_probe)) +

@@ -364,6 +364,77 @@ TEST(GeneralWall, RefusesPositionsSoFarThatTheirRoundOffReachesTheSupport) {
   }
 }
 
+// ---- disorder ------------------------------------------------------------------------------
+
+TEST(GeneralWall, DisorderOnThePlaneThroughTheGeneralPathIsThePlanarPathsRealization) {
+  // The same sites, the same counter-based draws and the same redraw into the fluid: each
+  // realization's sum agrees up to the order of summation, so the statistics do too.
+  Scene planar;
+  planar.particles.R_over_dx = 6;
+  planar.particles.disorder = {0.05, SigmaRelativeTo::R, 42, 20};
+  planar.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+  planar.probes_d_over_R = {0.0, 0.3};
+  Scene general = planar;
+  general.probe_points = {Vec2(0.0, 0.0), Vec2(0.3, 0.0)};
+  const auto a = evaluate(planar).probes, b = evaluate(general).probes;
+  for (std::size_t p = 0; p < a.size(); ++p) {
+    ASSERT_TRUE(a[p].E_dx.stats && b[p].E_dx.stats);
+    EXPECT_EQ(b[p].cost.realizations, 20);
+    EXPECT_NEAR(b[p].fluid.discrete, a[p].fluid.discrete, 1e-13 * std::abs(a[p].fluid.exact));
+    EXPECT_NEAR(b[p].E_dx.stats->mean, a[p].E_dx.stats->mean, 1e-11);
+    EXPECT_NEAR(b[p].E_dx.stats->std, a[p].E_dx.stats->std, 1e-11);
+    EXPECT_NEAR(b[p].E_discr.stats->max, a[p].E_discr.stats->max, 1e-11);
+    EXPECT_NEAR(static_cast<double>(b[p].cost.particles), static_cast<double>(a[p].cost.particles),
+                1.0);
+  }
+}
+
+TEST(GeneralWall, DisorderAtACornerKeepsEveryParticleInTheFluidAndIsReproducible) {
+  const PolygonWall wall = PolygonWall::open(quadrant());
+  const Vec2 x(0.05, 0.05);
+  std::vector<detail::PieceInSupport> near;
+  detail::pieces_in_support(wall, x, 1.4, near);
+  std::vector<Vec2> sites, particles, again;
+  std::vector<detail::SiteIndex> indices;
+  detail::fluid_sites(wall, near, {0.125, Vec3(0.5, 0.5, 0), 2}, x, 1.4, sites, &indices);
+  ASSERT_GT(sites.size(), 100u);
+  const detail::DisorderDraw draw{0.1, 7, 3, 0.4};  // sigma 0.8 dx: many draws cross a wall
+  detail::displace_sites(wall, false, sites, indices, draw, particles);
+  detail::displace_sites(wall, false, sites, indices, draw, again);
+  ASSERT_EQ(particles.size(), sites.size());
+  int moved = 0;
+  for (std::size_t j = 0; j < particles.size(); ++j) {
+    EXPECT_TRUE(wall.contains(particles[j])) << particles[j].transpose();
+    EXPECT_EQ(particles[j], again[j]);  // bitwise: keyed by (seed, realization, i, k)
+    moved += particles[j] != sites[j] ? 1 : 0;
+  }
+  EXPECT_EQ(moved, static_cast<int>(particles.size()));
+  // A realization is the same whichever probes asked for it; another seed is another one.
+  Scene s = polygon_scene(quadrant(), {Vec2(0.25, 0.25)});
+  s.particles.disorder = {0.05, SigmaRelativeTo::R, 9, 5};
+  Scene two = s;
+  two.probe_points = {Vec2(0.6, 0.2), Vec2(0.25, 0.25)};
+  EXPECT_EQ(evaluate(s).probes[0].fluid.discrete, evaluate(two).probes[1].fluid.discrete);
+  Scene other = s;
+  other.particles.disorder.seed = 10;
+  EXPECT_NE(evaluate(s).probes[0].fluid.discrete, evaluate(other).probes[0].fluid.discrete);
+}
+
+TEST(GeneralWall, VanishingDisorderAtACornerTendsToTheOrderedLattice) {
+  Scene ordered = polygon_scene(quadrant(), {Vec2(0.25, 0.25), Vec2(0.0, 0.0)});
+  ordered.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+  ordered.particles.R_over_dx = 8;
+  ordered.particles.offset = Vec3(0.5, 0.5, 0);
+  Scene tiny = ordered;
+  tiny.particles.disorder = {1e-9, SigmaRelativeTo::dx, 1, 3};
+  const auto a = evaluate(ordered).probes, b = evaluate(tiny).probes;
+  for (std::size_t p = 0; p < a.size(); ++p) {
+    EXPECT_NEAR(b[p].fluid.discrete, a[p].fluid.discrete, 1e-7 * std::abs(a[p].fluid.exact));
+    EXPECT_EQ(b[p].cost.particles, a[p].cost.particles);
+    EXPECT_LT(b[p].E_dx.stats->std, 1e-7);
+  }
+}
+
 // ---- the divergence --------------------------------------------------------------------------
 
 TEST(GeneralWall, TheDivergenceIsTheSumOfTheComponentsGradients) {
@@ -485,8 +556,11 @@ TEST(GeneralWall, RefusesProbesOutsideTheFluidAndWhatThePathDoesNotHave) {
   s.faces.offset = 0.5;
   EXPECT_EQ(key_of(s), "faces.offset");
   s = polygon_scene(quadrant(), {Vec2(0.2, 0.2)});
-  s.particles.disorder.sigma = 0.1;
+  s.particles.disorder.sigma = 1.5;  // above R
   EXPECT_EQ(key_of(s), "particles.disorder.sigma");
+  s.particles.disorder.sigma = 0.1;
+  s.particles.disorder.realizations = 0;
+  EXPECT_EQ(key_of(s), "particles.disorder.realizations");
   s = polygon_scene({Vec2(0, 0), Vec2(1, 0), Vec2(0, 1), Vec2(1, 1)}, {Vec2(0.5, 0.2)}, true);
   EXPECT_EQ(key_of(s).substr(0, 4), "wall");
   s = polygon_scene(cylinder(0.5, 16), {Vec2(0.9, 0)}, true, FluidSide::inside);
