@@ -114,10 +114,13 @@ void fluid_disordered(const K& kernel, const F& field, const LatticeGeometry& la
     generate_cloud(lattice, R, *d_lo, *d_hi, draw, cloud);
     particles_generated += static_cast<std::int64_t>(cloud.x.size());
     phi.resize(cloud.x.size());
-    for (std::size_t j = 0; j < phi.size(); ++j) phi[j] = field.value(cloud.x[j], cloud.y[j]);
+    const bool three_d = lattice.dimension == 3;
+    for (std::size_t j = 0; j < phi.size(); ++j)
+      phi[j] = three_d ? field.value(cloud.x[j], cloud.y[j], cloud.z[j])
+                       : field.value(cloud.x[j], cloud.y[j]);
     for (std::size_t p = 0; p < d.size(); ++p) {
       const Scalar dp = d[p];
-      const Scalar phi_i = field.value(dp, 0.0);
+      const Scalar phi_i = three_d ? field.value(dp, 0.0, 0.0) : field.value(dp, 0.0);
       // The columns within reach of this probe are one contiguous run of particles (columns
       // are stored in increasing x): one long SIMD loop instead of many short ones.
       const auto& sx = cloud.site_x;
@@ -129,6 +132,7 @@ void fluid_disordered(const K& kernel, const F& field, const LatticeGeometry& la
       const auto j_end = static_cast<std::int64_t>(cloud.column_start[c_last]);
       const Scalar* xs = cloud.x.data();
       const Scalar* ys = cloud.y.data();
+      const Scalar* zs = three_d ? cloud.z.data() : nullptr;
       const Scalar* phis = phi.data();
       // Blocks summed in SIMD lanes, the blocks with compensation (as the ordered columns).
       CompensatedSum<Scalar> total;
@@ -138,18 +142,28 @@ void fluid_disordered(const K& kernel, const F& field, const LatticeGeometry& la
         const std::int64_t jb_end = std::min(jb + kBlock, j_end);
         Scalar block = 0;
         std::int64_t inside = 0;
+        if (three_d) {
 #pragma omp simd reduction(+ : block, inside)
-        for (std::int64_t j = jb; j < jb_end; ++j) {
-          const Scalar rx = dp - xs[j], y = ys[j];
-          const Scalar r2 = rx * rx + y * y;
-          block += C::apply(phis[j], phi_i) * kernel.grad_factor(std::sqrt(r2)) * rx;
-          inside += r2 < R2 ? 1 : 0;
+          for (std::int64_t j = jb; j < jb_end; ++j) {
+            const Scalar rx = dp - xs[j], y = ys[j], z = zs[j];
+            const Scalar r2 = rx * rx + y * y + z * z;
+            block += C::apply(phis[j], phi_i) * kernel.grad_factor(std::sqrt(r2)) * rx;
+            inside += r2 < R2 ? 1 : 0;
+          }
+        } else {
+#pragma omp simd reduction(+ : block, inside)
+          for (std::int64_t j = jb; j < jb_end; ++j) {
+            const Scalar rx = dp - xs[j], y = ys[j];
+            const Scalar r2 = rx * rx + y * y;
+            block += C::apply(phis[j], phi_i) * kernel.grad_factor(std::sqrt(r2)) * rx;
+            inside += r2 < R2 ? 1 : 0;
+          }
         }
         total.add(block);
         count += inside;
       }
-      out[static_cast<std::size_t>(r) * d.size() + p] = {total.value() * lattice.dx * lattice.dx,
-                                                         count};
+      const Scalar volume = three_d ? lattice.dx * lattice.dx * lattice.dx : lattice.dx * lattice.dx;
+      out[static_cast<std::size_t>(r) * d.size() + p] = {total.value() * volume, count};
     }
   }
 }
@@ -247,8 +261,6 @@ void fluid_sums_disordered(const Kernel& kernel, const Field& field, Operator op
                            const LatticeGeometry& lattice, const std::vector<Scalar>& d,
                            DisorderDraw draw, int realizations, ParticleCloud& cloud,
                            std::vector<DiscreteSample>& out, std::int64_t& particles_generated) {
-  if (lattice.dimension != 2)
-    throw InvalidScene("particles.disorder.sigma", "disorder is two-dimensional only");
   dispatch(kernel, field, op, [&](const auto& k, const auto& f, auto c) {
     fluid_disordered<std::decay_t<decltype(k)>, std::decay_t<decltype(f)>, decltype(c)>(
         k, f, lattice, d, draw, realizations, cloud, out, particles_generated);

@@ -18,6 +18,23 @@ void generate_cloud(const LatticeGeometry& lattice, Scalar R, Scalar d_lo, Scala
     cloud.site_x.push_back(xs);
     cloud.column_start.push_back(cloud.x.size());
     for (std::int64_t k = k_first; k <= k_last; ++k) {
+      if (lattice.dimension == 3) {
+        // The layers of this row within reach: a disk of radius reach about the probe line.
+        const Scalar y = lattice.y(k), h2 = (half_height - std::abs(y)) * (half_height + std::abs(y));
+        if (!(h2 >= 0.0)) continue;
+        std::int64_t m_first = 0, m_last = -1;
+        lattice.layer_range(std::sqrt(h2), m_first, m_last);
+        for (std::int64_t m = m_first; m <= m_last; ++m) {
+          SiteRandom random(draw.seed, draw.realization, i, k, m);
+          const Scalar ey = random.normal(), ez = random.normal();
+          Scalar xp = xs + draw.sigma * random.normal();
+          while (!(xp > 0.0)) xp = xs + draw.sigma * random.normal();  // redrawn into the fluid
+          cloud.x.push_back(xp);
+          cloud.y.push_back(y + draw.sigma * ey);
+          cloud.z.push_back(lattice.z(m) + draw.sigma * ez);
+        }
+        continue;
+      }
       SiteRandom random(draw.seed, draw.realization, i, k);
       const Scalar ey = random.normal();
       Scalar xp = xs + draw.sigma * random.normal();

@@ -76,6 +76,13 @@ class SiteRandom {
       : state_(mix(mix(mix(seed ^ 0x5bf03635a1ad4f4dULL) + realization) +
                    static_cast<std::uint64_t>(i) * 0xd1b54a32d192ed03ULL) ^
                static_cast<std::uint64_t>(k)) {}
+  /// A 3D site (i, k, m): the 2D stream of (i, k) mixed once more with the layer, so no two
+  /// sites of a 3D lattice share a stream.
+  SiteRandom(std::uint64_t seed, std::uint64_t realization, std::int64_t i, std::int64_t k,
+             std::int64_t m)
+      : SiteRandom(seed, realization, i, k) {
+    state_ = mix(state_ + static_cast<std::uint64_t>(m) * 0x8cb92ba72f3d8dd7ULL);
+  }
 
   /// A standard normal deviate.
   Scalar normal() {
@@ -119,12 +126,13 @@ class SiteRandom {
 /// A realization of the disordered lattice around a set of probes, as structure-of-arrays so
 /// the per-probe sums vectorise. Columns are contiguous: [column_start[c], column_start[c+1]).
 struct ParticleCloud {
-  std::vector<Scalar> x, y;
+  std::vector<Scalar> x, y, z;  ///< z empty in 2D
   std::vector<Scalar> site_x;  ///< undisplaced x of each column
   std::vector<std::size_t> column_start;
   void clear() {
     x.clear();
     y.clear();
+    z.clear();
     site_x.clear();
     column_start.clear();
   }
@@ -138,8 +146,9 @@ struct DisorderDraw {
 };
 
 /// Fills `cloud` (reusing its storage) with the displaced particles of every site within
-/// R + margin of the probe segment {(d, 0) : d in [d_lo, d_hi]}. A displacement that would put
-/// a particle at x <= 0 (outside the fluid) has its x component redrawn.
+/// R + margin of the probe segment {(d, 0) : d in [d_lo, d_hi]} ({(d, 0, 0)} in 3D). A
+/// displacement that would put a particle at x <= 0 (outside the fluid) has its x component
+/// redrawn. Draws per site: y, then (3D) z, then x.
 void generate_cloud(const LatticeGeometry& lattice, Scalar R, Scalar d_lo, Scalar d_hi,
                     const DisorderDraw& draw, ParticleCloud& cloud);
 

@@ -57,9 +57,6 @@ void validate_particles(const Scene& s, const Limits& limits) {
   const auto& dis = p.disorder;
   require_finite(dis.sigma, "particles.disorder.sigma");
   if (dis.sigma < 0.0) throw InvalidScene("particles.disorder.sigma", "must be >= 0");
-  if (s.dimension == 3 && dis.sigma > 0.0)
-    throw InvalidScene("particles.disorder.sigma",
-                       "disorder is not supported in 3D by this engine version (use sigma = 0)");
   if (detail::sigma_absolute(s) > s.kernel.R)
     throw InvalidScene("particles.disorder.sigma", "must not exceed the support radius R");
   if (dis.realizations < 1) throw InvalidScene("particles.disorder.realizations", "must be >= 1");

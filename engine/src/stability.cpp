@@ -548,14 +548,18 @@ void add_3d_cases(Add& add) {
   add("3d_translated_1e8", "3d", K::value,
       "3D, origin_along_wall = 1e8: every term identical to the untranslated scene",
       [] { return translated(3); });
-  add("3d_disorder_refused", "3d", K::refusal,
-      "3D, sigma = 0.01 R: InvalidScene \"particles.disorder.sigma\" (disorder is 2D only)", [] {
-        return refused(
-            [](Scene& s) {
-              s.dimension = 3;
-              s.particles.disorder.sigma = 0.01;
-            },
-            "particles.disorder.sigma");
+  add("3d_disorder_vanishing", "3d", K::value,
+      "3D, sigma = 1e-9 dx, 4 realizations: the ordered lattice's fluid term to 1e-7", [] {
+        Scene ordered = scene_in(3);
+        ordered.particles.R_over_dx = 8;
+        Scene tiny = ordered;
+        tiny.particles.disorder = {1e-9, SigmaRelativeTo::dx, 1, 4};
+        const ProbeResult a = probe(ordered, 0.0), b = probe(tiny, 0.0);
+        const Scalar diff = std::abs(b.fluid.discrete - a.fluid.discrete) / std::abs(a.fluid.exact);
+        return StabilityOutcome{diff <= 1e-7, "fluid terms differ by " + sci(diff, 1) +
+                                                  " of the term, over " +
+                                                  std::to_string(b.cost.realizations) +
+                                                  " realizations"};
       });
   add("3d_R_over_dx_400_refused", "3d", K::refusal,
       "3D, R/dx = 400 (1.3e8 particles in the half ball): InvalidScene \"particles.R_over_dx\" "

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "independent.hpp"
+#include "lattice.hpp"
 #include "orders.hpp"
 #include "sphbim/sphbim.hpp"
 #include "tolerance.hpp"
@@ -329,19 +330,81 @@ TEST(Plane3dTable1, IsSolvedAndStable) {
 
 TEST(Plane3dValidation, RefusesWhatIsNotImplementedInThreeDimensions) {
   Scene s = scene_3d();
-  s.particles.disorder.sigma = 0.01;
+  s.particles.disorder.sigma = 1.5;  // above R
   try {
     validate(s);
-    ADD_FAILURE() << "disorder in 3D was accepted";
+    ADD_FAILURE() << "sigma above R in 3D was accepted";
   } catch (const InvalidScene& e) {
     EXPECT_EQ(e.key(), "particles.disorder.sigma") << e.what();
   }
+  s = scene_3d();
+  s.probe_points = {Vec2(0.5, 0.0)};
+  EXPECT_THROW(validate(s), InvalidScene);  // point probes are 2D only
   s = scene_3d();
   s.dimension = 4;
   EXPECT_THROW(validate(s), InvalidScene);
   s = scene_3d();
   s.particles.offset = Vec3(0.5, 0.0, std::nan(""));
   EXPECT_THROW(validate(s), InvalidScene);
+}
+
+// --- disorder in 3D -----------------------------------------------------------------------------
+
+TEST(Plane3dDisorder, OneRealizationIsTheSumOverTheDisplacedSitesComputedHere) {
+  // Every site within R + 8 sigma of the probe, displaced by the documented draws (y, z, then x,
+  // x redrawn while it is not in the fluid), summed here by brute force.
+  Scene s = scene_3d(4, 4);
+  s.field = QuadraticField{1.0, Vec3Param(1, 0.5, -0.3), Mat3Param::Identity()};
+  s.particles.disorder = {0.1, SigmaRelativeTo::dx, 3, 1};
+  for (const double d_over_R : {0.0, 0.4}) {
+    s.probes_d_over_R = {d_over_R};
+    const ProbeResult p = evaluate(s).probes.at(0);
+    const double R = 1.0, dx = 0.25, sigma = 0.025, reach = R + 8 * sigma, d = d_over_R;
+    const WendlandC2 kernel(R, 3);
+    const auto& f = std::get<QuadraticField>(s.field);
+    const double phi_i = f.value(d, 0.0, 0.0);
+    double sum = 0;
+    long long inside = 0;
+    for (int i = 0; i <= 8; ++i) {
+      const double xs = (i + 0.5) * dx;
+      if (std::abs(xs - d) >= reach) continue;
+      for (int k = -8; k <= 8; ++k) {
+        for (int m = -8; m <= 8; ++m) {
+          const double ys = k * dx, zs = m * dx;
+          if ((xs - d) * (xs - d) + ys * ys + zs * zs >= reach * reach) continue;
+          detail::SiteRandom random(3, 0, i, k, m);
+          const double y = ys + sigma * random.normal(), z = zs + sigma * random.normal();
+          double x = xs + sigma * random.normal();
+          while (!(x > 0)) x = xs + sigma * random.normal();
+          const double r = std::sqrt((d - x) * (d - x) + y * y + z * z);
+          if (r < R) ++inside;
+          sum += f.value(x, y, z) * kernel.grad_factor(r) * (d - x);
+        }
+      }
+    }
+    sum *= dx * dx * dx;
+    EXPECT_NEAR(p.fluid.discrete * p.gamma, sum, 1e-13 * std::abs(sum)) << "d/R " << d_over_R;
+    EXPECT_EQ(p.cost.particles, inside);
+  }
+}
+
+TEST(Plane3dDisorder, VanishingDisorderIsTheOrderedLatticeAndASeedIsReproducible) {
+  Scene ordered = scene_3d(8, 4);
+  ordered.probes_d_over_R = {0.0, 0.5};
+  Scene tiny = ordered;
+  tiny.particles.disorder = {1e-9, SigmaRelativeTo::dx, 1, 4};
+  const auto a = evaluate(ordered).probes, b = evaluate(tiny).probes;
+  for (std::size_t p = 0; p < a.size(); ++p) {
+    EXPECT_NEAR(b[p].fluid.discrete, a[p].fluid.discrete, 1e-7 * std::abs(a[p].fluid.exact));
+    ASSERT_TRUE(b[p].E_dx.stats.has_value());
+    EXPECT_EQ(b[p].E_dx.stats->count, 4);
+  }
+  Scene s = ordered;
+  s.particles.disorder = {0.05, SigmaRelativeTo::R, 11, 3};
+  const double first = evaluate(s).probes[0].fluid.discrete;
+  EXPECT_EQ(evaluate(s).probes[0].fluid.discrete, first);  // bitwise
+  s.particles.disorder.seed = 12;
+  EXPECT_NE(evaluate(s).probes[0].fluid.discrete, first);
 }
 
 TEST(Plane3dValidation, SupportOfFourMillionParticlesIsWithinTheCap) {

@@ -224,13 +224,16 @@ TEST(SceneJsonValidate, ProbeOutsideTheSupportIsRefused) {
   EXPECT_EQ(e.key().rfind("probes.d_over_R", 0), 0u) << e.what();
 }
 
-TEST(SceneJsonValidate, ThreeDimensionsTakeThreeComponentsAndRefuseDisorder) {
+TEST(SceneJsonValidate, ThreeDimensionsTakeThreeComponentsAndDisorder) {
   const Scene s = scene_from_json(Json::parse(R"({"dimension": 3})"));
   EXPECT_EQ(scene_to_json(s).at("particles").at("offset").size(), 3u);
+  const Scene disordered = scene_from_json(
+      Json::parse(R"({"dimension": 3, "particles": {"disorder": {"sigma": 0.01}}})"));
+  EXPECT_EQ(disordered.particles.disorder.sigma, 0.01);
   const auto disorder = error_of([] {
-    scene_from_json(Json::parse(R"({"dimension": 3, "particles": {"disorder": {"sigma": 0.01}}})"));
+    scene_from_json(Json::parse(R"({"dimension": 3, "particles": {"disorder": {"sigma": 2}}})"));
   });
-  EXPECT_EQ(disorder.key(), "particles.disorder.sigma") << disorder.what();
+  EXPECT_EQ(disorder.key(), "particles.disorder.sigma") << disorder.what();  // above R
   const auto dimension = error_of([] { scene_from_json(Json::parse(R"({"dimension": 4})")); });
   EXPECT_EQ(dimension.key(), "dimension") << dimension.what();
 }

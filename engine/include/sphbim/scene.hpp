@@ -139,8 +139,7 @@ inline constexpr Scalar kMaxFieldMagnitude = 1e250;
 inline constexpr Scalar kMaxCoordinateOverR = 1e8;
 
 /// Throws InvalidScene naming the key of the first bad value: non-finite numbers, zero or
-/// negative spacings, probes outside [0, 1], an unsupported dimension or wall (or, in 3D,
-/// disorder, which this engine version has only in 2D), a particle
+/// negative spacings, probes outside [0, 1], an unsupported dimension or wall, a particle
 /// count above the cap, a field that overflows within the supports (|phi| > kMaxFieldMagnitude)
 /// or oscillates faster than the references resolve (|k| R > kMaxOscillationKR).
 void validate(const Scene& scene, const Limits& limits = {});
