@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "scene_geometry.hpp"
 #include "sphbim/evaluator.hpp"
 #include "sphbim/field.hpp"
 #include "sphbim/quadrature.hpp"
@@ -74,6 +75,22 @@ class TermKey {
 struct TermKeyHash {
   std::size_t operator()(const TermKey& k) const { return k.hash(); }
 };
+
+/// The fluid term also depends on the particles, nothing else.
+inline TermKey fluid_key(TermKey key, const Scene& s) {
+  key.add(s.particles.R_over_dx).add_all(s.particles.offset).add(sigma_absolute(s));
+  if (is_disordered(s)) {
+    key.add(static_cast<std::uint64_t>(s.particles.disorder.seed))
+        .add(s.particles.disorder.realizations);
+  }
+  return key;
+}
+
+/// The boundary term also depends on the faces, nothing else.
+inline TermKey boundary_key(TermKey key, const Scene& s) {
+  key.add(s.faces.R_over_dl).add(s.faces.offset).add(s.faces.points_per_face);
+  return key;
+}
 
 using Clock = std::chrono::steady_clock;
 inline Scalar seconds_since(Clock::time_point start) {

@@ -23,6 +23,8 @@ namespace {
 using detail::relative_error;
 using detail::single;
 using detail::statistics;
+using detail::boundary_key;
+using detail::fluid_key;
 using detail::TermKey;
 using detail::TermKeyHash;
 using detail::Timed;
@@ -38,22 +40,6 @@ TermKey probe_key(const Scene& s, Scalar d_over_R) {
       .add(static_cast<int>(s.wall))
       .add(s.origin_along_wall)
       .add(d_over_R);
-  return key;
-}
-
-/// The fluid term also depends on the particles, nothing else.
-TermKey fluid_key(TermKey key, const Scene& s) {
-  key.add(s.particles.R_over_dx).add_all(s.particles.offset).add(detail::sigma_absolute(s));
-  if (detail::is_disordered(s)) {
-    key.add(static_cast<std::uint64_t>(s.particles.disorder.seed))
-        .add(s.particles.disorder.realizations);
-  }
-  return key;
-}
-
-/// The boundary term also depends on the faces, nothing else.
-TermKey boundary_key(TermKey key, const Scene& s) {
-  key.add(s.faces.R_over_dl).add(s.faces.offset).add(s.faces.points_per_face);
   return key;
 }
 

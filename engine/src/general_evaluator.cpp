@@ -45,7 +45,7 @@ void GeneralEvaluator::clear() {
 
 bool GeneralEvaluator::same_wall(const Scene& s) const {
   if (wall_type_ != s.wall) return false;
-  if (s.wall == WallType::plane) return true;
+  if (s.wall == WallType::plane) return wall_R_ == s.kernel.R;  // geometry_wall's vertices
   return polygon_.closed == s.polygon.closed && polygon_.fluid == s.polygon.fluid &&
          polygon_.vertices == s.polygon.vertices;
 }
@@ -56,9 +56,14 @@ SceneResult GeneralEvaluator::evaluate(const Scene& s, const Kernel& kernel,
     clear();
     wall_type_ = s.wall;
     polygon_ = s.polygon;
+    wall_R_ = s.kernel.R;
+    geometry_ = geometry_wall(s);
   }
-  const PolygonWall geometry = geometry_wall(s);
-  const PolygonWall faces_wall = wall_of(s);
+  const PolygonWall& geometry = *geometry_;
+  // A polygon's faces lie on its geometry; the plane's depend on dl and the offset.
+  const std::optional<PolygonWall> plane_faces =
+      s.wall == WallType::plane ? std::optional<PolygonWall>(wall_of(s)) : std::nullopt;
+  const PolygonWall& faces_wall = plane_faces ? *plane_faces : geometry;
   const Scalar R = s.kernel.R, dx = particle_spacing(s);
   const LatticeGeometry lattice = lattice_of(s);
   const GeneralFaces faces{R / s.faces.R_over_dl, s.faces.points_per_face};
@@ -80,50 +85,42 @@ SceneResult GeneralEvaluator::evaluate(const Scene& s, const Kernel& kernel,
             std::visit([&](const auto& f) { return Vec2(f.gradient(x)); }, field_of(s, c));
       ref.initialized = true;
     }
-    if (want.needs_fluid_exact() && !ref.fluid) {
+    // Each reference once per field of the quantity, with the sum of their error estimates.
+    auto per_field = [&](auto&& reference, Scalar* error) {
       PerField v{};
-      Scalar error = 0;
       for (int c = 0; c < fields; ++c) {
-        const VectorReference r = fluid_reference(kernel, field_of(s, c), s.op, geometry, near_, x);
+        const VectorReference r = reference(field_of(s, c));
         v[c] = r.value;
-        error += r.error_estimate;
+        if (error) *error += r.error_estimate;
       }
-      ref.fluid = v;
-      ref.fluid_error = error;
+      return v;
+    };
+    if (want.needs_fluid_exact() && !ref.fluid) {
+      ref.fluid_error = 0;
+      ref.fluid = per_field(
+          [&](const Field& f) { return fluid_reference(kernel, f, s.op, geometry, near_, x); },
+          &ref.fluid_error);
       ++counters.fluid_exact;
     }
     if (want.needs_boundary_exact() && !ref.boundary) {
-      PerField v{};
-      Scalar error = 0;
-      for (int c = 0; c < fields; ++c) {
-        const VectorReference r = boundary_reference(kernel, field_of(s, c), s.op, near_, x);
-        v[c] = r.value;
-        error += r.error_estimate;
-      }
-      ref.boundary = v;
-      ref.boundary_error = error;
+      ref.boundary_error = 0;
+      ref.boundary = per_field(
+          [&](const Field& f) { return boundary_reference(kernel, f, s.op, near_, x); },
+          &ref.boundary_error);
       ++counters.boundary_exact;
     }
     if (want.E_smooth && !ref.smoothed) {
-      PerField v{};
-      for (int c = 0; c < fields; ++c)
-        v[c] = smoothed_reference(kernel, field_of(s, c), geometry, near_, x).value;
-      ref.smoothed = v;
+      ref.smoothed = per_field(
+          [&](const Field& f) { return smoothed_reference(kernel, f, geometry, near_, x); },
+          nullptr);
     }
     // 2. The discrete sums: the sites and face points inside the support, then one sum per
     // field over them. Their generation is part of the cost timed.
     Discrete* fluid = nullptr;
     bool fluid_reused = false;
     if (want.needs_fluid_discrete()) {
-      TermKey fk = key;
-      fk.add(s.particles.R_over_dx).add(lattice.offset.x()).add(lattice.offset.y());
       const bool disordered = is_disordered(s);
-      if (disordered) {
-        fk.add(sigma_absolute(s))
-            .add(static_cast<std::uint64_t>(s.particles.disorder.seed))
-            .add(s.particles.disorder.realizations);
-      }
-      fluid = &fluid_[fk];
+      fluid = &fluid_[fluid_key(key, s)];
       fluid_reused = fluid->computed;
       if (fluid_reused) {
         ++counters.cache_hits;
@@ -171,9 +168,7 @@ SceneResult GeneralEvaluator::evaluate(const Scene& s, const Kernel& kernel,
     Discrete* boundary = nullptr;
     bool boundary_reused = false;
     if (want.needs_boundary_discrete()) {
-      TermKey bk = key;
-      bk.add(s.faces.R_over_dl).add(s.faces.offset).add(s.faces.points_per_face);
-      boundary = &boundary_[bk];
+      boundary = &boundary_[boundary_key(key, s)];
       boundary_reused = boundary->computed;
       if (boundary_reused) {
         ++counters.cache_hits;

@@ -50,6 +50,8 @@ class GeneralEvaluator {
 
   std::optional<WallType> wall_type_;
   PolygonSpec polygon_;
+  Scalar wall_R_ = 0;
+  std::optional<PolygonWall> geometry_;  ///< the wall the lattice and references see
   std::unordered_map<TermKey, Reference, TermKeyHash> references_;
   std::unordered_map<TermKey, Discrete, TermKeyHash> fluid_;
   std::unordered_map<TermKey, Discrete, TermKeyHash> boundary_;
