@@ -14,13 +14,13 @@
 
 #include "service/store.hpp"
 #include "service/worker_pool.hpp"
-#include "temp_dir.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace sphbim::service {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::TempDir;
+using test_support::TempDir;
 
 constexpr auto kDeadline = 20s;
 

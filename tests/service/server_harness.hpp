@@ -13,9 +13,11 @@
 
 #include "service/http.hpp"
 #include "service/tools/server_process.hpp"
-#include "temp_dir.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace sphbim::service::testing {
+
+using test_support::TempDir;
 
 using Json = nlohmann::json;
 using namespace std::chrono_literals;

@@ -8,13 +8,13 @@
 
 #include "point_counts.hpp"
 #include "service/schema.hpp"
-#include "temp_dir.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace sphbim::service {
 namespace {
 
 using testing::expect_counts_match_the_points;
-using testing::TempDir;
+using test_support::TempDir;
 
 NewSweep make_sweep(int points, const std::string& prefix = "h", bool force = false) {
   NewSweep sweep;
