@@ -278,6 +278,29 @@ TEST(GeneralWall, AProbeMovedAlongThePlaneByWholeLatticeAndFaceSpacingsGivesTheS
   }
 }
 
+TEST(GeneralWall, ASweepAtACornerComputesOneSumPerDiscretisationAndTheReferencesOnce) {
+  Evaluator evaluator;
+  Scene s = polygon_scene(quadrant(), {Vec2(0.25, 0.25), Vec2(0, 0)});
+  for (const double r_dx : {4.0, 8.0, 16.0}) {
+    for (const double r_dl : {1.0, 2.0, 4.0, 8.0}) {
+      s.particles.R_over_dx = r_dx;
+      s.faces.R_over_dl = r_dl;
+      const ProbeResult p = evaluator.evaluate(s).probes.at(0);
+      EXPECT_EQ(p.cost.fluid_reused, r_dl != 1.0);
+      EXPECT_EQ(p.cost.boundary_reused, r_dx != 4.0);
+    }
+  }
+  const WorkCounters& c = evaluator.counters();
+  EXPECT_EQ(c.fluid_discrete, 3 * 2);     // 3 lattices x 2 probes
+  EXPECT_EQ(c.boundary_discrete, 4 * 2);  // 4 face sets x 2 probes
+  EXPECT_EQ(c.fluid_exact, 2);
+  EXPECT_EQ(c.boundary_exact, 2);
+  // A new wall starts afresh: nothing of the corner is reused for the wedge.
+  Scene w = polygon_scene(wedge(30), {Vec2(0.25, 0.05)});
+  EXPECT_FALSE(evaluator.evaluate(w).probes.at(0).cost.fluid_reused);
+  EXPECT_EQ(evaluator.counters().fluid_exact, 3);
+}
+
 // ---- extreme cases ---------------------------------------------------------------------------
 
 TEST(GeneralWall, TermsAreContinuousIntoTheTipOfAWedgeAndOntoTheWall) {
