@@ -178,16 +178,37 @@ QuadratureResult<T> integrate_over_fluid(const PolygonWall& wall,
     total.converged = total.converged && q.converged;
   }
   total.value = value.value();
+  total.l1 = scale;  // the integral of |f| over the support, not of the cancelling radial values
   return total;
 }
 
 /// The radial integral of g(r) over [a, b], resolving the field's oscillation or layer.
+/// `worst_error` keeps the largest error estimate of a radial integral that missed its target
+/// (1e-13 of its |g|; those that met it add at most 1e-13 of the reference's scale): each is one
+/// value of the angular integrand, so 2 pi times it bounds what they add to a reference.
 template <class G>
-auto integrate_radial(const G& g, Scalar a, Scalar b, Scalar k, bool& converged) {
+auto integrate_radial(const G& g, Scalar a, Scalar b, Scalar k, Scalar& worst_error) {
   const auto q = integrate_adaptive_panels(g, uniform_breaks(a, b, k * (b - a)), kRadialTolerance,
                                            0, 400);
-  converged = converged && q.converged;
+  if (!q.converged) worst_error = std::max(worst_error, q.error_estimate);
   return Radial<std::decay_t<decltype(q.value)>>{q.value, q.l1};
+}
+
+/// A reference over the fluid is right when the angular quadrature converged and the radial
+/// errors it carries stay within the same target. A radial integral may stop short of its own
+/// relative target where its integrand is computed with cancellation (W near the support
+/// edge at R = 1e8) and still be negligible for the reference.
+template <class T>
+VectorReference accept_over_fluid(const QuadratureResult<T>& q, Scalar worst_radial_error,
+                                  const char* what) {
+  const Scalar radial = 2.0 * kPi * worst_radial_error;
+  require_converged(q.converged && radial <= std::max(kAngularTolerance * q.l1, q.error_estimate),
+                    what);
+  if constexpr (std::is_same_v<T, Vec2>) {
+    return {q.value, q.error_estimate + radial};
+  } else {
+    return {Vec2(q.value, 0.0), q.error_estimate + radial};
+  }
 }
 
 }  // namespace
@@ -361,19 +382,18 @@ VectorReference fluid_reference(const Kernel& kernel, const Field& field, Operat
   return dispatch(kernel, field, op, [&](const auto& kern, const auto& f, auto combine) {
     using Combine = decltype(combine);
     const Scalar phi_i = f.value(x);
-    bool converged = true;
+    Scalar radial_error = 0;
     // grad_x W(|x - y|) = W'(r) (x - y) / r = -W'(r) e: the integrand is -c W'(r) r e.
     auto radial = [&](const Vec2& e, Scalar a, Scalar b) -> Radial<Vec2> {
       auto g = [&](Scalar r) {
         const Vec2 y = x + r * e;
         return -Combine::apply(f.value(y.x(), y.y()), phi_i) * kern.grad_factor(r) * r * r;
       };
-      const Radial<Scalar> q = integrate_radial(g, a, b, k, converged);
+      const Radial<Scalar> q = integrate_radial(g, a, b, k, radial_error);
       return {q.value * e, q.l1};
     };
     const auto q = integrate_over_fluid<Vec2>(wall, near, x, kern.support_radius(), k, radial);
-    require_converged(q.converged && converged, "fluid");
-    return VectorReference{q.value, q.error_estimate};
+    return accept_over_fluid(q, radial_error, "fluid");
   });
 }
 
@@ -385,7 +405,7 @@ VectorReference boundary_reference(const Kernel& kernel, const Field& field, Ope
     const Scalar phi_i = f.value(x);
     CompensatedSum<Vec2> sum;
     Scalar error = 0;
-    bool converged = true;
+    Scalar l1 = 0;
     for (const PieceInSupport& p : near) {
       const WallPiece& w = *p.piece;
       // Along the piece from the foot of x, u = s - foot: the distance hypot(d, u) is then
@@ -404,9 +424,11 @@ VectorReference boundary_reference(const Kernel& kernel, const Field& field, Ope
       const auto q = integrate_adaptive_panels(g, breaks, kRadialTolerance, 0, 2000);
       sum.add(-w.normal * q.value);
       error += q.error_estimate;
-      converged = converged && q.converged;
+      l1 += q.l1;
     }
-    require_converged(converged, "boundary");
+    // Judged over all pieces: a piece may stop short of its own relative target where its
+    // integrand carries the round-off of the support edge, and still be negligible.
+    require_converged(error <= kAngularTolerance * l1, "boundary");
     return VectorReference{sum.value(), error};
   });
 }
@@ -417,16 +439,15 @@ VectorReference smoothed_reference(const Kernel& kernel, const Field& field,
   const Scalar k = wavenumber(field);
   return std::visit(
       [&](const auto& kern, const auto& f) {
-        bool converged = true;
+        Scalar radial_error = 0;
         auto radial = [&](const Vec2& e, Scalar a, Scalar b) -> Radial<Vec2> {
           auto g = [&](Scalar r) -> Vec2 {
             return (kern.W(r) * r) * f.gradient(Vec2(x + r * e));
           };
-          return integrate_radial(g, a, b, k, converged);
+          return integrate_radial(g, a, b, k, radial_error);
         };
         const auto q = integrate_over_fluid<Vec2>(wall, near, x, kern.support_radius(), k, radial);
-        require_converged(q.converged && converged, "smoothed gradient");
-        return VectorReference{q.value, q.error_estimate};
+        return accept_over_fluid(q, radial_error, "smoothed gradient");
       },
       kernel, field);
 }
@@ -435,14 +456,14 @@ Scalar gamma_by_quadrature(const Kernel& kernel, const PolygonWall& wall,
                            const std::vector<PieceInSupport>& near, const Vec2& x) {
   return std::visit(
       [&](const auto& kern) {
-        bool converged = true;
+        Scalar radial_error = 0;
         auto radial = [&](const Vec2&, Scalar a, Scalar b) -> Radial<Scalar> {
-          return integrate_radial([&](Scalar r) { return kern.W(r) * r; }, a, b, 0.0, converged);
+          return integrate_radial([&](Scalar r) { return kern.W(r) * r; }, a, b, 0.0,
+                                  radial_error);
         };
         const auto q =
             integrate_over_fluid<Scalar>(wall, near, x, kern.support_radius(), 0.0, radial);
-        require_converged(q.converged && converged, "gamma");
-        return std::clamp(q.value, 0.0, 1.0);
+        return std::clamp(accept_over_fluid(q, radial_error, "gamma").value.x(), 0.0, 1.0);
       },
       kernel);
 }
