@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "dispatch.hpp"
 #include "sphbim/quadrature.hpp"
@@ -142,22 +143,21 @@ void fluid_disordered(const K& kernel, const F& field, const LatticeGeometry& la
         const std::int64_t jb_end = std::min(jb + kBlock, j_end);
         Scalar block = 0;
         std::int64_t inside = 0;
-        if (three_d) {
-#pragma omp simd reduction(+ : block, inside)
-          for (std::int64_t j = jb; j < jb_end; ++j) {
-            const Scalar rx = dp - xs[j], y = ys[j], z = zs[j];
-            const Scalar r2 = rx * rx + y * y + z * z;
-            block += C::apply(phis[j], phi_i) * kernel.grad_factor(std::sqrt(r2)) * rx;
-            inside += r2 < R2 ? 1 : 0;
-          }
-        } else {
+        // One loop for both dimensions; the z term is compiled in only for 3D.
+        auto sum_block = [&](auto dimension) {
 #pragma omp simd reduction(+ : block, inside)
           for (std::int64_t j = jb; j < jb_end; ++j) {
             const Scalar rx = dp - xs[j], y = ys[j];
-            const Scalar r2 = rx * rx + y * y;
+            Scalar r2 = rx * rx + y * y;
+            if constexpr (decltype(dimension)::value == 3) r2 += zs[j] * zs[j];
             block += C::apply(phis[j], phi_i) * kernel.grad_factor(std::sqrt(r2)) * rx;
             inside += r2 < R2 ? 1 : 0;
           }
+        };
+        if (three_d) {
+          sum_block(std::integral_constant<int, 3>{});
+        } else {
+          sum_block(std::integral_constant<int, 2>{});
         }
         total.add(block);
         count += inside;

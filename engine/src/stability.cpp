@@ -617,14 +617,14 @@ StabilityOutcome vertex_of_polygon_of_diameter_R() {
     const Scalar t = -2.0 * kPi * i / 64;
     v.emplace_back(0.5 * std::cos(t), 0.5 * std::sin(t));
   }
-  Scene s = wall_scene(v, {Vec2(0.5, 0)}, true, FluidSide::outside);
-  const Scalar closed = evaluate(s).probes.at(0).gamma;  // the per-segment closed form (C2)
-  const PolygonWall wall = detail::wall_of(s);
-  std::vector<detail::PieceInSupport> near;
-  detail::pieces_in_support(wall, Vec2(0.5, 0), 1.0, near);
+  const PolygonWall wall = PolygonWall::closed(v, FluidSide::outside);
+  const Vec2 x(0.5, 0);
+  const Scalar closed = polygon_wall_factor(wall, WendlandC2(1.0, 2), x).gamma;
   // The polar quadrature of the general path, independent of the closed form.
-  const Scalar quadrature = detail::gamma_by_quadrature(make_kernel(KernelType::wendland_c2, 1.0, 2),
-                                                        wall, near, Vec2(0.5, 0));
+  std::vector<detail::PieceInSupport> near;
+  detail::pieces_in_support(wall, x, 1.0, near);
+  const Scalar quadrature =
+      detail::gamma_by_quadrature(make_kernel(KernelType::wendland_c2, 1.0, 2), wall, near, x);
   return {std::abs(closed - quadrature) <= 1e-11,
           "gamma " + general(closed, 15) + " closed form, " + general(quadrature, 15) +
               " polar quadrature"};

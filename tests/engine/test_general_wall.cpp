@@ -542,23 +542,28 @@ TEST(GeneralWall, AtCornersTheParticlesConvergeAtSecondOrderWithRowsBetweenTheWa
   // Lattice rows and columns midway between the walls (offset 1/2 in both directions, walls at
   // multiples of dx): E_dx falls as dx^2, as the plane's does. A row lying on a wall is left out
   // of the fluid (its sites are not inside it), which costs an order: first order only.
-  const std::vector<double> n = {8, 16, 32, 64};
-  for (const auto& wall : {quadrant(), step()}) {
-    Scene s = polygon_scene(wall, {Vec2(0.25, wall == step() ? -0.25 : 0.25)});
+  struct Case {
+    const char* name;
+    std::vector<Vec2> wall;
+    Vec2 probe;
+    Vec3 offset;
+    double low, high;
+  };
+  const std::vector<Case> cases = {
+      {"90-degree corner, rows midway", quadrant(), Vec2(0.25, 0.25), Vec3(0.5, 0.5, 0), 1.8, 2.3},
+      {"270-degree corner, rows midway", step(), Vec2(0.25, -0.25), Vec3(0.5, 0.5, 0), 1.8, 2.3},
+      {"90-degree corner, a row on the wall", quadrant(), Vec2(0.25, 0.25), Vec3(0.5, 0.0, 0), 0.9,
+       1.2},
+  };
+  for (const Case& c : cases) {
+    Scene s = polygon_scene(c.wall, {c.probe});
     s.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
-    s.particles.offset = Vec3(0.5, 0.5, 0);
-    const Orders midway = order_of(s, n, true);
-    std::printf("[ E_dx at a corner, rows midway ] %s\n", describe(midway).c_str());
-    EXPECT_GT(midway.fitted, 1.8) << describe(midway);
-    EXPECT_LT(midway.fitted, 2.3) << describe(midway);
+    s.particles.offset = c.offset;
+    const Orders o = order_of(s, {8, 16, 32, 64}, true);
+    std::printf("[ E_dx at a %s ] %s\n", c.name, describe(o).c_str());
+    EXPECT_GT(o.fitted, c.low) << c.name << ": " << describe(o);
+    EXPECT_LT(o.fitted, c.high) << c.name << ": " << describe(o);
   }
-  Scene s = polygon_scene(quadrant(), {Vec2(0.25, 0.25)});
-  s.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
-  s.particles.offset = Vec3(0.5, 0.0, 0);
-  const Orders on_wall = order_of(s, n, true);
-  std::printf("[ E_dx at a corner, a row on the wall ] %s\n", describe(on_wall).c_str());
-  EXPECT_GT(on_wall.fitted, 0.9) << describe(on_wall);
-  EXPECT_LT(on_wall.fitted, 1.2) << describe(on_wall);
 }
 
 // ---- refusals --------------------------------------------------------------------------------
