@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(sphbim VERSION 0.1.0 LANGUAGES CXX)
+project(sphbim VERSION 0.2.0 LANGUAGES CXX)
 
 # Targets are the architecture:
 #   sphbim::engine   pure numerics (Eigen only), engine/
@@ -36,6 +36,7 @@ endif()
 set(SPHBIM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the checkout")
 
 add_subdirectory(engine)
+add_subdirectory(verification)
 add_subdirectory(server)
 add_subdirectory(bench)
 

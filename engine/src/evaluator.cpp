@@ -1,75 +1,115 @@
 #include "sphbim/evaluator.hpp"
 
+#include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
-#include <cstring>
-#include <limits>
 #include <optional>
-#include <string>
 #include <unordered_map>
 
-#include "discrete_sums.hpp"
-#include "evaluation_support.hpp"
-#include "general_evaluator.hpp"
-#include "references.hpp"
-#include "scene_geometry.hpp"
-#include "sphbim/quadrature.hpp"
-#include "sphbim/wall.hpp"
+#include "geometry/wall_geometry.hpp"
+#include "numerics/disorder.hpp"
+#include "numerics/quadrature.hpp"
+#include "numerics/references.hpp"
+#include "numerics/sums.hpp"
+#include "pipeline/scene_checks.hpp"
+#include "pipeline/statistics.hpp"
+#include "pipeline/term_key.hpp"
+#include "pipeline/timing.hpp"
 
 namespace sphbim {
 namespace {
 
-using detail::relative_error;
-using detail::single;
-using detail::statistics;
-using detail::boundary_key;
-using detail::fluid_key;
 using detail::TermKey;
 using detail::TermKeyHash;
-using detail::Timed;
-using detail::time_repeated;
 
-/// Kernel, field, operator, wall and the probe: what every term depends on (not the origin:
-/// a translated scene is the same scene).
-TermKey probe_key(const Scene& s, Scalar d_over_R) {
+/// Per field of the quantity, a vector in units of R: the gradient's one field, or the
+/// divergence's two components (its value is du_x/dx + du_y/dy, the x part of the first
+/// gradient plus the y part of the second, in every term alike: the operator is linear in the
+/// field).
+using PerField = std::array<Vec3, 2>;
+
+/// A scene as the pipeline evaluates it: lengths in units of R, the fields scaled to them.
+struct UnitScene {
+  Scalar R = 1;
+  Kernel kernel = WendlandC2(1.0, 2);
+  std::vector<Field> fields;  ///< phi(R y) of each field of the quantity
+  std::vector<Vec3> probes;   ///< in units of R
+  detail::Lattice lattice;
+  detail::FaceLayout faces;
+  Scalar sigma = 0;  ///< of the disorder, in units of R
+  int realizations = 1;
+};
+
+/// Fills `u` for the scene, reusing its storage: a sweep does this once per point.
+void fill_unit_scene(const Scene& s, UnitScene& u) {
+  u.R = s.kernel.R;
+  u.kernel = make_kernel(s.kernel.type, 1.0, s.dimension);
+  u.fields.clear();
+  if (const auto* g = std::get_if<Gradient>(&s.quantity)) {
+    u.fields.push_back(detail::field_in_units_of(g->field, u.R));
+  } else {
+    const auto& d = std::get<Divergence>(s.quantity);
+    u.fields.push_back(detail::field_in_units_of(d.field.x, u.R));
+    u.fields.push_back(detail::field_in_units_of(d.field.y, u.R));
+  }
+  u.probes.clear();
+  if (const auto* n = std::get_if<NormalProbes>(&s.probes)) {
+    for (const Scalar d : n->d_over_R) u.probes.emplace_back(d, 0.0, 0.0);
+  } else {
+    for (const Vec3& p : std::get<PointProbes>(s.probes).points) u.probes.push_back(p / u.R);
+  }
+  u.lattice = detail::lattice_of(s);
+  detail::update_face_layout(s, u.faces);
+  u.sigma = detail::disorder_sigma_over_R(s);
+  u.realizations = u.sigma > 0.0 ? s.particles.disorder.realizations : 1;
+}
+
+/// Kernel, fields, operator and the probe: what every term depends on. The wall is not in the
+/// keys: the caches are emptied whenever it changes.
+TermKey probe_key(const Scene& s, const UnitScene& u, const Vec3& x) {
   TermKey key;
-  key.add(s.dimension).add(static_cast<int>(s.kernel.type)).add(s.kernel.R);
-  key.add_field(s.field);
-  key.add(static_cast<int>(s.op))
-      .add(static_cast<int>(s.wall))
-      .add(s.origin_along_wall)
-      .add(d_over_R);
+  key.add(s.dimension).add(static_cast<int>(s.kernel.type)).add(static_cast<int>(s.op));
+  key.add(static_cast<int>(s.quantity.index()));
+  for (const Field& f : u.fields) key.add_field(f);
+  key.add_all(x);
   return key;
 }
 
-struct ReferenceEntry {
+/// The fluid term also depends on the particles, nothing else.
+TermKey fluid_key(TermKey key, const Scene& s, const UnitScene& u) {
+  key.add(s.particles.R_over_dx).add_all(s.particles.offset).add(u.sigma);
+  if (u.sigma > 0.0)
+    key.add(static_cast<std::uint64_t>(s.particles.disorder.seed)).add(u.realizations);
+  return key;
+}
+
+/// The boundary term also depends on the faces, nothing else.
+TermKey boundary_key(TermKey key, const Scene& s) {
+  key.add(s.faces.R_over_dl).add(s.faces.offset).add(s.faces.points_per_face);
+  return key;
+}
+
+struct Reference {
   bool initialized = false;  ///< false while (or if) computing it threw
-  WallFactor wall;
-  Scalar exact_gradient = 0;
-  std::optional<detail::ReferenceValue> fluid, boundary;
-  std::optional<detail::ReferenceValue> smoothed;  ///< int W grad phi, for E_smooth
+  detail::WallFactorAt wall;
+  PerField exact_gradient{};
+  std::optional<PerField> fluid, boundary, smoothed;
+  Scalar fluid_error = 0, boundary_error = 0;  ///< estimates, summed over the fields
+  bool affine = false;                         ///< every field affine: no smoothing error
 };
 
-struct FluidEntry {
-  std::vector<Scalar> values;  ///< per realization, not divided by gamma
-  Scalar mean_particles = 0;
+struct Discrete {
+  bool computed = false;         ///< false while (or if) computing it threw
+  std::vector<PerField> values;  ///< per realization of the disorder (one when ordered)
+  Scalar points = 0;             ///< mean over the realizations
   Scalar seconds = 0;
   int repetitions = 1;
 };
 
 /// A term and whether it came from the cache.
-template <class Entry>
 struct Found {
-  const Entry* entry = nullptr;
+  Discrete* entry = nullptr;
   bool reused = false;
-};
-
-struct BoundaryEntry {
-  bool computed = false;  ///< false while (or if) computing it threw
-  Scalar value = 0;
-  std::int64_t points = 0;
-  Scalar seconds = 0;
 };
 
 }  // namespace
@@ -77,224 +117,322 @@ struct BoundaryEntry {
 struct Evaluator::Impl {
   EvaluatorOptions options;
   WorkCounters counters;
+  // The wall the caches belong to, in units of R.
+  std::unique_ptr<detail::WallGeometry> geometry;
+  std::optional<detail::WallIdentity> wall;
   // Node-based maps: pointers to entries stay valid while others are inserted.
-  std::unordered_map<TermKey, ReferenceEntry, TermKeyHash> references;
-  std::unordered_map<TermKey, FluidEntry, TermKeyHash> fluid;
-  std::unordered_map<TermKey, BoundaryEntry, TermKeyHash> boundary;
-  detail::ParticleCloud cloud;  // scratch, reused across realizations and scenes
-  std::vector<detail::DiscreteSample> samples;
-  std::vector<std::optional<Scalar>> error_samples;
+  std::unordered_map<TermKey, Reference, TermKeyHash> references;
+  std::unordered_map<TermKey, Discrete, TermKeyHash> fluid;
+  std::unordered_map<TermKey, Discrete, TermKeyHash> boundary;
+  // Scratch, reused across probes and scenes: a sweep calls evaluate per point, and allocation
+  // would be most of its cost.
+  UnitScene unit;
   std::vector<TermKey> keys;
-  std::vector<Found<FluidEntry>> fluid_entries;
+  std::vector<Found> fluid_found;
   std::vector<std::size_t> missing;
-  std::vector<FluidEntry*> slots;
-  detail::GeneralEvaluator general;  // polygon walls, point probes, directions, divergence
+  std::vector<detail::SiteRun> runs;
+  std::vector<detail::Ball> balls;
+  detail::ParticleCloud cloud;
+  std::vector<std::optional<Scalar>> samples;
 
   // Bounded memory for long sweeps: past this many entries, start afresh.
   static constexpr std::size_t kMaxEntries = 1'000'000;
 
-  void forget_all() {
+  void forget_terms() {
     references.clear();
     fluid.clear();
     boundary.clear();
-    general.clear();
   }
 
-  const ReferenceEntry& reference(const Scene& s, const Kernel& kernel, const TermKey& key,
-                                  Scalar d_over_R) {
-    ReferenceEntry& e = references[key];
-    const Scalar d = d_over_R * s.kernel.R;
-    if (!e.initialized) {
-      e.wall = plane_wall_factor(kernel, d_over_R);
-      e.exact_gradient =
-          std::visit([&](const auto& f) { return f.gradient(Vec2(d, 0.0)).x(); }, s.field);
-      e.initialized = true;
+  /// 1. The scene's wall, validated once while scenes keep it, and the scene's other values.
+  void prepare(const Scene& s) {
+    detail::check_values(s, options.limits);
+    if (!wall || !wall->same_as(s)) {
+      forget_terms();
+      wall.reset();
+      geometry = detail::make_geometry(s, options.plane_as_polygon);
+      wall = detail::WallIdentity::of(s);
     }
-    if (s.outputs.needs_fluid_exact() && !e.fluid) {
-      e.fluid = detail::fluid_reference(kernel, s.field, s.op, d);
+    detail::check_against_geometry(s, *geometry, options.limits);
+    if (references.size() + fluid.size() + boundary.size() > kMaxEntries) forget_terms();
+  }
+
+  /// 2. The references of probe p.
+  const Reference& reference(const Scene& s, std::size_t p) {
+    Reference& ref = references[keys[p]];
+    const Vec3& x = unit.probes[p];
+    if (!ref.initialized) {
+      ref.wall = geometry->wall_factor(unit.kernel, x);
+      for (std::size_t c = 0; c < unit.fields.size(); ++c)
+        ref.exact_gradient[c] = std::visit(
+            [&](const auto& f) -> Vec3 {
+              if (s.dimension == 3) return f.gradient(x);
+              const Vec2 g = f.gradient(Vec2(x.x(), x.y()));
+              return Vec3(g.x(), g.y(), 0.0);
+            },
+            unit.fields[c]);
+      ref.affine = std::all_of(unit.fields.begin(), unit.fields.end(), [](const Field& f) {
+        return std::holds_alternative<AffineField>(f);
+      });
+      ref.initialized = true;
+    }
+    const auto& want = s.outputs;
+    detail::ReferenceRequest request;
+    request.fluid = want.needs_fluid_exact() && !ref.fluid;
+    request.boundary = want.needs_boundary_exact() && !ref.boundary;
+    request.smoothed = want.E_smooth && !ref.smoothed;
+    if (!request.fluid && !request.boundary && !request.smoothed) return ref;
+    detail::Section section;
+    geometry->section(x, section);
+    PerField fluid_values{}, boundary_values{}, smoothed_values{};
+    Scalar fluid_error = 0, boundary_error = 0;
+    for (std::size_t c = 0; c < unit.fields.size(); ++c) {
+      const detail::ReferenceSet r = detail::references(section, unit.kernel, unit.fields[c], s.op,
+                                                        x, request, ref.wall.gamma);
+      if (r.fluid) fluid_values[c] = r.fluid->value, fluid_error += r.fluid->error_estimate;
+      if (r.boundary)
+        boundary_values[c] = r.boundary->value, boundary_error += r.boundary->error_estimate;
+      if (r.smoothed) smoothed_values[c] = r.smoothed->value;
+    }
+    if (request.fluid) {
+      ref.fluid = fluid_values;
+      ref.fluid_error = fluid_error;
       ++counters.fluid_exact;
     }
-    if (s.outputs.needs_boundary_exact() && !e.boundary) {
-      e.boundary = detail::boundary_reference(kernel, s.field, s.op, d);
+    if (request.boundary) {
+      ref.boundary = boundary_values;
+      ref.boundary_error = boundary_error;
       ++counters.boundary_exact;
     }
-    if (s.outputs.E_smooth && !e.smoothed)
-      e.smoothed = detail::smoothed_gradient_reference(kernel, s.field, d);
-    return e;
+    if (request.smoothed) ref.smoothed = smoothed_values;
+    return ref;
   }
 
-  /// Fluid sums of every probe; those not yet known are computed, a disordered realization
-  /// once for all of them.
-  /// Fills `entries` (one per probe). Scratch vectors are members: a sweep calls this per
-  /// point, and allocation would be most of its cost.
-  void fluid_terms(const Scene& s, const Kernel& kernel, const std::vector<TermKey>& probe_keys,
-                   std::vector<Found<FluidEntry>>& entries) {
-    const auto& probes = s.probes_d_over_R;
-    entries.assign(probes.size(), {});
+  /// 3. The fluid sums of every probe; those not yet known are computed, a disordered
+  /// realization once for all of them. Fills fluid_found (one per probe).
+  void fluid_terms(const Scene& s) {
+    fluid_found.assign(keys.size(), {});
     missing.clear();
-    slots.clear();
-    for (std::size_t p = 0; p < probes.size(); ++p) {
-      FluidEntry& entry = fluid[fluid_key(probe_keys[p], s)];
-      const bool reused = !entry.values.empty();  // empty: new, or an earlier attempt threw
-      entries[p] = {&entry, reused};
-      if (reused) {
+    for (std::size_t p = 0; p < keys.size(); ++p) {
+      Discrete& entry = fluid[fluid_key(keys[p], s, unit)];
+      fluid_found[p] = {&entry, entry.computed};
+      if (entry.computed) {
         ++counters.cache_hits;
       } else {
         missing.push_back(p);
-        slots.push_back(&entry);
       }
     }
     if (missing.empty()) return;
-    const auto lattice = detail::lattice_of(s);
-    if (!detail::is_disordered(s)) {
-      for (std::size_t m = 0; m < missing.size(); ++m) {
-        detail::DiscreteSample sample;
-        const Timed t = time_repeated(options.timing, [&] {
-          sample = detail::fluid_sum_ordered(kernel, s.field, s.op, lattice,
-                                             probes[missing[m]] * s.kernel.R);
-        });
-        *slots[m] = {{sample.value}, static_cast<Scalar>(sample.points), t.seconds, t.repetitions};
-        counters.particles_generated += sample.points;
-        ++counters.fluid_discrete;
-      }
+    if (unit.sigma > 0.0) {
+      disordered_terms(s);
       return;
     }
-    std::vector<Scalar> d;
-    for (const std::size_t p : missing) d.push_back(probes[p] * s.kernel.R);
-    const int realizations = detail::effective_realizations(s);
-    const Scalar sigma = detail::sigma_absolute(s);
-    const detail::DisorderDraw draw{sigma, s.particles.disorder.seed, 0,
-                                    detail::kDisorderReachInSigmas * sigma};
-    std::int64_t generated = 0;
-    const Timed t = time_repeated(options.timing, [&] {
-      generated = 0;
-      detail::fluid_sums_disordered(kernel, s.field, s.op, lattice, d, draw, realizations, cloud,
-                                    samples, generated);
-    });
-    counters.particles_generated += generated;
-    // One realization serves every probe: its time is shared among them.
-    const Scalar seconds = t.seconds / static_cast<Scalar>(missing.size());
-    for (std::size_t m = 0; m < missing.size(); ++m) {
-      FluidEntry& e = *slots[m];
-      e.values.resize(realizations);
-      Scalar particles = 0;
-      for (int r = 0; r < realizations; ++r) {
-        const auto& sample = samples[static_cast<std::size_t>(r) * missing.size() + m];
-        e.values[r] = sample.value;
-        particles += static_cast<Scalar>(sample.points);
-      }
-      e.mean_particles = particles / realizations;
-      e.seconds = seconds;
-      e.repetitions = t.repetitions;
+    for (const std::size_t p : missing) {
+      Discrete d;
+      d.values.assign(1, PerField{});
+      std::int64_t points = 0;
+      const detail::Timed t = detail::time_repeated(options.timing, [&] {
+        balls.assign(1, detail::Ball{unit.probes[p], 1.0});
+        geometry->site_runs(unit.lattice, balls, runs);
+        for (std::size_t c = 0; c < unit.fields.size(); ++c) {
+          const detail::VectorSample v = detail::fluid_sum(unit.kernel, unit.fields[c], s.op,
+                                                           unit.lattice, runs, unit.probes[p]);
+          d.values[0][c] = v.value;
+          points = v.points;
+        }
+      });
+      d.points = static_cast<Scalar>(points);
+      d.seconds = t.seconds;
+      d.repetitions = t.repetitions;
+      d.computed = true;
+      *fluid_found[p].entry = std::move(d);
+      counters.particles_generated += points;
       ++counters.fluid_discrete;
     }
   }
 
-  Found<BoundaryEntry> boundary_term(const Scene& s, const Kernel& kernel, const TermKey& key,
-                                     Scalar d_over_R) {
-    BoundaryEntry& e = boundary[boundary_key(key, s)];
-    if (e.computed) {
-      ++counters.cache_hits;
-      return {&e, true};
-    }
-    detail::DiscreteSample sample;
-    const Timed t = time_repeated(options.timing, [&] {
-      sample =
-          detail::boundary_sum(kernel, s.field, s.op, detail::faces_of(s), d_over_R * s.kernel.R);
+  void disordered_terms(const Scene& s) {
+    const Scalar reach = 1.0 + detail::kDisorderReachInSigmas * unit.sigma;
+    const int realizations = unit.realizations;
+    std::vector<Discrete> computed(missing.size());
+    for (Discrete& d : computed) d.values.assign(realizations, PerField{});
+    std::vector<Scalar> points(missing.size(), 0.0);
+    std::int64_t generated = 0;
+    const detail::Timed t = detail::time_repeated(options.timing, [&] {
+      generated = 0;
+      std::fill(points.begin(), points.end(), 0.0);
+      balls.clear();
+      for (const std::size_t p : missing) balls.push_back({unit.probes[p], reach});
+      for (int r = 0; r < realizations; ++r) {
+        const detail::DisorderDraw draw{unit.sigma, s.particles.disorder.seed,
+                                        static_cast<std::uint64_t>(r)};
+        detail::generate_cloud(*geometry, unit.lattice, balls, draw, unit.fields, cloud);
+        generated += static_cast<std::int64_t>(cloud.size());
+        for (std::size_t m = 0; m < missing.size(); ++m) {
+          for (std::size_t c = 0; c < unit.fields.size(); ++c) {
+            const detail::VectorSample v =
+                detail::fluid_sum(unit.kernel, unit.fields[c], s.op, unit.lattice, cloud, c,
+                                  unit.probes[missing[m]], reach);
+            computed[m].values[r][c] = v.value;
+            if (c == 0) points[m] += static_cast<Scalar>(v.points);
+          }
+        }
+      }
     });
-    e = {true, sample.value, sample.points, t.seconds};
-    counters.faces_generated += sample.points;
+    counters.particles_generated += generated;
+    // One realization serves every probe: its time is shared among them.
+    for (std::size_t m = 0; m < missing.size(); ++m) {
+      Discrete& d = computed[m];
+      d.points = points[m] / realizations;
+      d.seconds = t.seconds / static_cast<Scalar>(missing.size());
+      d.repetitions = t.repetitions;
+      d.computed = true;
+      *fluid_found[missing[m]].entry = std::move(d);
+      ++counters.fluid_discrete;
+    }
+  }
+
+  /// 4. The boundary sum of probe p.
+  Found boundary_term(const Scene& s, std::size_t p) {
+    Discrete& entry = boundary[boundary_key(keys[p], s)];
+    if (entry.computed) {
+      ++counters.cache_hits;
+      return {&entry, true};
+    }
+    Discrete d;
+    d.values.assign(1, PerField{});
+    std::int64_t points = 0;
+    const detail::Timed t = detail::time_repeated(options.timing, [&] {
+      for (std::size_t c = 0; c < unit.fields.size(); ++c) {
+        const detail::VectorSample v = detail::boundary_sum(unit.kernel, unit.fields[c], s.op,
+                                                            *geometry, unit.faces, unit.probes[p]);
+        d.values[0][c] = v.value;
+        points = v.points;
+      }
+    });
+    d.points = static_cast<Scalar>(points);
+    d.seconds = t.seconds;
+    d.repetitions = t.repetitions;
+    d.computed = true;
+    entry = std::move(d);
+    counters.faces_generated += points;
     ++counters.boundary_discrete;
-    return {&e, false};
+    return {&entry, false};
   }
 
-  /// An error over the realizations: a value for one, statistics for several.
-  template <class Fn>
-  ErrorValue error_over(const std::vector<Scalar>& fluid_values, Scalar gamma, Fn&& error_of) {
-    if (fluid_values.size() == 1) return single(error_of(fluid_values.front() / gamma));
-    error_samples.clear();
-    for (const Scalar v : fluid_values) error_samples.push_back(error_of(v / gamma));
-    return statistics(error_samples);
-  }
-
-  ProbeResult assemble(const Scene& s, Scalar d_over_R, const ReferenceEntry& ref,
-                       Found<FluidEntry> fluid_found, Found<BoundaryEntry> boundary_found) {
-    const FluidEntry* fl = fluid_found.entry;
-    const BoundaryEntry* bd = boundary_found.entry;
+  /// 5. The result of probe p from its terms.
+  ProbeResult assemble(const Scene& s, std::size_t p, const Reference& ref, Found fluid_found_p,
+                       Found boundary_found) {
+    const Discrete* fl = fluid_found_p.entry;
+    const Discrete* bd = boundary_found.entry;
+    const bool divergence = std::holds_alternative<Divergence>(s.quantity);
+    const Vec3 direction = divergence ? Vec3::UnitX() : std::get<Gradient>(s.quantity).direction;
+    const Scalar R = unit.R, g = ref.wall.gamma;
+    // The reported scalar of a term: the gradient's component along the direction, or the
+    // divergence; in physical units (a unit term over R).
+    auto scalar = [&](const PerField& v) {
+      return (divergence ? v[0].x() + v[1].y() : v[0].dot(direction)) / R;
+    };
     ProbeResult out;
-    out.d_over_R = d_over_R;
-    out.position = Vec2(d_over_R * s.kernel.R, 0.0);
-    out.gamma = ref.wall.gamma;
-    out.exact_gradient = ref.exact_gradient;
-    const Scalar g = ref.wall.gamma;
-    if (ref.fluid)
-      out.fluid = {ref.fluid->value / g, 0, true, false, ref.fluid->error_estimate / g};
-    if (ref.boundary)
-      out.boundary = {ref.boundary->value / g, 0, true, false, ref.boundary->error_estimate / g};
+    const Vec3& x = unit.probes[p];
+    if (const auto* n = std::get_if<NormalProbes>(&s.probes)) {
+      out.d_over_R = n->d_over_R[p];
+      out.position = Vec3(n->d_over_R[p] * R, 0.0, 0.0);
+    } else {
+      out.d_over_R = std::abs(geometry->signed_distance(x));
+      out.position = std::get<PointProbes>(s.probes).points[p];
+    }
+    out.gamma = g;
+    out.exact_gradient = scalar(ref.exact_gradient);
+    if (ref.fluid) {
+      out.fluid.exact = scalar(*ref.fluid) / g;
+      out.fluid.exact_error_estimate = ref.fluid_error / R / g;
+    }
+    if (ref.boundary) {
+      out.boundary.exact = scalar(*ref.boundary) / g;
+      out.boundary.exact_error_estimate = ref.boundary_error / R / g;
+    }
     if (fl) {
       CompensatedSum<Scalar> mean;
-      for (const Scalar v : fl->values) mean.add(v / g);
+      for (const PerField& v : fl->values) mean.add(scalar(v) / g);
       out.fluid.discrete = mean.value() / static_cast<Scalar>(fl->values.size());
-      out.fluid.has_discrete = true;
-      out.cost.particles = std::llround(fl->mean_particles);
+      out.cost.particles = std::llround(fl->points);
       out.cost.fluid_seconds = fl->seconds;
       out.cost.timing_repetitions = fl->repetitions;
-      out.cost.fluid_reused = fluid_found.reused;
+      out.cost.fluid_reused = fluid_found_p.reused;
       out.cost.realizations = static_cast<int>(fl->values.size());
     }
     if (bd) {
-      out.boundary.discrete = bd->value / g;
-      out.boundary.has_discrete = true;
-      out.cost.faces = bd->points;
+      out.boundary.discrete = scalar(bd->values[0]) / g;
+      out.cost.faces = std::llround(bd->points);
       out.cost.boundary_seconds = bd->seconds;
       out.cost.boundary_reused = boundary_found.reused;
     }
+    // The errors: a value for one realization, statistics for several.
+    auto over_realizations = [&](auto&& error_of) {
+      samples.clear();
+      for (const PerField& v : fl->values) samples.push_back(error_of(scalar(v) / g));
+      return detail::statistics(samples);
+    };
     const auto& want = s.outputs;
-    const Scalar F = out.fluid.exact, B = out.boundary.exact;
-    if (want.E_dx && fl && ref.fluid)
-      out.E_dx = error_over(fl->values, g, [&](Scalar v) { return relative_error(F, v); });
-    if (want.E_dl && bd && ref.boundary)
-      out.E_dl = single(relative_error(B, out.boundary.discrete));
-    if (want.E_discr && fl && bd && ref.fluid && ref.boundary) {
-      const Scalar Bd = out.boundary.discrete;
-      out.E_discr = error_over(
-          fl->values, g, [&](Scalar v) -> std::optional<Scalar> { return (F + B) - (v + Bd); });
+    if (want.E_dx && fl && out.fluid.exact) {
+      const Scalar F = *out.fluid.exact, error = *out.fluid.exact_error_estimate;
+      out.E_dx = over_realizations([&](Scalar v) { return detail::relative_error(F, error, v); });
+    }
+    if (want.E_dl && bd && out.boundary.exact)
+      out.E_dl = ErrorValue{detail::relative_error(*out.boundary.exact,
+                                                   *out.boundary.exact_error_estimate,
+                                                   *out.boundary.discrete),
+                            {}};
+    if (want.E_discr && fl && bd && out.fluid.exact && out.boundary.exact) {
+      const Scalar F = *out.fluid.exact, B = *out.boundary.exact, Bd = *out.boundary.discrete;
+      out.E_discr = over_realizations(
+          [&](Scalar v) -> std::optional<Scalar> { return (F + B) - (v + Bd); });
     }
     // The smoothed gradient integrated directly, not as F + B: those two are of size |phi|/R
-    // and cancel, which would put their round-off into E_smooth.
+    // and cancel, which would put their round-off into E_smooth. An affine field is smoothed
+    // exactly.
     if (want.E_smooth && ref.smoothed)
-      out.E_smooth = single(ref.exact_gradient - ref.smoothed->value / g);
+      out.E_smooth = ErrorValue{
+          ref.affine ? 0.0 : out.exact_gradient - scalar(*ref.smoothed) / g, {}};
+    if (!divergence) out.vectors = vectors(ref, fl, bd);
     return out;
   }
 
-  SceneResult evaluate(const Scene& scene) {
-    // 1. Refuse bad scenes before any work.
-    validate(scene, options.limits);
-    if (references.size() + fluid.size() + boundary.size() > kMaxEntries) forget_all();
-    const Kernel kernel = detail::kernel_of(scene);
-    if (detail::uses_general_path(scene)) {
-      SceneResult result = general.evaluate(scene, kernel, options.timing, counters);
-      if (!options.reuse_terms) forget_all();
-      return result;
+  GradientVectors vectors(const Reference& ref, const Discrete* fl, const Discrete* bd) const {
+    const Scalar R = unit.R, g = ref.wall.gamma;
+    GradientVectors v;
+    v.exact_gradient = ref.exact_gradient[0] / R;
+    if (ref.fluid) v.fluid.exact = (*ref.fluid)[0] / R / g;
+    if (ref.boundary) v.boundary.exact = (*ref.boundary)[0] / R / g;
+    if (fl) {
+      CompensatedSum<Vec3> mean;
+      for (const PerField& f : fl->values) mean.add(f[0] / R / g);
+      v.fluid.discrete = mean.value() / static_cast<Scalar>(fl->values.size());
     }
-    const auto& want = scene.outputs;
+    if (bd) v.boundary.discrete = bd->values[0][0] / R / g;
+    return v;
+  }
+
+  SceneResult evaluate(const Scene& s) {
+    prepare(s);
+    fill_unit_scene(s, unit);
     keys.clear();
-    for (const Scalar d : scene.probes_d_over_R) keys.push_back(probe_key(scene, d));
-    // 2. The discrete fluid terms (all probes at once: they share a disordered realization).
-    fluid_entries.assign(keys.size(), {});
-    if (want.needs_fluid_discrete()) fluid_terms(scene, kernel, keys, fluid_entries);
-    // 3. References, boundary sums and the errors, probe by probe.
+    for (const Vec3& x : unit.probes) keys.push_back(probe_key(s, unit, x));
+    const auto& want = s.outputs;
+    if (want.needs_fluid_discrete()) {
+      fluid_terms(s);
+    } else {
+      fluid_found.assign(keys.size(), {});
+    }
     SceneResult result;
     result.probes.reserve(keys.size());
     for (std::size_t p = 0; p < keys.size(); ++p) {
-      const Scalar d_over_R = scene.probes_d_over_R[p];
-      const ReferenceEntry& ref = reference(scene, kernel, keys[p], d_over_R);
-      const Found<BoundaryEntry> bd = want.needs_boundary_discrete()
-                                          ? boundary_term(scene, kernel, keys[p], d_over_R)
-                                          : Found<BoundaryEntry>{};
-      result.probes.push_back(assemble(scene, d_over_R, ref, fluid_entries[p], bd));
+      const Reference& ref = reference(s, p);
+      const Found bd = want.needs_boundary_discrete() ? boundary_term(s, p) : Found{};
+      result.probes.push_back(assemble(s, p, ref, fluid_found[p], bd));
     }
-    if (!options.reuse_terms) forget_all();
+    if (!options.reuse_terms) forget_terms();
     return result;
   }
 };
@@ -315,11 +453,14 @@ const WorkCounters& Evaluator::counters() const {
 }
 
 void Evaluator::clear_cache() {
-  impl_->forget_all();
+  impl_->forget_terms();
 }
 
 SceneResult evaluate(const Scene& scene, const Limits& limits) {
-  Evaluator evaluator({false, limits, {}});
+  EvaluatorOptions options;
+  options.reuse_terms = false;
+  options.limits = limits;
+  Evaluator evaluator(options);
   return evaluator.evaluate(scene);
 }
 

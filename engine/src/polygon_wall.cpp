@@ -5,7 +5,7 @@
 #include <limits>
 #include <numeric>
 
-#include "sphbim/quadrature.hpp"
+#include "numerics/quadrature.hpp"
 
 namespace sphbim {
 namespace {

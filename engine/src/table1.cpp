@@ -12,8 +12,8 @@ namespace {
 Scalar particle_error(Evaluator& evaluator, Scene scene) {
   scene.outputs = OutputSet{false, true, false, false, false};
   const ProbeResult p = evaluator.evaluate(scene).probes.front();
-  if (p.E_dx.stats) return p.E_dx.stats->rms * std::abs(p.fluid.exact);
-  return std::abs(p.fluid.exact - p.fluid.discrete);
+  if (p.E_dx->stats) return p.E_dx->stats->rms * std::abs(*p.fluid.exact);
+  return std::abs(*p.fluid.exact - *p.fluid.discrete);
 }
 
 /// |eps_dl . n| at the wall for faces of R/dl.
@@ -21,7 +21,7 @@ Scalar face_error(Evaluator& evaluator, Scene scene, Scalar R_over_dl) {
   scene.outputs = OutputSet{false, false, true, false, false};
   scene.faces.R_over_dl = R_over_dl;
   const ProbeResult p = evaluator.evaluate(scene).probes.front();
-  return std::abs(p.boundary.exact - p.boundary.discrete);
+  return std::abs(*p.boundary.exact - *p.boundary.discrete);
 }
 
 }  // namespace
@@ -38,7 +38,7 @@ std::vector<Table1Row> solve_table1(const Scene& base, const std::vector<Scalar>
       !(options.R_over_dl_min > 0.0))
     throw InvalidScene("table1", "the R/dl search interval must be positive and increasing");
   Scene scene = base;
-  scene.probes_d_over_R = {0.0};
+  scene.probes = NormalProbes{{0.0}};
   Evaluator evaluator;  // the wall references are computed once for every R/dx and R/dl
   std::vector<Table1Row> rows;
   for (const Scalar u : R_over_dx) {

@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "sphbim/quadrature.hpp"
+#include "numerics/quadrature.hpp"
 
 namespace sphbim {
 namespace {

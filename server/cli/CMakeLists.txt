@@ -13,7 +13,7 @@ add_executable(sphbim
   eval_command.cpp
   sweep_command.cpp
   stability_command.cpp)
-target_link_libraries(sphbim PRIVATE sphbim::cli_core sphbim::report sphbim::warnings)
+target_link_libraries(sphbim PRIVATE sphbim::cli_core sphbim::report sphbim::verification sphbim::warnings)
 
 # `sphbim sweep --out FILE.db` writes the service's SQLite schema.
 if(SPHBIM_BUILD_SERVICE)

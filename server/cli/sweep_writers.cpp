@@ -52,14 +52,12 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-/// One row per (point, probe): the axis keys, then io::result_columns() (with the positions
-/// when the sweep reports them).
+/// One row per (point, probe): the axis keys, then io::result_columns().
 class CsvWriter final : public SweepWriter {
  public:
   CsvWriter(const fs::path& target, const SweepOutputContext& context) : file_(target) {
     for (const io::SweepAxis& axis : context.spec.axes) columns_.push_back(axis.key);
-    const auto& results = io::reports_position(context.spec) ? io::result_columns_with_position()
-                                                             : io::result_columns();
+    const auto& results = io::result_columns();
     columns_.insert(columns_.end(), results.begin(), results.end());
     file_.out() << io::csv_header(columns_);
   }

@@ -12,8 +12,9 @@ constexpr std::array<std::pair<const char*, const char*>, 5> kStats = {
     {{"std", "_std"}, {"rms", "_rms"}, {"min", "_min"}, {"max", "_max"}, {"stderr", "_stderr"}}};
 
 std::vector<std::string> make_columns() {
-  std::vector<std::string> columns = {"d_over_R",       "gamma",          "fluid_exact",
-                                      "fluid_discrete", "boundary_exact", "boundary_discrete"};
+  std::vector<std::string> columns = {"d_over_R",       "position_x",     "position_y",
+                                      "gamma",          "fluid_exact",    "fluid_discrete",
+                                      "boundary_exact", "boundary_discrete"};
   for (const char* e : kErrors) columns.emplace_back(e);
   for (const char* e : kErrors) {
     for (const auto& stat : kStats) columns.push_back(std::string(e) + stat.second);
@@ -22,11 +23,6 @@ std::vector<std::string> make_columns() {
        {"particles", "faces", "fluid_seconds", "boundary_seconds", "realizations"}) {
     columns.emplace_back(c);
   }
-  return columns;
-}
-
-std::vector<std::string> with_position(std::vector<std::string> columns) {
-  columns.insert(columns.begin() + 1, {"position_x", "position_y"});  // after d_over_R
   return columns;
 }
 
@@ -49,10 +45,10 @@ void flatten_errors(const Json& errors, Json& row) {
 Json flatten_probe(const Json& parameters, const Json& probe) {
   Json row = parameters.is_object() ? parameters : Json::object();
   row["d_over_R"] = member(probe, "d_over_R");
-  if (const Json position = member(probe, "position"); position.is_array()) {
-    row["position_x"] = position.size() == 2 ? position[0] : Json(nullptr);
-    row["position_y"] = position.size() == 2 ? position[1] : Json(nullptr);
-  }
+  // The probes of this engine version lie in the plane z = 0: x and y give their position.
+  const Json position = member(probe, "position");
+  row["position_x"] = position.is_array() && position.size() >= 2 ? position[0] : Json(nullptr);
+  row["position_y"] = position.is_array() && position.size() >= 2 ? position[1] : Json(nullptr);
   row["gamma"] = member(probe, "gamma");
   for (const char* term : {"fluid", "boundary"}) {
     const Json t = member(probe, term);
@@ -98,11 +94,6 @@ std::string quoted(const std::string& text) {
 
 const std::vector<std::string>& result_columns() {
   static const std::vector<std::string> columns = make_columns();
-  return columns;
-}
-
-const std::vector<std::string>& result_columns_with_position() {
-  static const std::vector<std::string> columns = with_position(result_columns());
   return columns;
 }
 

@@ -9,21 +9,14 @@
 
 namespace sphbim::io {
 
-/// Fixed result columns, in order: d_over_R, gamma, fluid_exact, fluid_discrete,
+/// Fixed result columns, in order: d_over_R, position_x, position_y, gamma, fluid_exact, fluid_discrete,
 /// boundary_exact, boundary_discrete, E_dx, E_dl, E_discr, E_smooth (the mean with disorder),
 /// their _std, _rms, _min, _max, _stderr with disorder, particles, faces, fluid_seconds,
 /// boundary_seconds, realizations.
 const std::vector<std::string>& result_columns();
 
-/// result_columns() with position_x, position_y after d_over_R: the columns of the results
-/// of scenes whose probes have positions (io::reports_position: polygon walls, probe points, a
-/// direction, the divergence). result_columns() leaves them out, so that the tables of plane
-/// scenes keep their columns.
-const std::vector<std::string>& result_columns_with_position();
-
 /// One flat JSON object per probe of `result` (the output of result_to_json), each starting
-/// with the point's parameters (axis key -> value). Missing values are null; position_x and
-/// position_y are there when the probe has a "position".
+/// with the point's parameters (axis key -> value). Missing values are null.
 std::vector<Json> flatten_result(const Json& parameters, const Json& result);
 
 /// CSV with RFC 4180 quoting. `columns` gives the order; a null or absent value is empty.

@@ -22,12 +22,15 @@ constexpr NameTable<Operator, 3> kOperatorNames = {{{"plain", Operator::plain},
                                                     {"symmetric", Operator::symmetric}}};
 constexpr NameTable<SigmaRelativeTo, 2> kRelativeToNames = {
     {{"R", SigmaRelativeTo::R}, {"dx", SigmaRelativeTo::dx}}};
-constexpr NameTable<WallType, 2> kWallNames = {
-    {{"plane", WallType::plane}, {"polygon", WallType::polygon}}};
+/// The JSON's names of the alternatives of the wall and of the quantity.
+enum class WallKind { plane, polygon };
+enum class QuantityKind { gradient, divergence };
+constexpr NameTable<WallKind, 2> kWallNames = {
+    {{"plane", WallKind::plane}, {"polygon", WallKind::polygon}}};
 constexpr NameTable<FluidSide, 2> kFluidSideNames = {
     {{"inside", FluidSide::inside}, {"outside", FluidSide::outside}}};
-constexpr NameTable<Quantity, 2> kQuantityNames = {
-    {{"gradient", Quantity::gradient}, {"divergence", Quantity::divergence}}};
+constexpr NameTable<QuantityKind, 2> kQuantityNames = {
+    {{"gradient", QuantityKind::gradient}, {"divergence", QuantityKind::divergence}}};
 
 /// The outputs a scene may ask for, with the OutputSet flag each one sets.
 constexpr std::array<std::pair<const char*, bool OutputSet::*>, 5> kOutputNames = {{
@@ -80,7 +83,7 @@ Vec2 read_point(const Json& value, const std::string& path) {
   return read_vector(value, path, 2).head<2>();
 }
 
-/// A list of points, each "path[i]".
+/// A list of points of the plane, each "path[i]".
 std::vector<Vec2> read_points(const Json& value, const std::string& path) {
   const Json& array = read_array(value, path);
   std::vector<Vec2> points;
@@ -88,6 +91,13 @@ std::vector<Vec2> read_points(const Json& value, const std::string& path) {
     points.push_back(read_point(array[i], index_key(path, i)));
   }
   return points;
+}
+
+/// The same points as probe positions (z = 0).
+std::vector<Vec3> probe_points(const std::vector<Vec2>& points) {
+  std::vector<Vec3> out;
+  for (const Vec2& p : points) out.emplace_back(p.x(), p.y(), 0.0);
+  return out;
 }
 
 /// n rows of n numbers, symmetric (the quadratic field's Hessian).
@@ -115,6 +125,13 @@ Json point_json(const Vec2& p) {
 Json points_json(const std::vector<Vec2>& points) {
   Json array = Json::array();
   for (const Vec2& p : points) array.push_back(point_json(p));
+  return array;
+}
+
+/// The points of a 2D scene's probes (their z is 0).
+Json probe_points_json(const std::vector<Vec3>& points) {
+  Json array = Json::array();
+  for (const Vec3& p : points) array.push_back(vector_json(p, 2));
   return array;
 }
 
@@ -172,15 +189,14 @@ PolygonSpec read_polygon(const ObjectReader& r) {
 }
 
 /// The wall's type decides which other keys exist, so it is read first (as the field's is).
-void read_wall(const Json& value, const std::string& path, Scene& s) {
-  s.wall = read_type_first(value, path, kWallNames, WallType::plane);
-  if (s.wall == WallType::plane) {
+WallSpec read_wall(const Json& value, const std::string& path) {
+  if (read_type_first(value, path, kWallNames, WallKind::plane) == WallKind::plane) {
     refuse_keys(value, path, {"vertices", "closed", "fluid"},
                 "applies to \"type\": \"polygon\" only");
     const ObjectReader checks_the_keys(value, path, {"type"});
-    return;
+    return PlaneWall{};
   }
-  s.polygon = read_polygon(ObjectReader(value, path, {"type", "vertices", "closed", "fluid"}));
+  return read_polygon(ObjectReader(value, path, {"type", "vertices", "closed", "fluid"}));
 }
 
 template <class F>
@@ -256,26 +272,27 @@ VectorField read_vector_field(const Json& value, const std::string& path, int di
 }
 
 /// `field`, a scalar field for the gradient or a vector field for the divergence: the scene's
-/// quantity (read before) decides which.
-void read_scene_field(const Json& value, const std::string& path, Scene& s) {
+/// quantity (read before) decides which; the gradient's direction is set by the probes.
+void read_scene_field(const Json& value, const std::string& path, int dimension,
+                      Quantity& quantity) {
   if (!value.is_object()) throw InputError(path, "expected an object");
   const bool typed = value.contains("type");
   const std::string type_key = typed ? join_key(path, "type") : path;
   const bool is_vector = typed && read_string(value["type"], type_key) == "vector";
-  if (s.quantity == Quantity::divergence) {
+  if (auto* divergence = std::get_if<Divergence>(&quantity)) {
     if (!is_vector) {
       throw InputError(type_key,
                        "\"quantity\": \"divergence\" takes a vector field: {\"type\": "
                        "\"vector\", \"x\": {...}, \"y\": {...}}");
     }
-    s.vector_field = read_vector_field(value, path, s.dimension);
+    divergence->field = read_vector_field(value, path, dimension);
   } else {
     if (is_vector) {
       throw InputError(type_key,
                        "a vector field needs \"quantity\": \"divergence\"; the gradient "
                        "takes a scalar field");
     }
-    s.field = read_field(value, path, s.dimension);
+    std::get<Gradient>(quantity).field = read_field(value, path, dimension);
   }
 }
 
@@ -350,8 +367,9 @@ std::vector<Scalar> read_probe_distances(const Json& value, const std::string& p
   return probes;
 }
 
-/// Refuses a second of the probe kinds d_over_R, points and segment, and in 3D the 2D-only keys.
-void check_probe_keys(const ObjectReader& r, int dim) {
+/// Refuses a second of the probe kinds d_over_R, points and segment, in 3D the 2D-only keys,
+/// and a direction for the divergence (which has none).
+void check_probe_keys(const ObjectReader& r, int dim, const Quantity& quantity) {
   const char* given = nullptr;
   for (const char* kind : {"d_over_R", "points", "segment"}) {
     if (r.find(kind) == nullptr) continue;
@@ -361,28 +379,34 @@ void check_probe_keys(const ObjectReader& r, int dim) {
     }
     given = kind;
   }
-  for (const char* key : {"points", "segment", "direction"}) {
+  for (const char* key : {"points", "segment"}) {
     if (dim != 2 && r.find(key) != nullptr)
       throw InputError(r.path_of(key), "2D only in this engine version (\"dimension\": 2)");
   }
+  if (std::holds_alternative<Divergence>(quantity) && r.find("direction") != nullptr)
+    throw InputError(r.path_of("direction"),
+                     "applies to the gradient only: the divergence is a scalar");
 }
 
 /// Exactly one of d_over_R, points and segment (d_over_R = [0] when none is given), and the
-/// direction.
+/// gradient's direction.
 void read_probes(const Json& value, const std::string& path, Scene& s) {
   const ObjectReader r(value, path, {"d_over_R", "points", "segment", "direction"});
-  check_probe_keys(r, s.dimension);
+  check_probe_keys(r, s.dimension, s.quantity);
   r.optional("d_over_R", [&](const Json& v, const std::string& k) {
-    s.probes_d_over_R = read_probe_distances(v, k);
+    s.probes = NormalProbes{read_probe_distances(v, k)};
   });
   r.optional("points", [&](const Json& v, const std::string& k) {
-    s.probe_points = read_points(v, k);
-    if (s.probe_points.empty()) throw InputError(k, "needs at least one probe");
+    const std::vector<Vec2> points = read_points(v, k);
+    if (points.empty()) throw InputError(k, "needs at least one probe");
+    s.probes = PointProbes{probe_points(points)};
   });
-  r.optional("segment",
-             [&](const Json& v, const std::string& k) { s.probe_points = read_segment(v, k); });
-  r.optional("direction",
-             [&](const Json& v, const std::string& k) { s.direction = read_point(v, k); });
+  r.optional("segment", [&](const Json& v, const std::string& k) {
+    s.probes = PointProbes{probe_points(read_segment(v, k))};
+  });
+  r.optional("direction", [&](const Json& v, const std::string& k) {
+    std::get<Gradient>(s.quantity).direction = read_vector(v, k, s.dimension);
+  });
 }
 
 OutputSet read_outputs(const Json& value, const std::string& path) {
@@ -429,31 +453,34 @@ Json field_json(const Field& field, int dim) {
 
 /// The scalar field, or for the divergence the vector field.
 Json scene_field_json(const Scene& s) {
-  if (s.quantity == Quantity::gradient) return field_json(s.field, s.dimension);
+  if (const auto* g = std::get_if<Gradient>(&s.quantity)) return field_json(g->field, s.dimension);
+  const VectorField& u = std::get<Divergence>(s.quantity).field;
   return {{"type", "vector"},
-          {"x", field_json(s.vector_field.x, s.dimension)},
-          {"y", field_json(s.vector_field.y, s.dimension)}};
+          {"x", field_json(u.x, s.dimension)},
+          {"y", field_json(u.y, s.dimension)}};
 }
 
 Json wall_json(const Scene& s) {
-  if (s.wall == WallType::plane) return {{"type", "plane"}};
+  const auto* polygon = std::get_if<PolygonSpec>(&s.wall);
+  if (polygon == nullptr) return {{"type", "plane"}};
   Json j = {{"type", "polygon"},
-            {"vertices", points_json(s.polygon.vertices)},
-            {"closed", s.polygon.closed}};
-  if (s.polygon.closed) j["fluid"] = name_of(s.polygon.fluid, kFluidSideNames);
+            {"vertices", points_json(polygon->vertices)},
+            {"closed", polygon->closed}};
+  if (polygon->closed) j["fluid"] = name_of(polygon->fluid, kFluidSideNames);
   return j;
 }
 
 /// A segment is written as its points. The default direction is left out, so that the text of
-/// a scene without the new keys (and its point hash) is what it was before they existed.
+/// a scene that does not set it (and its point hash) stays the same.
 Json probes_json(const Scene& s) {
   Json j = Json::object();
-  if (s.probe_points.empty()) {
-    j["d_over_R"] = s.probes_d_over_R;
+  if (const auto* n = std::get_if<NormalProbes>(&s.probes)) {
+    j["d_over_R"] = n->d_over_R;
   } else {
-    j["points"] = points_json(s.probe_points);
+    j["points"] = probe_points_json(std::get<PointProbes>(s.probes).points);
   }
-  if (s.direction != Vec2(1.0, 0.0)) j["direction"] = point_json(s.direction);
+  if (const auto* g = std::get_if<Gradient>(&s.quantity); g && g->direction != Vec3::UnitX())
+    j["direction"] = vector_json(g->direction, s.dimension);
   return j;
 }
 
@@ -480,10 +507,16 @@ Json error_json(const ErrorValue& e) {
   return nullptr;
 }
 
+/// A number, or null where the result left the part out.
+template <class T>
+Json optional_json(const std::optional<T>& value) {
+  return value ? Json(*value) : Json(nullptr);
+}
+
 Json term_json(const Term& t) {
-  return {{"exact", t.has_exact ? Json(t.exact) : Json(nullptr)},
-          {"discrete", t.has_discrete ? Json(t.discrete) : Json(nullptr)},
-          {"exact_error_estimate", t.has_exact ? Json(t.exact_error_estimate) : Json(nullptr)}};
+  return {{"exact", optional_json(t.exact)},
+          {"discrete", optional_json(t.discrete)},
+          {"exact_error_estimate", optional_json(t.exact_error_estimate)}};
 }
 
 Json cost_json(const Cost& c) {
@@ -497,37 +530,39 @@ Json cost_json(const Cost& c) {
 }
 
 /// A term's vectors, null where the term left the part out (as term_json).
-Json term_vectors_json(const Term& t, const Vec2& exact, const Vec2& discrete) {
-  return {{"exact", t.has_exact ? point_json(exact) : Json(nullptr)},
-          {"discrete", t.has_discrete ? point_json(discrete) : Json(nullptr)}};
+Json term_vectors_json(const VectorTerm& t, int dimension) {
+  auto vector = [dimension](const std::optional<Vec3>& v) {
+    return v ? vector_json(*v, dimension) : Json(nullptr);
+  };
+  return {{"exact", vector(t.exact)}, {"discrete", vector(t.discrete)}};
 }
 
-Json vectors_json(const ProbeResult& p, const OutputSet& outputs) {
-  const GradientVectors& v = *p.vectors;
-  Json j = {{"exact_gradient", point_json(v.exact_gradient)}};
+Json vectors_json(const GradientVectors& v, const OutputSet& outputs, int dimension) {
+  Json j = {{"exact_gradient", vector_json(v.exact_gradient, dimension)}};
   if (outputs.terms) {
-    j["fluid"] = term_vectors_json(p.fluid, v.fluid_exact, v.fluid_discrete);
-    j["boundary"] = term_vectors_json(p.boundary, v.boundary_exact, v.boundary_discrete);
+    j["fluid"] = term_vectors_json(v.fluid, dimension);
+    j["boundary"] = term_vectors_json(v.boundary, dimension);
   }
   return j;
 }
 
 Json probe_json(const ProbeResult& p, const Scene& scene) {
   const OutputSet& outputs = scene.outputs;
-  Json j = {{"d_over_R", p.d_over_R}, {"gamma", p.gamma}, {"exact_gradient", p.exact_gradient}};
-  if (reports_position(scene)) j["position"] = point_json(p.position);
+  Json j = {{"d_over_R", p.d_over_R},
+            {"position", vector_json(p.position, scene.dimension)},
+            {"gamma", p.gamma},
+            {"exact_gradient", p.exact_gradient}};
   if (outputs.terms) {
     j["fluid"] = term_json(p.fluid);
     j["boundary"] = term_json(p.boundary);
   }
-  if (p.vectors) j["vectors"] = vectors_json(p, outputs);
+  if (p.vectors) j["vectors"] = vectors_json(*p.vectors, outputs, scene.dimension);
+  // The errors the outputs asked for: the result holds exactly those.
   Json errors = Json::object();
-  const std::array<std::pair<const char*, const ErrorValue*>, 4> all = {
+  const std::array<std::pair<const char*, const std::optional<ErrorValue>*>, 4> all = {
       {{"E_dx", &p.E_dx}, {"E_dl", &p.E_dl}, {"E_discr", &p.E_discr}, {"E_smooth", &p.E_smooth}}};
   for (const auto& [name, value] : all) {
-    for (const auto& [text, flag] : kOutputNames) {
-      if (std::string_view(text) == name && outputs.*flag) errors[name] = error_json(*value);
-    }
+    if (*value) errors[name] = error_json(**value);
   }
   j["errors"] = std::move(errors);
   j["cost"] = cost_json(p.cost);
@@ -557,11 +592,13 @@ Scene scene_from_json(const Json& j, const Limits& limits) {
     s.dimension = static_cast<int>(read_integer(v, k, 2, 3));
   });
   r.optional("quantity", [&](const Json& v, const std::string& k) {
-    s.quantity = read_name(v, k, kQuantityNames);
+    if (read_name(v, k, kQuantityNames) == QuantityKind::divergence) s.quantity = Divergence{};
   });
   r.optional("kernel", [&](const Json& v, const std::string& k) { s.kernel = read_kernel(v, k); });
-  r.optional("wall", [&](const Json& v, const std::string& k) { read_wall(v, k, s); });
-  r.optional("field", [&](const Json& v, const std::string& k) { read_scene_field(v, k, s); });
+  r.optional("wall", [&](const Json& v, const std::string& k) { s.wall = read_wall(v, k); });
+  r.optional("field", [&](const Json& v, const std::string& k) {
+    read_scene_field(v, k, s.dimension, s.quantity);
+  });
   r.optional("particles", [&](const Json& v, const std::string& k) {
     s.particles = read_particles(v, k, s.dimension);
   });
@@ -612,13 +649,9 @@ Json scene_to_json(const Scene& s) {
       {"outputs", outputs_json(s.outputs)},
   };
   // Only when not the default, like the direction: the gradient's texts stay as they were.
-  if (s.quantity != Quantity::gradient) j["quantity"] = name_of(s.quantity, kQuantityNames);
+  if (std::holds_alternative<Divergence>(s.quantity))
+    j["quantity"] = name_of(QuantityKind::divergence, kQuantityNames);
   return j;
-}
-
-bool reports_position(const Scene& s) {
-  return s.wall == WallType::polygon || !s.probe_points.empty() ||
-         s.quantity == Quantity::divergence || s.direction != Vec2(1.0, 0.0);
 }
 
 Scalar* number_member(Scene& s, std::string_view key) {

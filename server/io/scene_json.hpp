@@ -23,13 +23,8 @@ Json scene_to_json(const Scene& scene);
 /// parameters, names, integers, lists), which only the full parse handles.
 Scalar* number_member(Scene& scene, std::string_view key);
 
-/// Whether the results of the scene carry each probe's position (and the gradient's vectors
-/// when the engine computed them): the scenes of the engine's general 2D path, i.e. a polygon
-/// wall, probe points, a divergence or a direction other than (1, 0). The results of every
-/// other scene keep the keys they had before these existed.
-bool reports_position(const Scene& scene);
-
-/// The result of `sphbim eval`: {"engine_version", "scene", "probes": [...]}.
+/// The result of `sphbim eval`: {"engine_version", "scene", "probes": [...]}. Every probe has
+/// its position and, for a gradient, its vectors; the errors are those the outputs asked for.
 Json result_to_json(const Scene& scene, const SceneResult& result);
 
 /// The result as a sweep database stores it: {"engine_version", "probes": [...]}, the

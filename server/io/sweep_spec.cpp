@@ -440,12 +440,5 @@ bool PointTexts::write(std::int64_t index, std::string& scene, std::string& para
   return true;
 }
 
-bool reports_position(const SweepSpec& spec) {
-  for (const SweepAxis& axis : spec.axes) {
-    for (const std::string_view prefix : {"wall", "probes", "quantity"})
-      if (axis.key.starts_with(prefix)) return true;
-  }
-  return reports_position(scene_from_json(spec.base));
-}
 
 }  // namespace sphbim::io

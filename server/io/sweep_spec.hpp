@@ -50,11 +50,6 @@ SweepSpec sweep_from_json(const Json& j, const SweepLimits& limits = {});
 
 std::int64_t point_count(const SweepSpec& spec);
 
-/// Whether the sweep's result tables carry position_x, position_y: its base scene reports
-/// positions (io::reports_position), or an axis varies what decides it (the wall, the probes,
-/// the quantity).
-bool reports_position(const SweepSpec& spec);
-
 /// The points in a fixed order (the last axis varies fastest for a product).
 std::vector<SweepPoint> expand_points(const SweepSpec& spec);
 

@@ -118,7 +118,7 @@ struct CsvLayout {
 };
 
 CsvLayout csv_layout(const std::vector<std::string>& header, SweepRows& sweep) {
-  const auto& results = io::result_columns_with_position();  // position_x, _y are not axes
+  const auto& results = io::result_columns();  // position_x, _y are not axes
   std::unordered_map<std::string, double Row::*> members;
   for (const RowColumn& c : row_columns()) members.emplace(c.name, c.member);
   CsvLayout layout;

@@ -577,12 +577,7 @@ void Api::results(const Request& req, Response& res) {
   stream->next = next;
   stream->columns = {"index", "hash"};
   stream->columns.insert(stream->columns.end(), axes.begin(), axes.end());
-  const auto spec = store_.spec(id);
-  const io::SweepLimits stored{std::numeric_limits<std::int64_t>::max()};  // admitted already
-  const bool positions =
-      spec && io::reports_position(io::sweep_from_json(Json::parse(*spec), stored));
-  for (const auto& c : positions ? io::result_columns_with_position() : io::result_columns())
-    stream->columns.push_back(c);
+  for (const auto& c : io::result_columns()) stream->columns.push_back(c);
   const std::int64_t page_size = options_.stream_page_size;
   res.set_chunked_content_provider(
       csv ? kCsvType : kJsonType,

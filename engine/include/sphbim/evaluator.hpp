@@ -1,9 +1,11 @@
 #pragma once
-// Evaluates scenes. An Evaluator keeps the terms it computed, keyed by exactly what each
-// depends on: the fluid term on the kernel, field, operator, particles and probe; the boundary
-// term on the kernel, field, operator, faces and probe; the continuous references on neither
-// discretisation. A sweep over R/dx x R/dl therefore computes N_dx + N_dl discrete terms, not
-// N_dx * N_dl. An Evaluator is not thread-safe: give each worker thread its own.
+// Evaluates scenes, every wall through the same pipeline. An Evaluator keeps the terms it
+// computed, keyed by exactly what each depends on: the fluid term on the kernel, field,
+// operator, particles and probe; the boundary term on the kernel, field, operator, faces and
+// probe; the continuous references on neither discretisation; all of them on the wall, whose
+// geometry is kept between scenes. A sweep over R/dx x R/dl therefore computes N_dx + N_dl
+// discrete terms, not N_dx * N_dl. An Evaluator is not thread-safe: give each worker thread its
+// own.
 
 #include <cstdint>
 #include <functional>
@@ -39,6 +41,10 @@ struct EvaluatorOptions {
   bool reuse_terms = true;  ///< keep computed terms for later scenes
   Limits limits;
   TimingOptions timing;
+  /// Evaluate a 2D planar wall through the polygon geometry (the plane as one line of faces)
+  /// instead of the plane's own: the same numbers by the general route, for verification and
+  /// for the benchmark's polygon/plane ratio.
+  bool plane_as_polygon = false;
 };
 
 class Evaluator {

@@ -118,4 +118,9 @@ PolygonWallFactor polygon_wall_factor(const PolygonWall& wall, const WendlandC2&
 /// As above; refuses (InvalidScene "kernel.type") a kernel other than Wendland C2 in 2D.
 PolygonWallFactor polygon_wall_factor(const PolygonWall& wall, const Kernel& kernel, const Vec2& x);
 
+/// gamma and grad gamma by the engine's polar quadrature, for any 2D kernel (to 1e-13 of the
+/// kernel's mass; the closed form above is Wendland C2's). x in the fluid or on the wall.
+PolygonWallFactor polygon_wall_factor_by_quadrature(const PolygonWall& wall, const Kernel& kernel,
+                                                    const Vec2& x);
+
 }  // namespace sphbim

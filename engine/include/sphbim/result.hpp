@@ -1,7 +1,10 @@
 #pragma once
-// What an evaluation returns: per probe, gamma, the four terms, the errors and the cost.
-// A gradient is reported as its component along Scene::direction (e_x, the plane's normal into
-// the fluid, by default, as the paper does); a divergence is a scalar.
+// What an evaluation returns: per probe, its position, gamma, the terms, the errors and the
+// cost. The result has the same shape whichever wall produced it: every probe reports its
+// position, every gradient its vectors (Scene::dimension components, the z component 0 in 2D).
+// The scalars are the gradient's component along Gradient::direction (e_x, the plane's normal
+// into the fluid, by default, as the paper does), or the divergence. An optional is empty
+// exactly when the scene's outputs did not need what it holds (OutputSet).
 
 #include <cstdint>
 #include <optional>
@@ -21,22 +24,33 @@ struct ErrorStats {
   int undefined = 0;
 };
 
-/// An error: a single value for one realization, statistics for several. A relative error
-/// whose reference is zero has no value (`value` empty) rather than a NaN.
+/// An error the outputs asked for: a single value for one realization, statistics for several.
+/// A relative error whose reference is zero has no value (`value` empty) rather than a NaN, and
+/// neither has statistics when every realization is undefined.
 struct ErrorValue {
   std::optional<Scalar> value;      ///< set when exactly one realization was evaluated
   std::optional<ErrorStats> stats;  ///< set when several were
 };
 
-/// A term of the gradient: the continuous reference and its discretisation (the mean over
+/// A term of the quantity: the continuous reference and its discretisation (the mean over
 /// realizations with disorder).
 struct Term {
-  Scalar exact = 0;
-  Scalar discrete = 0;
-  bool has_exact = false;
-  bool has_discrete = false;
-  /// Estimated absolute error of `exact` (from the quadrature, 0 for a closed form).
-  Scalar exact_error_estimate = 0;
+  std::optional<Scalar> exact;
+  std::optional<Scalar> discrete;
+  /// Estimated absolute error of `exact` (from the quadrature, 0 for a closed form); set with it.
+  std::optional<Scalar> exact_error_estimate;
+};
+
+/// A term of a gradient as a vector.
+struct VectorTerm {
+  std::optional<Vec3> exact;
+  std::optional<Vec3> discrete;
+};
+
+/// The vectors behind the reported component of a gradient.
+struct GradientVectors {
+  VectorTerm fluid, boundary;
+  Vec3 exact_gradient = Vec3::Zero();
 };
 
 struct Cost {
@@ -52,30 +66,23 @@ struct Cost {
   bool boundary_reused = false;
 };
 
-/// The vectors behind the reported component of a gradient (general 2D scenes).
-struct GradientVectors {
-  Vec2 fluid_exact = Vec2::Zero(), fluid_discrete = Vec2::Zero();
-  Vec2 boundary_exact = Vec2::Zero(), boundary_discrete = Vec2::Zero();
-  Vec2 exact_gradient = Vec2::Zero();
-};
-
 struct ProbeResult {
-  /// Distance from the probe to the wall over R (for a plane probe, the d/R it was given).
+  /// Distance from the probe to the wall over R (for a probe on the plane's normal line, the
+  /// d/R it was given).
   Scalar d_over_R = 0;
-  /// The probe in the scene frame: (d, 0) for a probe on the plane's normal line.
-  Vec2 position = Vec2::Zero();
+  /// The probe in the scene frame: (d, 0, 0) for a probe on the plane's normal line.
+  Vec3 position = Vec3::Zero();
   Scalar gamma = 0;
-  Term fluid;                 ///< <grad phi>^Omega . e_x  and its particle sum
-  Term boundary;              ///< <grad phi>^dOmega . e_x and its face sum
-  Scalar exact_gradient = 0;  ///< grad phi . e_x at the probe
-  ErrorValue E_dx;            ///< |eps_dx . n / <grad phi>^Omega . n|          (eq. 11)
-  ErrorValue E_dl;            ///< |eps_dl . n / <grad phi>^dOmega . n|         (eq. 12)
-  ErrorValue E_discr;         ///< (<grad phi> - <grad phi>^{dx,dl}) . n, signed (eq. 13)
-  ErrorValue E_smooth;        ///< (grad phi - <grad phi>) . n, signed            (eq. 4)
-  Cost cost;
-  /// Set for a gradient evaluated by the general 2D path (polygon walls, point probes, a
-  /// direction other than e_x): the terms as vectors; the scalars above are their components.
+  Term fluid;                 ///< <grad phi>^Omega . n  and its particle sum
+  Term boundary;              ///< <grad phi>^dOmega . n and its face sum
+  Scalar exact_gradient = 0;  ///< grad phi . n at the probe
+  /// Every gradient's terms as vectors; empty for a divergence.
   std::optional<GradientVectors> vectors;
+  std::optional<ErrorValue> E_dx;      ///< |eps_dx . n / <grad phi>^Omega . n|     (eq. 11)
+  std::optional<ErrorValue> E_dl;      ///< |eps_dl . n / <grad phi>^dOmega . n|    (eq. 12)
+  std::optional<ErrorValue> E_discr;   ///< (<grad phi> - <grad phi>^{dx,dl}) . n   (eq. 13)
+  std::optional<ErrorValue> E_smooth;  ///< (grad phi - <grad phi>) . n, signed       (eq. 4)
+  Cost cost;
 };
 
 struct SceneResult {

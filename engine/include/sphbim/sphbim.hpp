@@ -2,11 +2,10 @@
 // The engine's public interface in one include.
 #include "sphbim/evaluator.hpp"
 #include "sphbim/field.hpp"
+#include "sphbim/polygon_wall.hpp"
 #include "sphbim/kernel.hpp"
-#include "sphbim/quadrature.hpp"
 #include "sphbim/result.hpp"
 #include "sphbim/scene.hpp"
-#include "sphbim/stability.hpp"
 #include "sphbim/table1.hpp"
 #include "sphbim/types.hpp"
 #include "sphbim/wall.hpp"

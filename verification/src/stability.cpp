@@ -7,11 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "discrete_sums.hpp"
-#include "general_wall.hpp"
-#include "scene_geometry.hpp"
+#include "numerics/quadrature.hpp"
 #include "sphbim/evaluator.hpp"
-#include "sphbim/quadrature.hpp"
 #include "sphbim/wall.hpp"
 
 namespace sphbim {
@@ -47,7 +44,7 @@ Scene scene_in(int dimension, OutputSet outputs = {}) {
 }
 
 ProbeResult probe(Scene scene, Scalar d_over_R) {
-  scene.probes_d_over_R = {d_over_R};
+  scene.probes = NormalProbes{{d_over_R}};
   return evaluate(scene).probes.at(0);
 }
 
@@ -97,8 +94,8 @@ struct SmoothCheck {
   Scalar difference = 0, bound = 0;
 };
 SmoothCheck smoothed_check(const ProbeResult& p, Scalar expected, Scalar rel_tol) {
-  const Scalar got = (p.fluid.exact + p.boundary.exact) * p.gamma;
-  const Scalar estimates = (p.fluid.exact_error_estimate + p.boundary.exact_error_estimate) * p.gamma;
+  const Scalar got = (p.fluid.exact.value() + p.boundary.exact.value()) * p.gamma;
+  const Scalar estimates = (p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value()) * p.gamma;
   return {std::abs(got - expected), rel_tol * std::abs(expected) + estimates};
 }
 
@@ -114,8 +111,9 @@ Scalar observed_order(const std::vector<Scalar>& ratios, const std::vector<Scala
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-Scalar value_of(const ErrorValue& e) {
-  return e.value ? *e.value : std::nan("");
+/// The error's single value, NaN where it has none (not asked for, or undefined).
+Scalar value_of(const std::optional<ErrorValue>& e) {
+  return e && e->value ? *e->value : std::nan("");
 }
 
 void set_R_over_dx(Scene& s, Scalar ratio) {
@@ -125,20 +123,22 @@ void set_R_over_dl(Scene& s, Scalar ratio) {
   s.faces.R_over_dl = ratio;
 }
 
-/// The probe at the wall once per ratio, `refine` (set_R_over_dx or set_R_over_dl) applying it.
+/// The probe at the wall once per ratio, `refine` (set_R_over_dx or set_R_over_dl) applying it
+/// (the scene's own first probe when it gives points: a polygon wall's probe.)
 std::vector<ProbeResult> refined_at_wall(Scene s, const std::vector<Scalar>& ratios,
                                          void (*refine)(Scene&, Scalar)) {
   std::vector<ProbeResult> results;
   for (const Scalar ratio : ratios) {
     refine(s, ratio);
-    results.push_back(probe(s, 0.0));
+    results.push_back(std::holds_alternative<PointProbes>(s.probes) ? evaluate(s).probes.at(0)
+                                                                    : probe(s, 0.0));
   }
   return results;
 }
 
 /// One error of every result, NaN where it has no value.
 std::vector<Scalar> errors_of(const std::vector<ProbeResult>& results,
-                              ErrorValue ProbeResult::*error) {
+                              std::optional<ErrorValue> ProbeResult::*error) {
   std::vector<Scalar> e;
   for (const ProbeResult& p : results) e.push_back(value_of(p.*error));
   return e;
@@ -153,7 +153,7 @@ std::string list(const std::vector<Scalar>& xs, int digits) {
 
 Scene exponential_layer(Scalar lambda_over_R, int dimension) {
   Scene s = scene_in(dimension);
-  s.field = ExponentialField{1.0, Vec3Param(-1.0 / lambda_over_R, 0.0, 0.0)};
+  s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-1.0 / lambda_over_R, 0.0, 0.0)}};
   return s;
 }
 
@@ -167,7 +167,7 @@ StabilityOutcome exp_layer(Scalar lambda, Scalar d, int dimension) {
   const SmoothCheck c = smoothed_check(p, T, 1e-10);
   // The boundary term alone is closed form: phi = 1 on the wall, B gamma = -S(d).
   const Scalar B = -wall_integral_c2(d, 1.0, dimension);
-  const Scalar b_diff = rel(p.boundary.exact * p.gamma, B);
+  const Scalar b_diff = rel(p.boundary.exact.value() * p.gamma, B);
   // E_smooth from its own reference, against the same closed form.
   const Scalar smooth = p.exact_gradient - T / p.gamma;
   const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
@@ -179,7 +179,7 @@ StabilityOutcome exp_layer(Scalar lambda, Scalar d, int dimension) {
 
 StabilityOutcome sine_x(Scalar kR, Scalar d) {
   Scene s;
-  s.field = SineField{1.0, Vec3Param(kR, 0.0, 0.0), 0.0};
+  s.quantity = Gradient{SineField{1.0, Vec3Param(kR, 0.0, 0.0), 0.0}};
   s.outputs = OutputSet{true, false, false, false, true};
   const ProbeResult p = probe(s, d);
   auto dphi = [&](Scalar x) { return kR * std::cos(kR * x); };
@@ -195,7 +195,7 @@ StabilityOutcome sine_x(Scalar kR, Scalar d) {
 
 StabilityOutcome cosine_y(Scalar kR) {
   Scene s;
-  s.field = SineField{1.0, Vec3Param(0.0, kR, 0.0), 0.5 * kPi};
+  s.quantity = Gradient{SineField{1.0, Vec3Param(0.0, kR, 0.0), 0.5 * kPi}};
   s.outputs = OutputSet{true, false, false, false, true};
   const ProbeResult p = probe(s, 0.0);
   // B gamma = -int_{-R}^{R} cos(k t) W(|t|) dt, one panel per radian of phase.
@@ -207,11 +207,11 @@ StabilityOutcome cosine_y(Scalar kR) {
   const auto res = integrate_adaptive_panels(
       [&](Scalar t) { return std::cos(kR * t) * w.W(t); }, breaks, 1e-15, 0.0, 20000);
   const Scalar B = -2.0 * res.value;
-  const Scalar b_diff = std::abs(p.boundary.exact * p.gamma - B);
-  const Scalar b_bound = 1e-10 * std::abs(B) + p.boundary.exact_error_estimate * p.gamma;
+  const Scalar b_diff = std::abs(p.boundary.exact.value() * p.gamma - B);
+  const Scalar b_bound = 1e-10 * std::abs(B) + p.boundary.exact_error_estimate.value() * p.gamma;
   // d phi/dx = 0: the smoothed gradient is exactly 0, so F = -B.
-  const Scalar f_diff = std::abs(p.fluid.exact + p.boundary.exact);
-  const Scalar f_bound = 1e-10 * std::abs(B) + p.fluid.exact_error_estimate + p.boundary.exact_error_estimate;
+  const Scalar f_diff = std::abs(p.fluid.exact.value() + p.boundary.exact.value());
+  const Scalar f_bound = 1e-10 * std::abs(B) + p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value();
   const Scalar smooth = std::abs(value_of(p.E_smooth));
   return {b_diff <= b_bound && f_diff <= f_bound && smooth <= 1e-15,
           "B gamma = " + sci(B, 6) + ", rel diff " + sci(b_diff / std::abs(B), 1) + " (bound " +
@@ -246,10 +246,10 @@ StabilityOutcome one_particle_per_support(int dimension) {
   const Scalar alpha_pi = dimension == 2 ? 7.0 : 10.5;
   const Scalar G = -20.0 * alpha_pi / kPi * std::pow(0.5, 3);
   const Scalar expected = 1.5 * G * -0.5 / p.gamma;
-  const Scalar diff = rel(p.fluid.discrete, expected);
+  const Scalar diff = rel(p.fluid.discrete.value(), expected);
   return {p.cost.particles == 1 && diff <= 1e-14,
           std::to_string(p.cost.particles) + " particle, fluid sum " +
-              general(p.fluid.discrete, 15) + ", rel diff " + sci(diff, 1) + ", E_dx " +
+              general(p.fluid.discrete.value(), 15) + ", rel diff " + sci(diff, 1) + ", E_dx " +
               general(value_of(p.E_dx), 4)};
 }
 
@@ -268,7 +268,7 @@ StabilityOutcome fine_lattice_order() {
 /// One error at the wall over refinements: the fitted order and the local order of every
 /// refinement within [low, high].
 StabilityOutcome order_in_band(Scene s, const std::vector<Scalar>& ratios,
-                               void (*refine)(Scene&, Scalar), ErrorValue ProbeResult::*error,
+                               void (*refine)(Scene&, Scalar), std::optional<ErrorValue> ProbeResult::*error,
                                Scalar low, Scalar high) {
   const auto e = errors_of(refined_at_wall(std::move(s), ratios, refine), error);
   const Scalar order = observed_order(ratios, e);
@@ -310,11 +310,11 @@ StabilityOutcome strong_disorder() {
   s.particles.disorder.sigma = 0.5;
   s.particles.disorder.relative_to = SigmaRelativeTo::dx;
   s.particles.disorder.realizations = 32;
-  s.probes_d_over_R = {0.0, 0.5, 1.0};
+  s.probes = NormalProbes{{0.0, 0.5, 1.0}};
   bool ok = true;
   std::string observed;
   for (const ProbeResult& p : evaluate(s).probes) {
-    const auto& st = p.E_dx.stats;
+    const auto& st = p.E_dx->stats;
     ok = ok && st && st->count == 32 && st->undefined == 0 && std::isfinite(st->rms) &&
          st->rms < 1.0 && std::isfinite(st->standard_error);
     if (st)
@@ -330,9 +330,9 @@ StabilityOutcome strong_disorder() {
 StabilityOutcome near_wall(int dimension) {
   const Scene s = scene_in(dimension);
   const ProbeResult a = probe(s, 0.0), b = probe(s, 1e-14);
-  const Scalar worst = std::max({rel(b.fluid.exact, a.fluid.exact), rel(b.fluid.discrete, a.fluid.discrete),
-                                 rel(b.boundary.exact, a.boundary.exact),
-                                 rel(b.boundary.discrete, a.boundary.discrete)});
+  const Scalar worst = std::max({rel(b.fluid.exact.value(), a.fluid.exact.value()), rel(b.fluid.discrete.value(), a.fluid.discrete.value()),
+                                 rel(b.boundary.exact.value(), a.boundary.exact.value()),
+                                 rel(b.boundary.discrete.value(), a.boundary.discrete.value())});
   return {worst <= 1e-12,
           "terms at d/R = 1e-14 differ from d/R = 0 by " + sci(worst, 1) + " relative"};
 }
@@ -341,9 +341,9 @@ StabilityOutcome near_wall(int dimension) {
 bool all_finite(const ProbeResult& p) {
   bool ok = std::isfinite(p.gamma) && std::isfinite(p.exact_gradient);
   for (const Term* t : {&p.fluid, &p.boundary})
-    ok = ok && std::isfinite(t->exact) && std::isfinite(t->discrete);
-  for (const ErrorValue* e : {&p.E_dx, &p.E_dl, &p.E_discr, &p.E_smooth})
-    ok = ok && (!e->value || std::isfinite(*e->value));
+    ok = ok && std::isfinite(t->exact.value()) && std::isfinite(t->discrete.value());
+  for (const std::optional<ErrorValue>* e : {&p.E_dx, &p.E_dl, &p.E_discr, &p.E_smooth})
+    ok = ok && (!*e || !(*e)->value || std::isfinite(*(*e)->value));
   return ok;
 }
 
@@ -359,13 +359,13 @@ StabilityOutcome edge_of_support(int dimension) {
   const Scalar asymptote =
       dimension == 2 ? dl / (L * 256.0 / 315.0) - 1.0 : dl * dl / (kPi * L * L / 5.0) - 1.0;
   const Scalar E = value_of(p.E_dl);
-  const Scalar fluid = rel(p.fluid.exact, q.fluid.exact);
+  const Scalar fluid = rel(p.fluid.exact.value(), q.fluid.exact.value());
   const Scalar gamma_gap = std::max(std::abs(1.0 - p.gamma), std::abs(1.0 - q.gamma));
-  return {rel(E, asymptote) <= 1e-6 && p.boundary.exact < 0.0 && fluid <= 1e-12 && !q.E_dl.value &&
+  return {rel(E, asymptote) <= 1e-6 && p.boundary.exact.value() < 0.0 && fluid <= 1e-12 && !q.E_dl->value &&
               gamma_gap <= 1e-12 && all_finite(p) && all_finite(q),
-          "B " + sci(p.boundary.exact, 3) + ", E_dl " + general(E, 10) + " (asymptote " +
+          "B " + sci(p.boundary.exact.value(), 3) + ", E_dl " + general(E, 10) + " (asymptote " +
               general(asymptote, 10) + "); fluid term within " + sci(fluid, 1) +
-              " of d = R; E_dl at d = R: " + (q.E_dl.value ? "a number" : "null") +
+              " of d = R; E_dl at d = R: " + (q.E_dl->value ? "a number" : "null") +
               "; |1 - gamma| " + sci(gamma_gap, 1)};
 }
 
@@ -375,11 +375,11 @@ StabilityOutcome undefined_relative_errors(int dimension) {
   const ProbeResult p = probe(s, 0.0);
   const Scene t = scene_in(dimension);
   const ProbeResult q = probe(t, 1.0);  // the boundary term vanishes at d = R
-  const bool ok = !p.E_dl.value && !q.E_dl.value && p.E_dx.value && q.E_dx.value &&
-                  p.boundary.exact == 0.0 && q.boundary.exact == 0.0;
+  const bool ok = !p.E_dl->value && !q.E_dl->value && p.E_dx->value && q.E_dx->value &&
+                  p.boundary.exact.value() == 0.0 && q.boundary.exact.value() == 0.0;
   return {ok, std::string("difference form at the wall: E_dl ") +
-                  (p.E_dl.value ? "a number" : "null") + "; plain form at d = R: E_dl " +
-                  (q.E_dl.value ? "a number" : "null")};
+                  (p.E_dl->value ? "a number" : "null") + "; plain form at d = R: E_dl " +
+                  (q.E_dl->value ? "a number" : "null")};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -390,7 +390,7 @@ StabilityOutcome scaled(int dimension, Scalar R) {
   const Scene base = scene_in(dimension);
   Scene s = base;
   s.kernel.R = R;
-  s.field = AffineField{1.0, Vec3Param(1.0 / R, 0.0, 0.0)};
+  s.quantity = Gradient{AffineField{1.0, Vec3Param(1.0 / R, 0.0, 0.0)}};
   // A relative error is compared to 1e-10 of itself plus 1e-14: E_dl = 6e-6 at d = 0.5 is
   // itself only known to the references' 1e-15 relative accuracy divided by 6e-6.
   Scalar relative = 0, discr = 0, smooth = 0;
@@ -411,14 +411,14 @@ StabilityOutcome scaled(int dimension, Scalar R) {
 StabilityOutcome translated(int dimension) {
   Scene base = scene_in(dimension), s = base;
   s.origin_along_wall = 1e8;
-  base.probes_d_over_R = s.probes_d_over_R = {0.0, 0.5, 1.0};
+  base.probes = s.probes = NormalProbes{{0.0, 0.5, 1.0}};
   const SceneResult a = evaluate(base), b = evaluate(s);
   bool same = true;
   for (std::size_t i = 0; i < a.probes.size(); ++i) {
     const ProbeResult &p = a.probes[i], &q = b.probes[i];
     // Bitwise: no coordinate of size 1e8 is ever formed.
-    same = same && p.fluid.exact == q.fluid.exact && p.fluid.discrete == q.fluid.discrete &&
-           p.boundary.exact == q.boundary.exact && p.boundary.discrete == q.boundary.discrete;
+    same = same && p.fluid.exact.value() == q.fluid.exact.value() && p.fluid.discrete.value() == q.fluid.discrete.value() &&
+           p.boundary.exact.value() == q.boundary.exact.value() && p.boundary.discrete.value() == q.boundary.discrete.value();
   }
   return {same, same ? "every term identical to the untranslated scene" : "terms differ"};
 }
@@ -453,23 +453,23 @@ class ExactSum {
 StabilityOutcome long_sum(Scalar R_over_dx, Scalar c, Scalar d) {
   Scene s;
   s.particles.R_over_dx = R_over_dx;
-  s.field = AffineField{c, Vec3Param(1.0, 0.0, 0.0)};
-  const auto lattice = detail::lattice_of(s);
-  const Kernel kernel = detail::kernel_of(s);
+  s.quantity = Gradient{AffineField{c, Vec3Param(1.0, 0.0, 0.0)}};
+  s.outputs = OutputSet{true, false, false, false, false};
+  const ProbeResult p = probe(s, d);
+  const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
   const auto& w = std::get<WendlandC2>(kernel);
-  const Scalar R = 1.0, dx = lattice.dx;
-  const detail::DiscreteSample engine =
-      detail::fluid_sum_ordered(kernel, s.field, s.op, lattice, d);
+  const Scalar R = 1.0, dx = R / R_over_dx, ox = s.particles.offset.x();
+  // The engine's sum before the division by gamma (1 at d = R).
+  const Scalar engine = p.fluid.discrete.value() * p.gamma;
   ExactSum exact;
   Scalar naive = 0;
   std::int64_t n = 0;
-  for (std::int64_t i = 0; lattice.x(i) < d + R; ++i) {
-    const Scalar x = lattice.x(i), rx = d - x;
+  for (std::int64_t i = 0; (static_cast<Scalar>(i) + ox) * dx < d + R; ++i) {
+    const Scalar x = (static_cast<Scalar>(i) + ox) * dx, rx = d - x;
     if (x <= 0.0 || std::abs(rx) >= R) continue;
-    std::int64_t k0 = 0, k1 = -1;
-    lattice.row_range(std::sqrt((R - rx) * (R + rx)), k0, k1);
-    for (std::int64_t k = k0; k <= k1; ++k) {
-      const Scalar y = lattice.y(k), r = std::sqrt(rx * rx + y * y);
+    const auto k1 = static_cast<std::int64_t>(std::floor(std::sqrt((R - rx) * (R + rx)) / dx));
+    for (std::int64_t k = -k1; k <= k1; ++k) {
+      const Scalar y = static_cast<Scalar>(k) * dx, r = std::sqrt(rx * rx + y * y);
       if (r >= R) continue;
       const Scalar term = (c + x) * w.grad_factor(r) * rx * dx * dx;
       exact.add(term);
@@ -478,7 +478,7 @@ StabilityOutcome long_sum(Scalar R_over_dx, Scalar c, Scalar d) {
     }
   }
   const Scalar ref = exact.value();
-  const Scalar e_engine = rel(engine.value, ref), e_naive = rel(naive, ref);
+  const Scalar e_engine = rel(engine, ref), e_naive = rel(naive, ref);
   return {n >= 1'000'000 && e_engine <= 1e-13 && e_naive > 1e-13,
           std::to_string(n) + " terms: compensated sum within " + sci(e_engine, 1) +
               " of the exact sum, a naive loop " + sci(e_naive, 1)};
@@ -555,7 +555,7 @@ void add_3d_cases(Add& add) {
         Scene tiny = ordered;
         tiny.particles.disorder = {1e-9, SigmaRelativeTo::dx, 1, 4};
         const ProbeResult a = probe(ordered, 0.0), b = probe(tiny, 0.0);
-        const Scalar diff = std::abs(b.fluid.discrete - a.fluid.discrete) / std::abs(a.fluid.exact);
+        const Scalar diff = std::abs(b.fluid.discrete.value() - a.fluid.discrete.value()) / std::abs(a.fluid.exact.value());
         return StabilityOutcome{diff <= 1e-7, "fluid terms differ by " + sci(diff, 1) +
                                                   " of the term, over " +
                                                   std::to_string(b.cost.realizations) +
@@ -581,10 +581,11 @@ void add_3d_cases(Add& add) {
 Scene wall_scene(std::vector<Vec2> vertices, std::vector<Vec2> probes, bool closed = false,
                  FluidSide fluid = FluidSide::inside) {
   Scene s;
-  s.wall = WallType::polygon;
-  s.polygon = {std::move(vertices), closed, fluid};
-  s.probe_points = std::move(probes);
-  s.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+  s.wall = PolygonSpec{std::move(vertices), closed, fluid};
+  std::vector<Vec3> points;
+  for (const Vec2& p : probes) points.emplace_back(p.x(), p.y(), 0.0);
+  s.probes = PointProbes{points};
+  s.quantity = Gradient{QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()}};
   s.particles.R_over_dx = 16;
   s.faces.R_over_dl = 8;
   return s;
@@ -602,9 +603,9 @@ StabilityOutcome wedge_tip_continuity() {
   const Scene s =
       wall_scene(wedge_of(10), {Vec2(0, 0), Vec2(1e-14 * std::cos(half), 1e-14 * std::sin(half))});
   const auto p = evaluate(s).probes;
-  const Scalar scale = std::abs(p[0].fluid.exact) + std::abs(p[0].boundary.exact);
-  const Scalar worst = std::max({std::abs(p[1].fluid.exact - p[0].fluid.exact),
-                                 std::abs(p[1].boundary.exact - p[0].boundary.exact),
+  const Scalar scale = std::abs(p[0].fluid.exact.value()) + std::abs(p[0].boundary.exact.value());
+  const Scalar worst = std::max({std::abs(p[1].fluid.exact.value() - p[0].fluid.exact.value()),
+                                 std::abs(p[1].boundary.exact.value() - p[0].boundary.exact.value()),
                                  std::abs(p[1].gamma - p[0].gamma)}) / scale;
   return {worst <= 1e-10, "terms 1e-14 R inside the tip differ from the tip's by " +
                               sci(worst, 1) + " of |F| + |B| (gamma " + fixed(p[0].gamma, 6) +
@@ -621,10 +622,9 @@ StabilityOutcome vertex_of_polygon_of_diameter_R() {
   const Vec2 x(0.5, 0);
   const Scalar closed = polygon_wall_factor(wall, WendlandC2(1.0, 2), x).gamma;
   // The polar quadrature of the general path, independent of the closed form.
-  std::vector<detail::PieceInSupport> near;
-  detail::pieces_in_support(wall, x, 1.0, near);
   const Scalar quadrature =
-      detail::gamma_by_quadrature(make_kernel(KernelType::wendland_c2, 1.0, 2), wall, near, x);
+      polygon_wall_factor_by_quadrature(wall, make_kernel(KernelType::wendland_c2, 1.0, 2), x)
+          .gamma;
   return {std::abs(closed - quadrature) <= 1e-11,
           "gamma " + general(closed, 15) + " closed form, " + general(quadrature, 15) +
               " polar quadrature"};
@@ -632,12 +632,12 @@ StabilityOutcome vertex_of_polygon_of_diameter_R() {
 
 StabilityOutcome corner_integration_by_parts(const Field& field) {
   Scene s = wall_scene(kQuadrant, {Vec2(0.25, 0.25), Vec2(0, 0)});
-  s.field = field;
+  s.quantity = Gradient{field};
   Scalar worst = 0;
   for (const ProbeResult& p : evaluate(s).probes) {
     const Scalar smoothed = p.exact_gradient - value_of(p.E_smooth);
-    worst = std::max(worst, std::abs(p.fluid.exact + p.boundary.exact - smoothed) /
-                                (std::abs(p.fluid.exact) + std::abs(p.boundary.exact)));
+    worst = std::max(worst, std::abs(p.fluid.exact.value() + p.boundary.exact.value() - smoothed) /
+                                (std::abs(p.fluid.exact.value()) + std::abs(p.boundary.exact.value())));
   }
   return {worst <= 1e-10, "|F + B - smoothed| " + sci(worst, 1) + " of |F| + |B|"};
 }
@@ -768,12 +768,12 @@ std::vector<StabilityCase> make_catalogue() {
       [] { return long_sum(1024, 100.0, 1.0); });
   add("exp_overflow_refused", "refusal", K::refusal,
       "phi = exp(1000 x): InvalidScene \"field\" (|phi| would overflow)", [] {
-        return refused([](Scene& s) { s.field = ExponentialField{1.0, Vec3Param(1e3, 0, 0)}; },
+        return refused([](Scene& s) { s.quantity = Gradient{ExponentialField{1.0, Vec3Param(1e3, 0, 0)}}; },
                        "field");
       });
   add("sine_kR_1e4_refused", "refusal", K::refusal,
       "phi = sin(kx), kR = 1e4: InvalidScene \"field.k\" (too many oscillations to resolve)", [] {
-        return refused([](Scene& s) { s.field = SineField{1.0, Vec3Param(1e4, 0, 0), 0}; },
+        return refused([](Scene& s) { s.quantity = Gradient{SineField{1.0, Vec3Param(1e4, 0, 0), 0}}; },
                        "field.k");
       });
   add("R_over_dx_1e5_refused", "refusal", K::refusal,
@@ -782,7 +782,7 @@ std::vector<StabilityCase> make_catalogue() {
       });
   add("probe_beyond_support_refused", "refusal", K::refusal,
       "d/R = 1 + 1e-14: InvalidScene \"probes.d_over_R\"", [] {
-        return refused([](Scene& s) { s.probes_d_over_R = {1.0 + 1e-14}; }, "probes.d_over_R");
+        return refused([](Scene& s) { s.probes = NormalProbes{{1.0 + 1e-14}}; }, "probes.d_over_R");
       });
   add("sigma_above_R_refused", "refusal", K::refusal,
       "sigma = 1.5 R: InvalidScene \"particles.disorder.sigma\"", [] {
@@ -790,7 +790,7 @@ std::vector<StabilityCase> make_catalogue() {
                        "particles.disorder.sigma");
       });
   add("nan_field_refused", "refusal", K::refusal, "field.c = NaN: InvalidScene \"field.c\"", [] {
-    return refused([](Scene& s) { s.field = AffineField{std::nan(""), Vec3Param(1, 0, 0)}; },
+    return refused([](Scene& s) { s.quantity = Gradient{AffineField{std::nan(""), Vec3Param(1, 0, 0)}}; },
                    "field.c");
   });
   add_3d_cases(add);

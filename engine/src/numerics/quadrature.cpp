@@ -1,4 +1,4 @@
-#include "sphbim/quadrature.hpp"
+#include "numerics/quadrature.hpp"
 
 namespace sphbim {
 

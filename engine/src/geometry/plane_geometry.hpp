@@ -1,0 +1,33 @@
+#pragma once
+// The plane x = 0 with the fluid in x > 0, in 2D and 3D: the simplest geometry of the pipeline.
+// A lattice line in the fluid is wholly fluid, the faces are the paper's (2D: centres at
+// (0, (k + offset) w); 3D: squares of side w centred at (0, (k + offset) w, (m + offset) w)), gamma
+// is in closed form, and the section about a probe is the wall line of the plane through the
+// probe's normal (in 3D the meridian half plane, axial).
+
+#include "geometry/wall_geometry.hpp"
+
+namespace sphbim::detail {
+
+class PlaneGeometry final : public WallGeometry {
+ public:
+  explicit PlaneGeometry(int dimension) : dimension_(dimension) {}
+
+  void site_runs(const Lattice& lattice, const std::vector<Ball>& balls,
+                 std::vector<SiteRun>& runs) const override;
+  void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const override;
+  Scalar face_points_bound(const FaceLayout& faces) const override;
+  WallFactorAt wall_factor(const Kernel& unit_kernel, const Vec3& x) const override;
+  void section(const Vec3& x, Section& out) const override;
+  bool contains(const Vec3& p) const override { return p.x() > 0.0; }
+  Scalar signed_distance(const Vec3& p) const override { return p.x(); }
+  bool is_half_space() const override { return true; }
+  Scalar max_linear_in_ball(const Vec3& x, const Vec3& k, Scalar radius) const override;
+
+ private:
+  int dimension_;
+  mutable std::vector<std::int64_t> wanted_, allowed_;
+  mutable std::vector<FacePoint> chunk_;
+};
+
+}  // namespace sphbim::detail

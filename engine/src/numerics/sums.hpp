@@ -1,0 +1,40 @@
+#pragma once
+// The discrete terms of the SPH-BIM gradient, in units of R, before division by gamma:
+//   fluid:    sum_j c(phi_j, phi_i) grad_i W_ij h^n          (grad_i W_ij = W'(r)/r (x_i - x_j))
+//   boundary: sum_s c(phi_s, phi_i) W_is n_s w_s             (n_s out of the fluid)
+// with c the operator's combination and n the dimension. Vectors of `dimension` components.
+// The fluid sum has one loop for every wall and for ordered and disordered particles alike
+// (sum_line in sums.cpp): a run of the lattice or a stretch of a disordered cloud, summed in SIMD lanes,
+// the runs with Neumaier compensation.
+
+#include <cstdint>
+#include <vector>
+
+#include "geometry/wall_geometry.hpp"
+#include "numerics/disorder.hpp"
+#include "sphbim/field.hpp"
+#include "sphbim/kernel.hpp"
+#include "sphbim/scene.hpp"
+
+namespace sphbim::detail {
+
+struct VectorSample {
+  Vec3 value = Vec3::Zero();
+  std::int64_t points = 0;  ///< particles or face points inside the support
+};
+
+/// The ordered lattice: the runs of the sites strictly inside the fluid and the support of x.
+VectorSample fluid_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
+                       const Lattice& lattice, const std::vector<SiteRun>& runs, const Vec3& x);
+
+/// A disordered realization: the cloud's particles from the sites within `reach` of x, with
+/// field number `c` of the cloud (unit_field).
+VectorSample fluid_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
+                       const Lattice& lattice, const ParticleCloud& cloud, std::size_t c,
+                       const Vec3& x, Scalar reach);
+
+/// The face points strictly inside the support of x, as the geometry gives them.
+VectorSample boundary_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
+                          const WallGeometry& geometry, const FaceLayout& faces, const Vec3& x);
+
+}  // namespace sphbim::detail
