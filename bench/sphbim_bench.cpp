@@ -154,35 +154,44 @@ Outcome bench_highres(int reps, const std::optional<Json>& ref) {
   return o;
 }
 
-/// The map through the general 2D path, timed side by side with the planar path in this run:
-/// the plane with its probe given as a point (the same numbers by the other path) and the
-/// corner of a fluid quadrant. No NumPy counterpart.
+/// The map through the polygon geometry, timed side by side with the plane geometry in this
+/// run, the two interleaved repetition by repetition so that both see the same load: the plane
+/// as a polygon (the same numbers through the general geometry) and the corner of a fluid
+/// quadrant. No NumPy counterpart.
 Outcome bench_corner(int reps) {
   using sphbim::bench::MapWall;
-  sphbim::bench::MapResult planar, plane_general, corner;
-  const Scalar t_planar = median_seconds(reps, [&] { planar = sphbim::bench::run_map(); });
-  const Scalar t_general = median_seconds(
-      reps, [&] { plane_general = sphbim::bench::run_map_general(MapWall::plane_as_point); });
-  const Scalar t_corner =
-      median_seconds(reps, [&] { corner = sphbim::bench::run_map_general(MapWall::corner); });
-  Outcome o{"corner", t_corner, {}, true, "", {}};
-  // E_discr cancels F + B of size |F|: the paths' references agree to ~1e-10 of |F|.
-  const Scalar diff = std::abs(plane_general.checksum - planar.checksum) /
-                      (planar.points * std::abs(planar.F));
-  o.agree = diff <= 1e-9 && plane_general.points == planar.points;
+  sphbim::bench::MapResult plane, plane_polygon, corner;
+  std::vector<Scalar> t_plane, t_polygon, t_corner;
+  for (int r = 0; r < reps; ++r) {
+    t_plane.push_back(median_seconds(1, [&] { plane = sphbim::bench::run_map(); }));
+    t_polygon.push_back(median_seconds(
+        1, [&] { plane_polygon = sphbim::bench::run_map_polygon(MapWall::plane_as_polygon); }));
+    t_corner.push_back(
+        median_seconds(1, [&] { corner = sphbim::bench::run_map_polygon(MapWall::corner); }));
+  }
+  auto median = [](std::vector<Scalar> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const Scalar plane_s = median(t_plane), polygon_s = median(t_polygon);
+  Outcome o{"corner", median(t_corner), {}, true, "", {}};
+  // The two geometries give the same sums; their references agree to ~1e-10 of |F|.
+  const Scalar diff =
+      std::abs(plane_polygon.checksum - plane.checksum) / (plane.points * std::abs(plane.F));
+  o.agree = diff <= 1e-9 && plane_polygon.points == plane.points;
   o.ours = {{"points", corner.points},
             {"checksum", corner.checksum},
             {"fluid_terms_computed", corner.fluid_terms},
             {"boundary_terms_computed", corner.boundary_terms},
-            {"planar_map_seconds", t_planar},
-            {"plane_on_general_path_seconds", t_general},
-            {"general_over_planar", t_general / t_planar}};
+            {"plane_map_seconds", plane_s},
+            {"plane_map_through_polygon_seconds", polygon_s},
+            {"polygon_over_plane", polygon_s / plane_s}};
   char text[256];
   std::snprintf(text, sizeof text,
                 "7371-point map at a 90-degree corner, the probe at the corner; the plane's map "
-                "on the general path %.2fx the planar path's time (%.2f vs %.2f ms), same "
-                "E_discr sum to %.1e of |F| (limit 1e-9)",
-                t_general / t_planar, 1e3 * t_general, 1e3 * t_planar, diff);
+                "through the polygon geometry %.2fx the plane geometry's time (%.2f vs %.2f ms), "
+                "same E_discr sum to %.1e of |F| (limit 1e-9)",
+                polygon_s / plane_s, 1e3 * polygon_s, 1e3 * plane_s, diff);
   o.agreement = text;
   return o;
 }

@@ -11,9 +11,9 @@ Scalar linspace(Scalar a, Scalar b, int n, int i) {
   return a + (b - a) * i / (n - 1);
 }
 
-MapResult map_of(Scene scene) {
+MapResult map_of(Scene scene, EvaluatorOptions options = {}) {
   // One evaluator for the whole map, as a sweep uses it: 81 fluid and 91 boundary sums.
-  Evaluator evaluator;
+  Evaluator evaluator(options);
   MapResult out;
   scene.outputs = OutputSet{false, false, false, true, false};
   for (int a = 0; a < 81; ++a) {
@@ -21,9 +21,9 @@ MapResult map_of(Scene scene) {
       scene.particles.R_over_dx = linspace(2.0, 10.0, 81, a);
       scene.faces.R_over_dl = linspace(1.0, 10.0, 91, b);
       const ProbeResult p = evaluator.evaluate(scene).probes.front();
-      out.checksum += std::abs(*p.E_discr.value);
-      out.F = p.fluid.exact;
-      out.B = p.boundary.exact;
+      out.checksum += std::abs(*p.E_discr->value);
+      out.F = *p.fluid.exact;
+      out.B = *p.boundary.exact;
       ++out.points;
     }
   }
@@ -38,13 +38,15 @@ MapResult run_map() {
   return map_of(Scene{});
 }
 
-MapResult run_map_general(MapWall wall) {
-  Scene scene;
-  scene.probe_points = {Vec2(0.0, 0.0)};
-  if (wall == MapWall::corner) {
-    scene.wall = WallType::polygon;
-    scene.polygon.vertices = {Vec2(0, 4), Vec2(0, 0), Vec2(4, 0)};
+MapResult run_map_polygon(MapWall wall) {
+  if (wall == MapWall::plane_as_polygon) {
+    EvaluatorOptions options;
+    options.plane_as_polygon = true;
+    return map_of(Scene{}, options);
   }
+  Scene scene;
+  scene.wall = PolygonSpec{{Vec2(0, 4), Vec2(0, 0), Vec2(4, 0)}};
+  scene.probes = PointProbes{{Vec3::Zero()}};
   return map_of(scene);
 }
 
@@ -53,8 +55,9 @@ std::vector<DisorderRow> run_disorder() {
   std::vector<DisorderRow> rows;
   Scene scene;
   scene.outputs = OutputSet{false, true, false, false, false};
-  scene.probes_d_over_R.clear();
-  for (int j = 0; j <= 10; ++j) scene.probes_d_over_R.push_back(j / 10.0);
+  NormalProbes probes{{}};
+  for (int j = 0; j <= 10; ++j) probes.d_over_R.push_back(j / 10.0);
+  scene.probes = probes;
   scene.particles.disorder.realizations = 200;
   scene.particles.disorder.seed = 12345;
   for (const Scalar u : {2.0, 3.0, 4.0, 6.0, 8.0}) {
@@ -66,9 +69,9 @@ std::vector<DisorderRow> run_disorder() {
       const auto result = evaluator.evaluate(scene);
       for (const auto& p : result.probes) {
         // E_dx is relative; the reference averages the absolute error |eps_dx . n|.
-        const Scalar scale = std::abs(p.fluid.exact);
-        row.mean_abs_error += p.E_dx.stats->mean * scale;
-        std_sum += p.E_dx.stats->std * scale;
+        const Scalar scale = std::abs(*p.fluid.exact);
+        row.mean_abs_error += p.E_dx->stats->mean * scale;
+        std_sum += p.E_dx->stats->std * scale;
       }
       const auto probes = static_cast<Scalar>(result.probes.size());
       row.mean_abs_error /= probes;
@@ -82,11 +85,11 @@ std::vector<DisorderRow> run_disorder() {
 std::vector<HighresProbe> run_highres() {
   Scene scene;
   scene.particles.R_over_dx = 2048;
-  scene.probes_d_over_R = {0.0, 0.5};
+  scene.probes = NormalProbes{{0.0, 0.5}};
   scene.outputs = OutputSet{true, false, false, false, false};
   std::vector<HighresProbe> out;
   for (const auto& p : evaluate(scene).probes)
-    out.push_back({p.d_over_R, p.fluid.discrete, p.fluid.exact, p.fluid.discrete - p.fluid.exact,
+    out.push_back({p.d_over_R, *p.fluid.discrete, *p.fluid.exact, *p.fluid.discrete - *p.fluid.exact,
                    static_cast<long long>(p.cost.particles)});
   return out;
 }
@@ -97,7 +100,8 @@ Plane3dResult run_plane3d() {
   scene.particles.R_over_dx = 128;
   scene.outputs = OutputSet{true, true, false, false, false};
   const ProbeResult p = evaluate(scene).probes.front();
-  return {p.fluid.discrete, p.fluid.exact, *p.E_dx.value, static_cast<long long>(p.cost.particles)};
+  return {*p.fluid.discrete, *p.fluid.exact, *p.E_dx->value,
+          static_cast<long long>(p.cost.particles)};
 }
 
 }  // namespace sphbim::bench

@@ -17,11 +17,11 @@ struct MapResult {
 };
 MapResult run_map();
 
-/// The map's points on the general 2D path: the plane with its probe given as the point (0, 0)
-/// (the same numbers as run_map, by another path), or the corner of the fluid quadrant x > 0,
-/// y > 0 with the probe at the corner. No NumPy counterpart.
-enum class MapWall { plane_as_point, corner };
-MapResult run_map_general(MapWall wall);
+/// The map's points through the polygon geometry: the plane as a polygon (the same numbers as
+/// run_map, through the general geometry), or the corner of the fluid quadrant x > 0, y > 0
+/// with the probe at the corner. No NumPy counterpart.
+enum class MapWall { plane_as_polygon, corner };
+MapResult run_map_polygon(MapWall wall);
 
 /// disorder: mean |eps_dx| over 200 realizations and 11 probes, for R/dx x sigma/R.
 struct DisorderRow {

@@ -1,6 +1,7 @@
 #include "sphbim/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -13,53 +14,69 @@
 namespace sphbim {
 namespace {
 
-void require_finite(Scalar v, const std::string& key) {
-  if (!std::isfinite(v)) throw InvalidScene(key, "must be a finite number");
+// The checks run on every scene of a sweep: a key is spelled out only when it is thrown.
+
+/// A key "prefix.member" (the member may be empty).
+struct Key {
+  Key(const char* prefix_, const char* member_ = nullptr) : prefix(prefix_), member(member_) {}
+  const char* prefix;
+  const char* member;
+  std::string text() const { return member ? std::string(prefix) + "." + member : prefix; }
+};
+
+void require_finite(Scalar v, Key key) {
+  if (!std::isfinite(v)) throw InvalidScene(key.text(), "must be a finite number");
 }
-void require_positive(Scalar v, const std::string& key) {
+void require_positive(Scalar v, Key key) {
   require_finite(v, key);
-  if (!(v > 0.0)) throw InvalidScene(key, "must be positive");
+  if (!(v > 0.0)) throw InvalidScene(key.text(), "must be positive");
 }
 template <class M>
-void require_finite_all(const M& m, const std::string& key) {
-  if (!m.allFinite()) throw InvalidScene(key, "must be finite numbers");
+void require_finite_all(const M& m, Key key) {
+  if (!m.allFinite()) throw InvalidScene(key.text(), "must be finite numbers");
 }
 
 /// `key` is where the field sits: "field", or "field.x" / "field.y" for a vector component.
-void check_field(const Field& field, const std::string& key) {
+void check_field(const Field& field, const char* key) {
   struct Check {
-    const std::string& key;
+    const char* key;
     void operator()(const AffineField& f) const {
-      require_finite(f.c, key + ".c");
-      require_finite_all(f.g, key + ".g");
+      require_finite(f.c, {key, "c"});
+      require_finite_all(f.g, {key, "g"});
     }
     void operator()(const QuadraticField& f) const {
-      require_finite(f.c, key + ".c");
-      require_finite_all(f.g, key + ".g");
-      require_finite_all(f.H, key + ".H");
-      if (!f.H.isApprox(f.H.transpose(), 0.0)) throw InvalidScene(key + ".H", "must be symmetric");
+      require_finite(f.c, {key, "c"});
+      require_finite_all(f.g, {key, "g"});
+      require_finite_all(f.H, {key, "H"});
+      if (!f.H.isApprox(f.H.transpose(), 0.0))
+        throw InvalidScene(Key{key, "H"}.text(), "must be symmetric");
     }
     void operator()(const SineField& f) const {
-      require_finite(f.A, key + ".A");
-      require_finite_all(f.k, key + ".k");
-      require_finite(f.p, key + ".p");
+      require_finite(f.A, {key, "A"});
+      require_finite_all(f.k, {key, "k"});
+      require_finite(f.p, {key, "p"});
     }
     void operator()(const ExponentialField& f) const {
-      require_finite(f.A, key + ".A");
-      require_finite_all(f.k, key + ".k");
+      require_finite(f.A, {key, "A"});
+      require_finite_all(f.k, {key, "k"});
     }
   };
   std::visit(Check{key}, field);
 }
 
-/// The fields of the quantity with their keys.
-std::vector<std::pair<const Field*, std::string>> fields_of(const Scene& s) {
-  if (const auto* g = std::get_if<Gradient>(&s.quantity)) return {{&g->field, "field"}};
+/// The fields of the quantity with their keys (the second is empty for a gradient).
+struct QuantityFields {
+  std::array<const Field*, 2> fields{};
+  std::array<const char*, 2> keys{};
+  int count = 0;
+};
+QuantityFields fields_of(const Scene& s) {
+  if (const auto* g = std::get_if<Gradient>(&s.quantity)) return {{&g->field}, {"field"}, 1};
   const auto& d = std::get<Divergence>(s.quantity);
-  return {{&d.field.x, "field.x"}, {&d.field.y, "field.y"}};
+  return {{&d.field.x, &d.field.y}, {"field.x", "field.y"}, 2};
 }
 
-const std::string kFarReason =
+constexpr const char* kFarReason =
     "lies beyond 1e8 R of the origin: positions are absolute and their round-off would reach the "
     "scale of the support (translate the scene instead)";
 
@@ -73,7 +90,8 @@ void check_quantity(const Scene& s) {
       throw InvalidScene("probes.direction", "must be a unit vector");
     return;
   }
-  for (const auto& [field, key] : fields_of(s)) check_field(*field, key);
+  const QuantityFields q = fields_of(s);
+  for (int c = 0; c < q.count; ++c) check_field(*q.fields[c], q.keys[c]);
 }
 
 void check_wall(const Scene& s) {
@@ -89,9 +107,11 @@ void check_wall(const Scene& s) {
                        "probes.segment");
   const Scalar far = kMaxCoordinateOverR * s.kernel.R;
   for (std::size_t v = 0; v < polygon->vertices.size(); ++v) {
+    const Vec2& vertex = polygon->vertices[v];
+    if (vertex.allFinite() && vertex.cwiseAbs().maxCoeff() <= far) continue;
     const std::string key = "wall.vertices[" + std::to_string(v) + "]";
-    require_finite_all(polygon->vertices[v], key);
-    if (polygon->vertices[v].cwiseAbs().maxCoeff() > far) throw InvalidScene(key, kFarReason);
+    require_finite_all(vertex, {key.c_str()});
+    throw InvalidScene(key, kFarReason);
   }
 }
 
@@ -100,10 +120,11 @@ void check_probes(const Scene& s) {
     if (n->d_over_R.empty()) throw InvalidScene("probes.d_over_R", "needs at least one probe");
     for (std::size_t p = 0; p < n->d_over_R.size(); ++p) {
       const Scalar d = n->d_over_R[p];
+      if (d >= 0.0 && d <= 1.0) continue;
       const std::string which = "probe " + std::to_string(p) + " ";
       if (!std::isfinite(d))
         throw InvalidScene("probes.d_over_R", which + "must be a finite number");
-      if (d < 0.0 || d > 1.0) throw InvalidScene("probes.d_over_R", which + "must lie in [0, 1]");
+      throw InvalidScene("probes.d_over_R", which + "must lie in [0, 1]");
     }
     return;
   }
@@ -113,10 +134,12 @@ void check_probes(const Scene& s) {
   // a face index would lose its exactness long before a coordinate overflows.
   const Scalar far = kMaxCoordinateOverR * s.kernel.R;
   for (std::size_t p = 0; p < points.size(); ++p) {
+    if (points[p].allFinite() && points[p].z() == 0.0 && points[p].cwiseAbs().maxCoeff() <= far)
+      continue;
     const std::string key = "probes.points[" + std::to_string(p) + "]";
-    require_finite_all(points[p], key);
+    require_finite_all(points[p], {key.c_str()});
     if (points[p].z() != 0.0) throw InvalidScene(key, "has two components in 2D");
-    if (points[p].cwiseAbs().maxCoeff() > far) throw InvalidScene(key, kFarReason);
+    throw InvalidScene(key, kFarReason);
   }
 }
 
@@ -143,15 +166,15 @@ void check_particles(const Scene& s, const Limits& limits) {
                        "exceeds the limit of " + std::to_string(limits.max_realizations));
 }
 
-/// The probes in units of R.
-std::vector<Vec3> unit_probes(const Scene& s) {
-  std::vector<Vec3> out;
+/// Calls f(p, x) for each probe p at x in units of R.
+template <class F>
+void for_each_probe(const Scene& s, const F& f) {
   if (const auto* n = std::get_if<NormalProbes>(&s.probes)) {
-    for (const Scalar d : n->d_over_R) out.emplace_back(d, 0.0, 0.0);
+    for (std::size_t p = 0; p < n->d_over_R.size(); ++p) f(p, Vec3(n->d_over_R[p], 0.0, 0.0));
   } else {
-    for (const Vec3& p : std::get<PointProbes>(s.probes).points) out.push_back(p / s.kernel.R);
+    const auto& points = std::get<PointProbes>(s.probes).points;
+    for (std::size_t p = 0; p < points.size(); ++p) f(p, Vec3(points[p] / s.kernel.R));
   }
-  return out;
 }
 
 /// Lattice sites a fluid sum may generate, to refuse a scene before any work: for probes on
@@ -234,13 +257,12 @@ void check_values(const Scene& s, const Limits& limits) {
 }
 
 void check_against_geometry(const Scene& s, const WallGeometry& geometry, const Limits& limits) {
-  const std::vector<Vec3> probes = unit_probes(s);
   // 1. Point probes in the fluid or on the wall.
   if (std::holds_alternative<PointProbes>(s.probes)) {
-    for (std::size_t p = 0; p < probes.size(); ++p) {
-      if (geometry.signed_distance(probes[p]) < -1e-12)
+    for_each_probe(s, [&](std::size_t p, const Vec3& x) {
+      if (geometry.signed_distance(x) < -1e-12)
         throw InvalidScene("probes.points[" + std::to_string(p) + "]", "lies outside the fluid");
-    }
+    });
   }
   // 2. The caps, before any work: the sites within reach of the supports (with disorder those
   // within R + 8 sigma are generated), and the face points of a support.
@@ -253,9 +275,8 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
                            " particles" + per + ", above the limit of " +
                            std::to_string(limits.max_particles));
   }
-  FaceLayout faces;
-  update_face_layout(s, faces);
-  if (geometry.face_points_bound(faces) > static_cast<Scalar>(limits.max_faces))
+  if (geometry.face_points_bound(1.0 / s.faces.R_over_dl, s.faces.points_per_face) >
+      static_cast<Scalar>(limits.max_faces))
     throw InvalidScene("faces.R_over_dl",
                        "needs more faces than the limit of " + std::to_string(limits.max_faces));
   // 3. |phi| where the sums and references reach: a polynomial bound over the box of the
@@ -263,22 +284,26 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
   // fluid in each support (a boundary layer decays into the fluid and would overflow only
   // behind the wall, which nothing reaches). The terms are |phi| / R.
   Vec3 lo = Vec3::Constant(std::numeric_limits<Scalar>::infinity()), hi = -lo;
-  for (const Vec3& x : probes) {
+  for_each_probe(s, [&](std::size_t, const Vec3& x) {
     lo = lo.cwiseMin(x - Vec3::Constant(reach));
     hi = hi.cwiseMax(x + Vec3::Constant(reach));
-  }
+  });
   if (std::holds_alternative<PlaneWall>(s.wall)) lo.x() = std::max(lo.x(), 0.0);
   if (s.dimension == 2) lo.z() = hi.z() = 0.0;
-  for (const auto& [field, key] : fields_of(s)) {
-    const Field unit = field_in_units_of(*field, s.kernel.R);
+  const QuantityFields q = fields_of(s);
+  for (int c = 0; c < q.count; ++c) {
+    const std::string_view key = q.keys[c];
+    const Field unit = field_in_units_of(*q.fields[c], s.kernel.R);
     Scalar log_bound = log_field_bound(unit, lo, hi);
     if (const auto* e = std::get_if<ExponentialField>(&unit)) {
       Scalar top = -std::numeric_limits<Scalar>::infinity();
-      for (const Vec3& x : probes) top = std::max(top, geometry.max_linear_in_ball(x, e->k, reach));
+      for_each_probe(s, [&](std::size_t, const Vec3& x) {
+        top = std::max(top, geometry.max_linear_in_ball(x, e->k, reach));
+      });
       log_bound = std::log(std::abs(e->A)) + top;
     }
     if (!(log_bound <= std::log(kMaxFieldMagnitude))) {
-      throw InvalidScene(key, "|phi| reaches about 1e" +
+      throw InvalidScene(std::string(key), "|phi| reaches about 1e" +
                                   std::to_string(static_cast<long long>(log_bound / std::log(10.0))) +
                                   " within the kernel supports, above the limit of 1e250 (the "
                                   "sums would overflow)");
@@ -286,7 +311,7 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
     if (const auto* sine = std::get_if<SineField>(&unit)) {
       const Scalar kR = sine->k.head(s.dimension).norm();
       if (kR > kMaxOscillationKR)
-        throw InvalidScene(key + ".k", "|k| R = " + std::to_string(kR) + " exceeds " +
+        throw InvalidScene(std::string(key) + ".k", "|k| R = " + std::to_string(kR) + " exceeds " +
                                            std::to_string(static_cast<int>(kMaxOscillationKR)) +
                                            ": too many oscillations in the support to resolve");
     }

@@ -64,9 +64,9 @@ void PlaneGeometry::face_points(const FaceLayout& faces, const Vec3& x, FaceSink
   }
 }
 
-Scalar PlaneGeometry::face_points_bound(const FaceLayout& faces) const {
+Scalar PlaneGeometry::face_points_bound(Scalar w, int points_per_face) const {
   // A chord of 2 R in 2D, a disc of radius R in 3D.
-  const Scalar per_side = (2.0 / faces.w + 2.0) * static_cast<Scalar>(faces.nodes.size());
+  const Scalar per_side = (2.0 / w + 2.0) * points_per_face;
   return dimension_ == 3 ? per_side * per_side : per_side;
 }
 

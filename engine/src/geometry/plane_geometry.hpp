@@ -16,7 +16,7 @@ class PlaneGeometry final : public WallGeometry {
   void site_runs(const Lattice& lattice, const std::vector<Ball>& balls,
                  std::vector<SiteRun>& runs) const override;
   void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const override;
-  Scalar face_points_bound(const FaceLayout& faces) const override;
+  Scalar face_points_bound(Scalar w, int points_per_face) const override;
   WallFactorAt wall_factor(const Kernel& unit_kernel, const Vec3& x) const override;
   void section(const Vec3& x, Section& out) const override;
   bool contains(const Vec3& p) const override { return p.x() > 0.0; }

@@ -140,12 +140,12 @@ void PolygonGeometry::face_points(const FaceLayout& faces, const Vec3& x3, FaceS
   sink(chunk_);
 }
 
-Scalar PolygonGeometry::face_points_bound(const FaceLayout& faces) const {
-  if (plane_faces_) return (2.0 / faces.w + 2.0) * static_cast<Scalar>(faces.nodes.size());
+Scalar PolygonGeometry::face_points_bound(Scalar w, int points_per_face) const {
+  if (plane_faces_) return (2.0 / w + 2.0) * points_per_face;
   Scalar points = 0;
   for (const WallPiece& piece : wall_.pieces()) {
     const Scalar chord = std::min(2.0, piece.hi - piece.lo);
-    points += (chord / faces.w + 2.0) * static_cast<Scalar>(faces.nodes.size());
+    points += (chord / w + 2.0) * points_per_face;
   }
   return points;
 }

@@ -79,8 +79,9 @@ class WallGeometry {
                          std::vector<SiteRun>& runs) const = 0;
   /// The face points strictly inside the unit support of x, handed to `sink` in chunks.
   virtual void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const = 0;
-  /// Upper bound of the face points in the support of one probe (refused above the limit).
-  virtual Scalar face_points_bound(const FaceLayout& faces) const = 0;
+  /// Upper bound of the face points in the support of one probe (refused above the limit), for
+  /// faces of side w = dl / R with k Gauss points per direction.
+  virtual Scalar face_points_bound(Scalar w, int points_per_face) const = 0;
   virtual WallFactorAt wall_factor(const Kernel& unit_kernel, const Vec3& x) const = 0;
   /// The section about x for the references (x in the fluid or on the wall).
   virtual void section(const Vec3& x, Section& out) const = 0;
