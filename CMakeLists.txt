@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(sphbim VERSION 0.1.0 LANGUAGES CXX)
+include(engine/cmake/version.cmake)  # SPHBIM_VERSION, shared with the engine built alone
+project(sphbim VERSION ${SPHBIM_VERSION} LANGUAGES CXX)
 
 # Targets are the architecture:
 #   sphbim::engine   pure numerics (Eigen only), engine/
@@ -14,12 +15,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(SPHBIM_NATIVE "Optimise for the building machine (-march=native)" OFF)
+# SPHBIM_NATIVE (-march=native for the engine) is the engine's option: engine/CMakeLists.txt.
 option(SPHBIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SPHBIM_BUILD_SERVICE "Build the HTTP sweep service" ON)
 set(SPHBIM_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
 
-include(cmake/warnings.cmake)
+include(engine/cmake/warnings.cmake)  # sphbim::warnings
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

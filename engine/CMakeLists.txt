@@ -1,3 +1,26 @@
+# The engine's build: part of the whole project (add_subdirectory(engine) at the top level), or
+# alone, with Eigen as its only dependency:
+#   cmake -S engine -B build/engine && cmake --build build/engine
+cmake_minimum_required(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/cmake/version.cmake)
+project(sphbim_engine VERSION ${SPHBIM_VERSION} LANGUAGES CXX)
+
+if(PROJECT_IS_TOP_LEVEL)
+  # Alone: what the whole project's CMakeLists.txt sets otherwise.
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+endif()
+
+option(SPHBIM_NATIVE "Optimise the engine for the building machine (-march=native)" OFF)
+
+include(${CMAKE_CURRENT_LIST_DIR}/cmake/warnings.cmake)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# --- the source list: one block, the only place the engine's files are named ---------------
 # sphbim::engine — pure numerics. Links Eigen only; no I/O, no JSON, no HTTP, no SQL.
 add_library(sphbim_engine
   src/kernel.cpp
@@ -15,6 +38,9 @@ add_library(sphbim_engine
   src/table1.cpp
   src/stability.cpp)
 add_library(sphbim::engine ALIAS sphbim_engine)
+target_compile_features(sphbim_engine PUBLIC cxx_std_20)
+# The public headers are include/sphbim/…; src/ holds the private ones (the engine's tests add
+# it to their own include path).
 target_include_directories(sphbim_engine PUBLIC include PRIVATE src)
 target_link_libraries(sphbim_engine PUBLIC Eigen3::Eigen PRIVATE sphbim::warnings)
 target_compile_definitions(sphbim_engine PRIVATE SPHBIM_VERSION="${PROJECT_VERSION}")

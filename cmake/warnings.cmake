@@ -1,8 +1,0 @@
-# Warnings as an interface target: every project target links it, nothing else sees it.
-add_library(sphbim_warnings INTERFACE)
-target_compile_options(sphbim_warnings INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
-  -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
-  # GCC 12 reports std::variant members as maybe-uninitialized at -O3 (a known false positive).
-  -Wno-maybe-uninitialized)
-add_library(sphbim::warnings ALIAS sphbim_warnings)
