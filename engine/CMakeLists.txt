@@ -1,6 +1,7 @@
 # The engine's build: part of the whole project (add_subdirectory(engine) at the top level), or
-# alone, with Eigen as its only dependency:
+# alone, as a library others install and use (README, "The engine as a library"):
 #   cmake -S engine -B build/engine && cmake --build build/engine
+#   cmake --install build/engine --prefix PREFIX
 cmake_minimum_required(VERSION 3.25)
 include(${CMAKE_CURRENT_LIST_DIR}/cmake/version.cmake)
 project(sphbim_engine VERSION ${SPHBIM_VERSION} LANGUAGES CXX)
@@ -16,6 +17,8 @@ if(PROJECT_IS_TOP_LEVEL)
 endif()
 
 option(SPHBIM_NATIVE "Optimise the engine for the building machine (-march=native)" OFF)
+option(SPHBIM_ENGINE_INSTALL "Generate the engine's install rules and CMake package"
+       ${PROJECT_IS_TOP_LEVEL})
 
 include(${CMAKE_CURRENT_LIST_DIR}/cmake/warnings.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -38,15 +41,44 @@ add_library(sphbim_engine
   src/table1.cpp
   src/stability.cpp)
 add_library(sphbim::engine ALIAS sphbim_engine)
+# Installed as sphbim::engine too (the export's namespace + this name).
+set_target_properties(sphbim_engine PROPERTIES EXPORT_NAME engine)
 target_compile_features(sphbim_engine PUBLIC cxx_std_20)
 # The public headers are include/sphbim/…; src/ holds the private ones (the engine's tests add
 # it to their own include path).
-target_include_directories(sphbim_engine PUBLIC include PRIVATE src)
-target_link_libraries(sphbim_engine PUBLIC Eigen3::Eigen PRIVATE sphbim::warnings)
+target_include_directories(sphbim_engine
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE src)
+target_link_libraries(sphbim_engine
+  PUBLIC Eigen3::Eigen
+  PRIVATE $<BUILD_INTERFACE:sphbim::warnings>)
 target_compile_definitions(sphbim_engine PRIVATE SPHBIM_VERSION="${PROJECT_VERSION}")
 # errno-free sqrt and `omp simd` reductions let the lattice sums vectorise; no flag that
 # changes results elsewhere (no -ffast-math).
 target_compile_options(sphbim_engine PRIVATE -fno-math-errno -fopenmp-simd)
 if(SPHBIM_NATIVE)
   target_compile_options(sphbim_engine PRIVATE -march=native)
+endif()
+
+# --- install: the library, include/sphbim/ whole, and the package sphbim ---------------------
+# A consumer: find_package(sphbim REQUIRED), target_link_libraries(app PRIVATE sphbim::engine),
+# #include <sphbim/sphbim.hpp>. engine/examples/ is one; scripts/check-install builds it.
+if(SPHBIM_ENGINE_INSTALL)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  set(package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/sphbim)
+
+  install(TARGETS sphbim_engine EXPORT sphbimTargets
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY include/sphbim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT sphbimTargets NAMESPACE sphbim:: DESTINATION ${package_dir})
+
+  configure_package_config_file(cmake/sphbimConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/sphbimConfig.cmake INSTALL_DESTINATION ${package_dir})
+  # 0.x: a new minor version may change the API.
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sphbimConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sphbimConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/sphbimConfigVersion.cmake
+          DESTINATION ${package_dir})
 endif()

@@ -1,4 +1,5 @@
-# Warnings as an interface target: every project target links it, nothing else sees it.
+# Warnings as an interface target: every project target links it, nothing else sees it (the
+# engine links it as $<BUILD_INTERFACE:...>, so it stays out of the installed package).
 # Included by the top-level CMakeLists.txt and by engine/CMakeLists.txt, which also builds alone:
 # defined once, whichever comes first.
 if(NOT TARGET sphbim_warnings)
