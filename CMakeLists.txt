@@ -22,12 +22,6 @@ set(SPHBIM_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined
 
 include(engine/cmake/warnings.cmake)  # sphbim::warnings
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(PkgConfig REQUIRED)
-find_package(Threads REQUIRED)
-
 if(SPHBIM_SANITIZE)
   add_compile_options(-fsanitize=${SPHBIM_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${SPHBIM_SANITIZE})
@@ -36,7 +30,20 @@ endif()
 # Where the shared material (paper, NumPy reference) sits beside a checkout.
 set(SPHBIM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the checkout")
 
+# The engine needs Eigen. engine/ finds it itself, since it also builds alone (cmake -S engine);
+# found here as well because targets in server/ and tests/ name Eigen3::Eigen directly.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_subdirectory(engine)
+
+# The rest needs the rest: JSON and the command line parser (server/, bench/, tests/),
+# pkg-config for SQLite and cpp-httplib (the report, the service and their tests), threads
+# (the service).
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+if(SPHBIM_BUILD_SERVICE)
+  find_package(Threads REQUIRED)
+endif()
 add_subdirectory(server)
 add_subdirectory(bench)
 
