@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(sphbim VERSION 0.2.0 LANGUAGES CXX)
+include(engine/cmake/version.cmake)  # SPHBIM_VERSION, shared with the engine built alone
+project(sphbim VERSION ${SPHBIM_VERSION} LANGUAGES CXX)
 
 # Targets are the architecture:
 #   sphbim::engine   pure numerics (Eigen only), engine/
@@ -14,18 +15,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(SPHBIM_NATIVE "Optimise for the building machine (-march=native)" OFF)
+# SPHBIM_NATIVE (-march=native for the engine) is the engine's option: engine/CMakeLists.txt.
 option(SPHBIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SPHBIM_BUILD_SERVICE "Build the HTTP sweep service" ON)
 set(SPHBIM_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
 
-include(cmake/warnings.cmake)
-
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(PkgConfig REQUIRED)
-find_package(Threads REQUIRED)
+include(engine/cmake/warnings.cmake)  # sphbim::warnings
 
 if(SPHBIM_SANITIZE)
   add_compile_options(-fsanitize=${SPHBIM_SANITIZE} -fno-omit-frame-pointer)
@@ -35,8 +30,21 @@ endif()
 # Where the shared material (paper, NumPy reference) sits beside a checkout.
 set(SPHBIM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the checkout")
 
+# The engine needs Eigen. engine/ finds it itself, since it also builds alone (cmake -S engine);
+# found here as well because targets in server/ and tests/ name Eigen3::Eigen directly.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_subdirectory(engine)
 add_subdirectory(verification)
+
+# The rest needs the rest: JSON and the command line parser (server/, bench/, tests/),
+# pkg-config for SQLite and cpp-httplib (the report, the service and their tests), threads
+# (the service).
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+if(SPHBIM_BUILD_SERVICE)
+  find_package(Threads REQUIRED)
+endif()
 add_subdirectory(server)
 add_subdirectory(bench)
 
