@@ -3,13 +3,17 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <optional>
 
 #include <sphbim/sphbim.hpp>
 
 namespace {
 
-// One realization (no disorder) gives one value per error; none when it is undefined.
-double value(const sphbim::ErrorValue& error) { return error.value.value_or(std::nan("")); }
+// An error the scene's outputs asked for (all by default); one realization (no disorder)
+// gives one value, none when it is undefined.
+double value(const std::optional<sphbim::ErrorValue>& error) {
+  return error && error->value ? *error->value : std::nan("");
+}
 
 void print_errors_at_the_wall() {
   std::printf("%6s %6s %12s %12s %12s\n", "R/dx", "R/dl", "E_dx", "E_dl", "E_discr");
