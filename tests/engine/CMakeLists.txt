@@ -20,5 +20,5 @@ add_executable(engine_tests
   test_general_wall.cpp)
 # test_lattice.cpp checks an internal header of the engine (the disorder generator).
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
-target_link_libraries(engine_tests PRIVATE sphbim::engine GTest::gtest_main sphbim::warnings)
+target_link_libraries(engine_tests PRIVATE sphbim::engine sphbim::verification GTest::gtest_main sphbim::warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -13,7 +13,7 @@ namespace sphbim::test {
 
 inline std::optional<ProbeResult> evaluate_probe(Scene scene, Scalar d_over_R,
                                                  const std::string& what) {
-  scene.probes_d_over_R = {d_over_R};
+  scene.probes = NormalProbes{{d_over_R}};
   try {
     return evaluate(scene).probes.at(0);
   } catch (const std::exception& e) {

@@ -34,14 +34,14 @@ struct SumCase {
 Scene scene_of(const SumCase& c) {
   Scene scene;
   scene.kernel = {c.kernel, c.R};
-  scene.field = c.field;
+  scene.quantity = Gradient{c.field};
   scene.op = c.op;
   scene.particles.R_over_dx = c.R_over_dx;
   scene.particles.offset.head<2>() = c.lattice_offset;
   scene.faces.R_over_dl = c.R_over_dl;
   scene.faces.offset = c.face_offset;
   scene.faces.points_per_face = c.points_per_face;
-  scene.probes_d_over_R = {0.0, 0.3, 0.77, 1.0};
+  scene.probes = NormalProbes{{0.0, 0.3, 0.77, 1.0}};
   return scene;
 }
 
@@ -101,18 +101,18 @@ TEST_P(DiscreteSumTest, ParticleAndFaceSumsMatchBruteForce) {
   const RefKernel k{c.kernel, c.R, 2};
   const RefLattice lattice{c.R / c.R_over_dx, c.lattice_offset};
   const RefFaces faces{c.R / c.R_over_dl, c.face_offset, c.points_per_face};
-  for (const Scalar d_over_R : scene.probes_d_over_R) {
+  for (const Scalar d_over_R : std::get<NormalProbes>(scene.probes).d_over_R) {
     SCOPED_TRACE("d/R = " + std::to_string(d_over_R));
     const auto probe = evaluate_probe(scene, d_over_R, c.name);
     if (!probe) continue;
     const ProbeResult& p = *probe;
     const double d = p.d_over_R * c.R;
-    ASSERT_TRUE(p.fluid.has_discrete && p.boundary.has_discrete);
+    ASSERT_TRUE(p.fluid.discrete && p.boundary.discrete);
     const double fluid = ref_fluid_sum(k, c.field, c.op, d, lattice, p.gamma);
     const double boundary = ref_boundary_sum(k, c.field, c.op, d, faces, p.gamma);
     const double scale = 1 + std::abs(fluid) + std::abs(boundary);
-    EXPECT_WITHIN(p.fluid.discrete, fluid, (Tolerance{1e-13 * scale, 1e-12}));
-    EXPECT_WITHIN(p.boundary.discrete, boundary, (Tolerance{1e-13 * scale, 1e-12}));
+    EXPECT_WITHIN(p.fluid.discrete.value(), fluid, (Tolerance{1e-13 * scale, 1e-12}));
+    EXPECT_WITHIN(p.boundary.discrete.value(), boundary, (Tolerance{1e-13 * scale, 1e-12}));
   }
 }
 
@@ -135,7 +135,7 @@ class DifferenceFormTest : public ::testing::TestWithParam<ConstantCase> {};
 TEST_P(DifferenceFormTest, IsExactlyZeroOnAConstantField) {
   const ConstantCase& c = GetParam();
   Scene scene;
-  scene.field = AffineField{3.7, Vec3Param::Zero()};
+  scene.quantity = Gradient{AffineField{3.7, Vec3Param::Zero()}};
   scene.op = Operator::difference;
   scene.particles.R_over_dx = c.R_over_dx;
   scene.particles.offset.head<2>() = c.lattice_offset;
@@ -145,14 +145,15 @@ TEST_P(DifferenceFormTest, IsExactlyZeroOnAConstantField) {
   scene.faces.R_over_dl = c.R_over_dl;
   scene.faces.offset = c.face_offset;
   scene.faces.points_per_face = c.points_per_face;
-  scene.probes_d_over_R = {0.0, 0.05, 0.3, 0.77, 1.0};
+  scene.probes = NormalProbes{{0.0, 0.05, 0.3, 0.77, 1.0}};
   for (const ProbeResult& p : evaluate(scene).probes) {
     SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
-    EXPECT_LE(std::abs(p.fluid.discrete + p.boundary.discrete), kDifferenceFormZero);
-    EXPECT_LE(std::abs(p.fluid.discrete), kDifferenceFormZero);
-    EXPECT_LE(std::abs(p.boundary.discrete), kDifferenceFormZero);
+    EXPECT_LE(std::abs(p.fluid.discrete.value() + p.boundary.discrete.value()), kDifferenceFormZero);
+    EXPECT_LE(std::abs(p.fluid.discrete.value()), kDifferenceFormZero);
+    EXPECT_LE(std::abs(p.boundary.discrete.value()), kDifferenceFormZero);
     // And so is the continuous form: E_discr is zero too.
-    const ErrorValue& e = p.E_discr;
+    ASSERT_TRUE(p.E_discr.has_value());
+    const ErrorValue& e = *p.E_discr;
     ASSERT_TRUE(e.value.has_value() || e.stats.has_value());
     const double discr =
         e.value ? std::abs(*e.value) : std::max(std::abs(e.stats->min), std::abs(e.stats->max));
@@ -180,12 +181,12 @@ TEST(FaceQuadrature, GaussPointsAreExactWhereTheIntegrandIsAPolynomialOnEveryFac
          {std::pair<Field, int>{AffineField{}, 3},
           std::pair<Field, int>{AffineField{1.0, Vec3Param(1.0, 0.5, 0.0)}, 4}}) {
       Scene scene;
-      scene.field = field;
+      scene.quantity = Gradient{field};
       scene.faces.R_over_dl = R_over_dl;
       scene.faces.offset = 0.5;
       scene.faces.points_per_face = points;
       const ProbeResult p = evaluate(scene).probes.at(0);
-      EXPECT_WITHIN(p.boundary.discrete, p.boundary.exact, (Tolerance{0, 1e-14}))
+      EXPECT_WITHIN(p.boundary.discrete.value(), p.boundary.exact.value(), (Tolerance{0, 1e-14}))
           << "R/dl = " << R_over_dl << ", points = " << points;
     }
   }
@@ -197,11 +198,11 @@ TEST(FaceQuadrature, MorePointsPerFaceReduceTheBoundaryError) {
     Scene scene;
     scene.faces.R_over_dl = 2.3;  // not aligned with the support: no exactness by luck
     scene.faces.points_per_face = points;
-    scene.probes_d_over_R = {0.2};
+    scene.probes = NormalProbes{{0.2}};
     const ProbeResult p = evaluate(scene).probes.at(0);
-    ASSERT_TRUE(p.E_dl.value.has_value());
-    EXPECT_LT(*p.E_dl.value, previous) << "points = " << points;
-    previous = *p.E_dl.value;
+    ASSERT_TRUE(p.E_dl && p.E_dl->value);
+    EXPECT_LT(*p.E_dl->value, previous) << "points = " << points;
+    previous = *p.E_dl->value;
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -46,12 +47,18 @@ void expect_same_bits(const ErrorValue& a, const ErrorValue& b, const char* what
   }
 }
 
+void expect_same_bits(const std::optional<ErrorValue>& a, const std::optional<ErrorValue>& b,
+                      const char* what) {
+  ASSERT_EQ(a.has_value(), b.has_value()) << what;
+  if (a) expect_same_bits(*a, *b, what);
+}
+
 void expect_same_bits(const SceneResult& a, const SceneResult& b) {
   ASSERT_EQ(a.probes.size(), b.probes.size());
   for (std::size_t i = 0; i < a.probes.size(); ++i) {
     const ProbeResult &p = a.probes[i], &q = b.probes[i];
-    EXPECT_TRUE(same_bits(p.fluid.discrete, q.fluid.discrete));
-    EXPECT_TRUE(same_bits(p.boundary.discrete, q.boundary.discrete));
+    EXPECT_TRUE(same_bits(p.fluid.discrete.value(), q.fluid.discrete.value()));
+    EXPECT_TRUE(same_bits(p.boundary.discrete.value(), q.boundary.discrete.value()));
     expect_same_bits(p.E_dx, q.E_dx, "E_dx");
     expect_same_bits(p.E_dl, q.E_dl, "E_dl");
     expect_same_bits(p.E_discr, q.E_discr, "E_discr");
@@ -66,9 +73,15 @@ const ErrorStats& stats(const ErrorValue& e) {
   return e.stats ? *e.stats : none;
 }
 
+const ErrorStats& stats(const std::optional<ErrorValue>& e) {
+  EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
+  static const ErrorStats none;
+  return e ? stats(*e) : none;
+}
+
 TEST(Disorder, IsBitwiseReproduciblePerSeed) {
   Scene scene = disordered_scene(0.05, 42, 20);
-  scene.probes_d_over_R = {0.0, 0.4};
+  scene.probes = NormalProbes{{0.0, 0.4}};
   const SceneResult a = evaluate(scene);
   const SceneResult b = evaluate(scene);
   expect_same_bits(a, b);
@@ -82,27 +95,28 @@ TEST(Disorder, DifferentSeedsGiveDifferentRealizations) {
   const ProbeResult a = evaluate(disordered_scene(0.05, 1, 20)).probes.at(0);
   const ProbeResult b = evaluate(disordered_scene(0.05, 2, 20)).probes.at(0);
   EXPECT_FALSE(same_bits(stats(a.E_discr).mean, stats(b.E_discr).mean));
-  EXPECT_FALSE(same_bits(a.fluid.discrete, b.fluid.discrete));
+  EXPECT_FALSE(same_bits(a.fluid.discrete.value(), b.fluid.discrete.value()));
   // The faces are not disordered.
-  EXPECT_WITHIN(a.boundary.discrete, b.boundary.discrete, tol::kRoundOff);
+  EXPECT_WITHIN(a.boundary.discrete.value(), b.boundary.discrete.value(), tol::kRoundOff);
 }
 
 TEST(Disorder, ZeroSigmaEvaluatesOneRealization) {
   const ProbeResult many = evaluate(disordered_scene(0.0, 3, 50)).probes.at(0);
   const ProbeResult one = evaluate(disordered_scene(0.0, 3, 1)).probes.at(0);
   EXPECT_EQ(many.cost.realizations, 1);
-  ASSERT_TRUE(many.E_discr.value.has_value());
-  EXPECT_FALSE(many.E_discr.stats.has_value());
-  ASSERT_TRUE(one.E_discr.value.has_value());
-  EXPECT_WITHIN(*many.E_discr.value, *one.E_discr.value, tol::kRoundOff);
-  EXPECT_WITHIN(many.fluid.discrete, one.fluid.discrete, tol::kRoundOff);
+  ASSERT_TRUE(many.E_discr && many.E_discr->value);
+  EXPECT_FALSE(many.E_discr->stats.has_value());
+  ASSERT_TRUE(one.E_discr && one.E_discr->value);
+  EXPECT_WITHIN(*many.E_discr->value, *one.E_discr->value, tol::kRoundOff);
+  EXPECT_WITHIN(many.fluid.discrete.value(), one.fluid.discrete.value(), tol::kRoundOff);
 }
 
 TEST(Disorder, OneRealizationReportsAValue) {
   const ProbeResult p = evaluate(disordered_scene(0.05, 3, 1)).probes.at(0);
   EXPECT_EQ(p.cost.realizations, 1);
-  EXPECT_TRUE(p.E_dx.value.has_value());
-  EXPECT_FALSE(p.E_dx.stats.has_value());
+  ASSERT_TRUE(p.E_dx.has_value());
+  EXPECT_TRUE(p.E_dx->value.has_value());
+  EXPECT_FALSE(p.E_dx->stats.has_value());
 }
 
 // --- statistics over 1000 realizations ----------------------------------------------------
@@ -115,7 +129,7 @@ constexpr double kStandardErrors = 4;
 TEST(Disorder, ReportsTheMeanWithItsStandardError) {
   const ProbeResult p = evaluate(disordered_scene(0.05, 11, kRealizations)).probes.at(0);
   EXPECT_EQ(p.cost.realizations, kRealizations);
-  for (const ErrorValue* e : {&p.E_dx, &p.E_discr}) {
+  for (const std::optional<ErrorValue>* e : {&p.E_dx, &p.E_discr}) {
     const ErrorStats& s = stats(*e);
     EXPECT_EQ(s.count, kRealizations);
     EXPECT_EQ(s.undefined, 0);
@@ -130,9 +144,9 @@ TEST(Disorder, ReportsTheMeanWithItsStandardError) {
     EXPECT_LE(s.rms * s.rms, (s.mean * s.mean + s.std * s.std) * (1 + 1e-12));
   }
   // The discrete terms are the means over the realizations, so E_discr's mean follows from them.
-  const double total_exact = p.fluid.exact + p.boundary.exact;
-  EXPECT_WITHIN(stats(p.E_discr).mean, total_exact - (p.fluid.discrete + p.boundary.discrete),
-                (Tolerance{1e-13, 1e-12}));
+  const double total_exact = p.fluid.exact.value() + p.boundary.exact.value();
+  const double total_discrete = p.fluid.discrete.value() + p.boundary.discrete.value();
+  EXPECT_WITHIN(stats(p.E_discr).mean, total_exact - total_discrete, (Tolerance{1e-13, 1e-12}));
   // E_dx is an absolute value per realization.
   EXPECT_GE(stats(p.E_dx).min, 0.0);
 }
@@ -218,7 +232,7 @@ TEST(Disorder, SigmaRelativeToDxOrRGivesTheSameDisplacements) {
     by_dx.particles.disorder.relative_to = SigmaRelativeTo::dx;
     by_dx.particles.disorder.sigma = 0.05 * R_over_dx;  // sigma_dx dx = sigma_R R
     const ProbeResult a = evaluate(by_R).probes.at(0), b = evaluate(by_dx).probes.at(0);
-    EXPECT_WITHIN(b.fluid.discrete, a.fluid.discrete, (Tolerance{0, 1e-10}))
+    EXPECT_WITHIN(b.fluid.discrete.value(), a.fluid.discrete.value(), (Tolerance{0, 1e-10}))
         << "R/dx = " << R_over_dx;
     EXPECT_WITHIN(stats(b.E_discr).mean, stats(a.E_discr).mean, (Tolerance{1e-12, 1e-10}));
     EXPECT_WITHIN(stats(b.E_discr).std, stats(a.E_discr).std, (Tolerance{1e-12, 1e-10}));

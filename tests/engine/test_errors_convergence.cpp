@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -18,6 +19,11 @@ namespace {
 double single(const ErrorValue& e) {
   EXPECT_TRUE(e.value.has_value()) << "expected one realization's value";
   return e.value.value_or(std::nan(""));
+}
+
+double single(const std::optional<ErrorValue>& e) {
+  EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
+  return e ? single(*e) : std::nan("");
 }
 
 ProbeResult wall_probe(double R_over_dx, double R_over_dl, double face_offset = 0) {
@@ -41,20 +47,22 @@ class ErrorDefinitionTest : public ::testing::TestWithParam<DefinitionCase> {};
 
 TEST_P(ErrorDefinitionTest, ErrorsFollowFromTheTerms) {
   Scene scene;
-  scene.field = GetParam().field;
+  scene.quantity = Gradient{GetParam().field};
   scene.op = GetParam().op;
   scene.particles.R_over_dx = 3.3;
   scene.faces.R_over_dl = 2.1;
-  scene.probes_d_over_R = {0.0, 0.2, 0.55, 0.9};
+  scene.probes = NormalProbes{{0.0, 0.2, 0.55, 0.9}};
   for (const ProbeResult& p : evaluate(scene).probes) {
     SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
-    const Term &F = p.fluid, &B = p.boundary;
-    const double scale = std::abs(F.exact) + std::abs(B.exact) + std::abs(p.exact_gradient);
+    ASSERT_TRUE(p.fluid.exact && p.fluid.discrete && p.boundary.exact && p.boundary.discrete);
+    const double Fe = *p.fluid.exact, Fd = *p.fluid.discrete;
+    const double Be = *p.boundary.exact, Bd = *p.boundary.discrete;
+    const double scale = std::abs(Fe) + std::abs(Be) + std::abs(p.exact_gradient);
     const Tolerance t{8 * kEps * scale, 8 * kEps};
-    EXPECT_WITHIN(single(p.E_dx), std::abs((F.exact - F.discrete) / F.exact), tol::kRoundOff);
-    EXPECT_WITHIN(single(p.E_dl), std::abs((B.exact - B.discrete) / B.exact), tol::kRoundOff);
-    EXPECT_WITHIN(single(p.E_discr), (F.exact + B.exact) - (F.discrete + B.discrete), t);
-    EXPECT_WITHIN(single(p.E_smooth), p.exact_gradient - (F.exact + B.exact), t);
+    EXPECT_WITHIN(single(p.E_dx), std::abs((Fe - Fd) / Fe), tol::kRoundOff);
+    EXPECT_WITHIN(single(p.E_dl), std::abs((Be - Bd) / Be), tol::kRoundOff);
+    EXPECT_WITHIN(single(p.E_discr), (Fe + Be) - (Fd + Bd), t);
+    EXPECT_WITHIN(single(p.E_smooth), p.exact_gradient - (Fe + Be), t);
   }
 }
 
@@ -72,12 +80,13 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(ErrorDefinitions, RelativeErrorWithAZeroReferenceHasNoValue) {
   // At d = R the support only touches the wall: the boundary term is exactly zero.
   Scene scene;
-  scene.probes_d_over_R = {1.0};
+  scene.probes = NormalProbes{{1.0}};
   const ProbeResult p = evaluate(scene).probes.at(0);
-  EXPECT_WITHIN(p.boundary.exact, 0.0, (Tolerance{0, 0}));
-  EXPECT_FALSE(p.E_dl.value.has_value());
-  EXPECT_TRUE(p.E_dx.value.has_value());
-  EXPECT_TRUE(p.E_discr.value.has_value());
+  EXPECT_WITHIN(p.boundary.exact.value(), 0.0, (Tolerance{0, 0}));
+  ASSERT_TRUE(p.E_dl.has_value());
+  EXPECT_FALSE(p.E_dl->value.has_value());
+  EXPECT_TRUE(p.E_dx && p.E_dx->value);
+  EXPECT_TRUE(p.E_discr && p.E_discr->value);
 }
 
 // --- convergence at the wall -----------------------------------------------------------------
@@ -123,7 +132,8 @@ TEST(Convergence, FaceErrorIsMinusSevenSixteenthsAtAFaceVertex) {
     const double h = 1.0 / r;
     const ProbeResult p = wall_probe(4, r, 0.5);
     // Signed relative error of the face sum, (discrete - exact) / exact.
-    const double signed_error = (p.boundary.discrete - p.boundary.exact) / p.boundary.exact;
+    const double exact = p.boundary.exact.value();
+    const double signed_error = (p.boundary.discrete.value() - exact) / exact;
     EXPECT_WITHIN(signed_error, -7.0 / 16.0 * std::pow(h, 4),
                   (Tolerance{kRelativeDifferenceFloor, 1e-12}))
         << "R/dl = " << r;
@@ -145,8 +155,8 @@ TEST(Convergence, DiscretisationErrorVanishesWhenBothAreRefined) {
 TEST(Convergence, TheCoarserDiscretisationDominates) {
   // The paper's Fig. 4: a fine lattice with coarse faces is dominated by eps_dl, and conversely.
   const auto abs_errors = [](const ProbeResult& p) {
-    return std::pair{std::abs(p.fluid.exact - p.fluid.discrete),
-                     std::abs(p.boundary.exact - p.boundary.discrete)};
+    return std::pair{std::abs(p.fluid.exact.value() - p.fluid.discrete.value()),
+                     std::abs(p.boundary.exact.value() - p.boundary.discrete.value())};
   };
   const auto [dx_fine, dl_coarse] = abs_errors(wall_probe(32, 1.5));
   EXPECT_GT(dl_coarse, 10 * dx_fine);

@@ -19,10 +19,6 @@ OutputSet only(bool E_dx, bool E_dl, bool E_discr, bool E_smooth) {
   return OutputSet{false, E_dx, E_dl, E_discr, E_smooth};
 }
 
-bool has_any(const ErrorValue& e) {
-  return e.value.has_value() || e.stats.has_value();
-}
-
 TEST(OnlyWhatTheSceneNeeds, FaceErrorAloneGeneratesNoParticles) {
   Evaluator evaluator;
   Scene scene;
@@ -34,11 +30,12 @@ TEST(OnlyWhatTheSceneNeeds, FaceErrorAloneGeneratesNoParticles) {
   EXPECT_EQ(c.fluid_exact, 0);
   EXPECT_EQ(c.boundary_discrete, 1);
   EXPECT_GT(c.faces_generated, 0);
-  EXPECT_TRUE(p.E_dl.value.has_value());
-  EXPECT_FALSE(has_any(p.E_dx));
-  EXPECT_FALSE(has_any(p.E_discr));
-  EXPECT_FALSE(p.fluid.has_discrete);
-  EXPECT_TRUE(p.boundary.has_discrete);
+  EXPECT_TRUE(p.E_dl && p.E_dl->value);
+  // An error the outputs did not ask for is absent.
+  EXPECT_FALSE(p.E_dx.has_value());
+  EXPECT_FALSE(p.E_discr.has_value());
+  EXPECT_FALSE(p.fluid.discrete.has_value());
+  EXPECT_TRUE(p.boundary.discrete.has_value());
 }
 
 TEST(OnlyWhatTheSceneNeeds, ParticleErrorAloneGeneratesNoFaces) {
@@ -52,8 +49,8 @@ TEST(OnlyWhatTheSceneNeeds, ParticleErrorAloneGeneratesNoFaces) {
   EXPECT_EQ(c.boundary_exact, 0);
   EXPECT_EQ(c.fluid_discrete, 1);
   EXPECT_GT(c.particles_generated, 0);
-  EXPECT_TRUE(p.E_dx.value.has_value());
-  EXPECT_FALSE(has_any(p.E_dl));
+  EXPECT_TRUE(p.E_dx && p.E_dx->value);
+  EXPECT_FALSE(p.E_dl.has_value());
 }
 
 TEST(OnlyWhatTheSceneNeeds, SmoothingErrorAloneNeedsNoDiscretisation) {
@@ -66,7 +63,10 @@ TEST(OnlyWhatTheSceneNeeds, SmoothingErrorAloneNeedsNoDiscretisation) {
   EXPECT_EQ(c.faces_generated, 0);
   EXPECT_EQ(c.fluid_discrete, 0);
   EXPECT_EQ(c.boundary_discrete, 0);
-  EXPECT_TRUE(p.E_smooth.value.has_value());
+  // E_smooth integrates its own reference, the smoothed gradient: neither term's.
+  EXPECT_EQ(c.fluid_exact, 0);
+  EXPECT_EQ(c.boundary_exact, 0);
+  EXPECT_TRUE(p.E_smooth && p.E_smooth->value);
 }
 
 TEST(OnlyWhatTheSceneNeeds, ZeroSigmaComputesOneRealization) {
@@ -90,7 +90,7 @@ Scene sweep_scene(double rdx, double rdl) {
   Scene scene;
   scene.particles.R_over_dx = rdx;
   scene.faces.R_over_dl = rdl;
-  scene.probes_d_over_R = kSweepProbes;
+  scene.probes = NormalProbes{kSweepProbes};
   return scene;
 }
 
@@ -105,15 +105,16 @@ TEST(EvaluatorReuse, SweepComputesNdxPlusNdlTermsPerProbe) {
         const ProbeResult &a = reused.probes[i], &b = fresh.probes[i];
         SCOPED_TRACE("R/dx = " + std::to_string(rdx) + ", R/dl = " + std::to_string(rdl) +
                      ", d/R = " + std::to_string(b.d_over_R));
-        EXPECT_WITHIN(a.fluid.discrete, b.fluid.discrete, tol::kRoundOff);
-        EXPECT_WITHIN(a.boundary.discrete, b.boundary.discrete, tol::kRoundOff);
-        EXPECT_WITHIN(a.fluid.exact, b.fluid.exact, tol::kRoundOff);
-        EXPECT_WITHIN(a.boundary.exact, b.boundary.exact, tol::kRoundOff);
-        ASSERT_TRUE(a.E_discr.value && b.E_discr.value);
-        EXPECT_WITHIN(*a.E_discr.value, *b.E_discr.value, tol::kRoundOff);
-        ASSERT_TRUE(a.E_dx.value && b.E_dx.value && a.E_dl.value && b.E_dl.value);
-        EXPECT_WITHIN(*a.E_dx.value, *b.E_dx.value, tol::kRoundOff);
-        EXPECT_WITHIN(*a.E_dl.value, *b.E_dl.value, tol::kRoundOff);
+        EXPECT_WITHIN(a.fluid.discrete.value(), b.fluid.discrete.value(), tol::kRoundOff);
+        EXPECT_WITHIN(a.boundary.discrete.value(), b.boundary.discrete.value(), tol::kRoundOff);
+        EXPECT_WITHIN(a.fluid.exact.value(), b.fluid.exact.value(), tol::kRoundOff);
+        EXPECT_WITHIN(a.boundary.exact.value(), b.boundary.exact.value(), tol::kRoundOff);
+        ASSERT_TRUE(a.E_discr && b.E_discr && a.E_discr->value && b.E_discr->value);
+        EXPECT_WITHIN(*a.E_discr->value, *b.E_discr->value, tol::kRoundOff);
+        ASSERT_TRUE(a.E_dx && b.E_dx && a.E_dl && b.E_dl);
+        ASSERT_TRUE(a.E_dx->value && b.E_dx->value && a.E_dl->value && b.E_dl->value);
+        EXPECT_WITHIN(*a.E_dx->value, *b.E_dx->value, tol::kRoundOff);
+        EXPECT_WITHIN(*a.E_dl->value, *b.E_dl->value, tol::kRoundOff);
         EXPECT_EQ(a.cost.particles, b.cost.particles);
         EXPECT_EQ(a.cost.faces, b.cost.faces);
         // The first scene of a lattice computes its fluid term, later ones reuse it.
@@ -171,7 +172,7 @@ TEST(EvaluatorReuse, TermsAreKeyedByWhatTheyDependOn) {
   EXPECT_EQ(counts(), (std::pair<std::int64_t, std::int64_t>{3, 2})) << "disorder only";
 
   Scene field_changed = scene;
-  field_changed.field = AffineField{2.0, Vec3Param(1.0, 0.0, 0.0)};
+  field_changed.quantity = Gradient{AffineField{2.0, Vec3Param(1.0, 0.0, 0.0)}};
   evaluator.evaluate(field_changed);
   EXPECT_EQ(counts(), (std::pair<std::int64_t, std::int64_t>{4, 3})) << "field";
 
@@ -218,7 +219,7 @@ TEST_P(CostTest, CountsWhatLiesInsideTheSupport) {
   scene.faces.points_per_face = c.points_per_face;
   // Not d/R = 1: a face centre would lie exactly on the support circle, where "inside" is a
   // matter of convention (it contributes W(R) = 0 either way).
-  scene.probes_d_over_R = {0.0, 0.3, 0.77, 0.95};
+  scene.probes = NormalProbes{{0.0, 0.3, 0.77, 0.95}};
   const RefLattice lattice{scene.kernel.R / c.R_over_dx, c.offset};
   const RefFaces faces{scene.kernel.R / c.R_over_dl, c.face_offset, c.points_per_face};
   Evaluator evaluator;

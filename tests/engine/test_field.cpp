@@ -29,7 +29,7 @@ std::vector<Field> sample_fields() {
 }
 
 TEST(Fields, DefaultIsThePapersField) {
-  const Field f = Scene{}.field;
+  const Field f = std::get<Gradient>(Scene{}.quantity).field;
   ASSERT_TRUE(std::holds_alternative<AffineField>(f));
   EXPECT_WITHIN(field_value(f, Vec2(0.0, 0.0)), 1.0, tol::kRoundOff);
   EXPECT_WITHIN(field_value(f, Vec2(0.37, -5.0)), 1.37, tol::kRoundOff);

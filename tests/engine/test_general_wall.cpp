@@ -1,16 +1,22 @@
-// The general 2D path: polygon walls, probes anywhere, a reported direction, the divergence.
-// Checked against the planar path (the plane as a polygon, a probe on its normal line), the
-// closed-form gamma of polygon_wall_factor, the identities every wall obeys (constant-field
-// cancellation, F + B = the smoothed gradient, affine exactness), invariance under rotation
-// and translation, and the observed orders of E_dx and E_dl at corners.
+// Polygon walls, probes anywhere, a reported direction, the divergence: the polygon geometry of
+// the one pipeline. Checked against the plane geometry (the plane evaluated as a polygon, and a
+// polygon lying along the plane), the closed-form gamma of polygon_wall_factor, the identities
+// every wall obeys (constant-field cancellation, F + B = the smoothed gradient, affine
+// exactness), invariance under rotation and translation, and the observed orders of E_dx and
+// E_dl at corners.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "general_wall.hpp"
+#include "geometry/lattice.hpp"
+#include "geometry/polygon_geometry.hpp"
+#include "numerics/disorder.hpp"
 #include "orders.hpp"
 #include "sphbim/sphbim.hpp"
 
@@ -24,14 +30,42 @@ double value_of(const ErrorValue& e) {
   return e.value.value_or(std::nan(""));
 }
 
+double value_of(const std::optional<ErrorValue>& e) {
+  EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
+  return e ? value_of(*e) : std::nan("");
+}
 
-Scene polygon_scene(std::vector<Vec2> vertices, std::vector<Vec2> probes, bool closed = false,
-                    FluidSide fluid = FluidSide::inside) {
+/// Probes at 2D points of the scene frame (z = 0).
+PointProbes points(const std::vector<Vec2>& xs) {
+  PointProbes p;
+  for (const Vec2& x : xs) p.points.emplace_back(x.x(), x.y(), 0.0);
+  return p;
+}
+
+Scene polygon_scene(std::vector<Vec2> vertices, const std::vector<Vec2>& probes,
+                    bool closed = false, FluidSide fluid = FluidSide::inside) {
   Scene s;
-  s.wall = WallType::polygon;
-  s.polygon = {std::move(vertices), closed, fluid};
-  s.probe_points = std::move(probes);
+  s.wall = PolygonSpec{std::move(vertices), closed, fluid};
+  s.probes = points(probes);
   return s;
+}
+
+Gradient& gradient(Scene& s) {
+  return std::get<Gradient>(s.quantity);
+}
+const Field& field_of(const Scene& s) {
+  return std::get<Gradient>(s.quantity).field;
+}
+std::vector<Vec3>& probe_points(Scene& s) {
+  return std::get<PointProbes>(s.probes).points;
+}
+
+/// An evaluator that takes a 2D plane through the polygon geometry (the plane as one segment
+/// and two rays).
+Evaluator plane_as_polygon() {
+  EvaluatorOptions options;
+  options.plane_as_polygon = true;
+  return Evaluator(options);
 }
 
 /// The fluid quadrant x > 0, y > 0 as an open wall (corner at the origin).
@@ -58,7 +92,7 @@ std::vector<Vec2> cylinder(double a, int n) {
   return v;
 }
 
-// ---- the plane through the general path equals the planar path ----------------------------
+// ---- the plane as a polygon equals the plane -------------------------------------------------
 
 struct PlaneCase {
   KernelType kernel;
@@ -78,36 +112,41 @@ TEST(GeneralWall, ThePlaneThroughTheGeneralPathEqualsThePlanarPath) {
       {KernelType::wendland_c6, ExponentialField{1.0, Vec3Param(-3.0, 0.5, 0)}, Operator::plain, 5,
        1.5, 0, 3},
   };
+  Evaluator general = plane_as_polygon();
   for (const PlaneCase& c : cases) {
     for (const double d : {0.0, 0.1, 0.5, 0.93}) {
       Scene planar;
       planar.kernel.type = c.kernel;
       planar.kernel.R = 1.7;
-      planar.field = c.field;
+      planar.quantity = Gradient{c.field};
       planar.op = c.op;
       planar.particles.R_over_dx = c.R_over_dx;
       planar.faces = {c.R_over_dl, c.face_offset, c.points_per_face};
-      planar.probes_d_over_R = {d};
-      Scene general = planar;
-      general.probe_points = {Vec2(d * planar.kernel.R, 0.0)};
+      planar.probes = NormalProbes{{d}};
+      // The polygon geometry of the plane, the probe given as a point.
+      Scene as_points = planar;
+      as_points.probes = points({Vec2(d * planar.kernel.R, 0.0)});
       const ProbeResult a = evaluate(planar).probes.at(0);
-      const ProbeResult b = evaluate(general).probes.at(0);
+      const ProbeResult b = general.evaluate(as_points).probes.at(0);
       const std::string what = std::string(to_string(c.kernel)) + " d/R " + std::to_string(d);
       EXPECT_NEAR(b.gamma, a.gamma, 1e-15) << what;
       EXPECT_NEAR(b.d_over_R, d, 1e-15) << what;
-      // The planar path also counts the sites and face points exactly on the support circle,
-      // where W and its gradient vanish; the general path counts |y - x| < R only.
-      EXPECT_LE(a.cost.particles - b.cost.particles, 2) << what;
-      EXPECT_GE(a.cost.particles - b.cost.particles, 0) << what;
-      EXPECT_LE(std::abs(a.cost.faces - b.cost.faces), 1) << what;
-      const double scale = std::abs(a.fluid.exact) + std::abs(a.boundary.exact) + 1e-300;
-      EXPECT_LE(std::abs(b.fluid.discrete - a.fluid.discrete), 1e-13 * scale) << what;
-      EXPECT_LE(std::abs(b.boundary.discrete - a.boundary.discrete), 1e-13 * scale) << what;
-      EXPECT_LE(std::abs(b.fluid.exact - a.fluid.exact), 1e-10 * scale) << what;
-      EXPECT_LE(std::abs(b.boundary.exact - a.boundary.exact), 1e-10 * scale) << what;
+      // Every geometry hands the sums the sites and face points strictly inside the fluid and
+      // the support: both count the same.
+      EXPECT_EQ(b.cost.particles, a.cost.particles) << what;
+      EXPECT_EQ(b.cost.faces, a.cost.faces) << what;
+      ASSERT_TRUE(a.fluid.exact && a.boundary.exact && a.fluid.discrete && a.boundary.discrete);
+      ASSERT_TRUE(b.fluid.exact && b.boundary.exact && b.fluid.discrete && b.boundary.discrete);
+      const double scale = std::abs(*a.fluid.exact) + std::abs(*a.boundary.exact) + 1e-300;
+      EXPECT_LE(std::abs(*b.fluid.discrete - *a.fluid.discrete), 1e-13 * scale) << what;
+      EXPECT_LE(std::abs(*b.boundary.discrete - *a.boundary.discrete), 1e-13 * scale) << what;
+      EXPECT_LE(std::abs(*b.fluid.exact - *a.fluid.exact), 1e-10 * scale) << what;
+      EXPECT_LE(std::abs(*b.boundary.exact - *a.boundary.exact), 1e-10 * scale) << what;
       EXPECT_LE(std::abs(value_of(b.E_smooth) - value_of(a.E_smooth)), 1e-10 * scale) << what;
-      ASSERT_TRUE(b.vectors.has_value());
-      EXPECT_EQ(b.vectors->fluid_discrete.x(), b.fluid.discrete) << what;
+      for (const ProbeResult* p : {&a, &b}) {
+        ASSERT_TRUE(p->vectors.has_value() && p->vectors->fluid.discrete.has_value());
+        EXPECT_EQ(p->vectors->fluid.discrete->x(), *p->fluid.discrete) << what;
+      }
     }
   }
 }
@@ -118,21 +157,22 @@ TEST(GeneralWall, APolygonAlongThePlaneEqualsThePlaneWithFacesBetweenLatticeLine
   Scene planar;
   planar.particles.R_over_dx = 6;
   planar.faces = {4, 0.5, 2};
-  planar.field = QuadraticField{1.0, Vec3Param(0.5, 0.2, 0), Mat3Param::Identity()};
-  planar.probes_d_over_R = {0.3};
+  planar.quantity = Gradient{QuadraticField{1.0, Vec3Param(0.5, 0.2, 0), Mat3Param::Identity()}};
+  planar.probes = NormalProbes{{0.3}};
   const double dl = 1.0 / 4;
   Scene polygon = polygon_scene({Vec2(0, 3 * dl), Vec2(0, -3 * dl)}, {Vec2(0.3, 0)});
   polygon.particles = planar.particles;
   polygon.faces = {4, 0.0, 2};
-  polygon.field = planar.field;
+  polygon.quantity = planar.quantity;
   const ProbeResult a = evaluate(planar).probes.at(0);
   const ProbeResult b = evaluate(polygon).probes.at(0);
   EXPECT_NEAR(b.gamma, a.gamma, 1e-14);  // the per-segment closed form against the plane's
   EXPECT_EQ(b.cost.faces, a.cost.faces);
-  EXPECT_NEAR(b.boundary.discrete, a.boundary.discrete, 1e-13);
-  EXPECT_NEAR(b.fluid.discrete, a.fluid.discrete, 1e-13);
-  EXPECT_NEAR(b.fluid.exact, a.fluid.exact, 1e-10);
-  EXPECT_NEAR(b.boundary.exact, a.boundary.exact, 1e-10);
+  EXPECT_EQ(b.cost.particles, a.cost.particles);
+  EXPECT_NEAR(b.boundary.discrete.value(), a.boundary.discrete.value(), 1e-13);
+  EXPECT_NEAR(b.fluid.discrete.value(), a.fluid.discrete.value(), 1e-13);
+  EXPECT_NEAR(b.fluid.exact.value(), a.fluid.exact.value(), 1e-10);
+  EXPECT_NEAR(b.boundary.exact.value(), a.boundary.exact.value(), 1e-10);
 }
 
 // ---- gamma by quadrature against the closed form ----------------------------------------------
@@ -148,11 +188,9 @@ TEST(GeneralWall, GammaByQuadratureMatchesThePerSegmentClosedFormAtCornersAndOnT
       {PolygonWall::closed(cylinder(0.5, 64), FluidSide::outside),
        {Vec2(0.6, 0.1), Vec2(0.5, 0), Vec2(-0.7, -0.4)}},
   };
-  std::vector<detail::PieceInSupport> near;
   for (const auto& [wall, probes] : walls) {
     for (const Vec2& x : probes) {
-      detail::pieces_in_support(wall, x, 1.0, near);
-      const double quadrature = detail::gamma_by_quadrature(kernel, wall, near, x);
+      const double quadrature = polygon_wall_factor_by_quadrature(wall, kernel, x).gamma;
       const double closed = polygon_wall_factor(wall, c2, x).gamma;
       EXPECT_NEAR(quadrature, closed, 1e-11) << x.transpose();
     }
@@ -177,7 +215,7 @@ std::vector<CornerCase> corner_cases() {
                                  FluidSide::outside)},
   };
   for (auto& c : cases) {
-    c.scene.field = quadratic;
+    gradient(c.scene).field = quadratic;
     c.scene.particles.R_over_dx = 8;
     c.scene.faces.R_over_dl = 8;
   }
@@ -190,15 +228,16 @@ TEST(GeneralWall, FluidPlusBoundaryEqualsTheSmoothedGradientAtCorners) {
   // independently, so this checks both.
   for (const auto& c : corner_cases()) {
     for (const Field& field :
-         {Field(c.scene.field), Field(SineField{1.0, Vec3Param(3.0, -2.0, 0), 0.4})}) {
+         {field_of(c.scene), Field(SineField{1.0, Vec3Param(3.0, -2.0, 0), 0.4})}) {
       Scene s = c.scene;
-      s.field = field;
-      for (const Vec2& direction : {Vec2(1, 0), Vec2(0, 1)}) {
-        s.direction = direction;
+      gradient(s).field = field;
+      for (const Vec3& direction : {Vec3(1, 0, 0), Vec3(0, 1, 0)}) {
+        gradient(s).direction = direction;
         for (const ProbeResult& p : evaluate(s).probes) {
           const double smoothed = p.exact_gradient - value_of(p.E_smooth);
-          const double scale = std::abs(p.fluid.exact) + std::abs(p.boundary.exact);
-          EXPECT_LE(std::abs(p.fluid.exact + p.boundary.exact - smoothed), 1e-10 * scale)
+          const double F = p.fluid.exact.value(), B = p.boundary.exact.value();
+          const double scale = std::abs(F) + std::abs(B);
+          EXPECT_LE(std::abs(F + B - smoothed), 1e-10 * scale)
               << c.name << " at " << p.position.transpose();
         }
       }
@@ -208,31 +247,39 @@ TEST(GeneralWall, FluidPlusBoundaryEqualsTheSmoothedGradientAtCorners) {
 
 TEST(GeneralWall, AConstantFieldCancelsAndAnAffineFieldIsSmoothedExactlyAtCorners) {
   for (auto c : corner_cases()) {
-    c.scene.field = AffineField{2.0, Vec3Param::Zero()};
-    for (const Vec2& direction : {Vec2(1, 0), Vec2(0, 1)}) {
-      c.scene.direction = direction;
+    gradient(c.scene).field = AffineField{2.0, Vec3Param::Zero()};
+    for (const Vec3& direction : {Vec3(1, 0, 0), Vec3(0, 1, 0)}) {
+      gradient(c.scene).direction = direction;
       for (const ProbeResult& p : evaluate(c.scene).probes) {
-        const double scale = p.vectors->fluid_exact.norm();  // a component may vanish by symmetry
-        EXPECT_LE(std::abs(p.fluid.exact + p.boundary.exact), 1e-11 * scale) << c.name;
+        ASSERT_TRUE(p.vectors && p.vectors->fluid.exact);
+        const double scale = p.vectors->fluid.exact->norm();  // a component may vanish by symmetry
+        EXPECT_LE(std::abs(p.fluid.exact.value() + p.boundary.exact.value()), 1e-11 * scale)
+            << c.name;
       }
     }
-    c.scene.field = AffineField{2.0, Vec3Param(0.7, -1.3, 0)};
-    for (const Vec2& direction : {Vec2(1, 0), Vec2(0.6, 0.8)}) {
-      c.scene.direction = direction;
-      for (const ProbeResult& p : evaluate(c.scene).probes)
-        EXPECT_LE(std::abs(value_of(p.E_smooth)), 1e-11) << c.name;  // |grad phi| ~ 1.5
+    gradient(c.scene).field = AffineField{2.0, Vec3Param(0.7, -1.3, 0)};
+    for (const Vec3& direction : {Vec3(1, 0, 0), Vec3(0.6, 0.8, 0)}) {
+      gradient(c.scene).direction = direction;
+      for (const ProbeResult& p : evaluate(c.scene).probes) {
+        // The smoothed gradient of an affine field is grad phi gamma in closed form, so E_smooth
+        // is exactly zero; the terms' sum is grad phi only if gamma is int W over the fluid.
+        EXPECT_EQ(value_of(p.E_smooth), 0.0) << c.name;
+        EXPECT_LE(std::abs(p.fluid.exact.value() + p.boundary.exact.value() - p.exact_gradient),
+                  1e-11)
+            << c.name;  // |grad phi| ~ 1.5
+      }
     }
   }
 }
 
 TEST(GeneralWall, DifferenceFormOfAConstantFieldIsExactlyZero) {
   for (auto c : corner_cases()) {
-    c.scene.field = AffineField{3.0, Vec3Param::Zero()};
+    gradient(c.scene).field = AffineField{3.0, Vec3Param::Zero()};
     c.scene.op = Operator::difference;
     for (const ProbeResult& p : evaluate(c.scene).probes) {
-      EXPECT_EQ(p.fluid.discrete, 0.0);
-      EXPECT_EQ(p.boundary.discrete, 0.0);
-      EXPECT_EQ(p.fluid.exact, 0.0);
+      EXPECT_EQ(p.fluid.discrete.value(), 0.0);
+      EXPECT_EQ(p.boundary.discrete.value(), 0.0);
+      EXPECT_EQ(p.fluid.exact.value(), 0.0);
     }
   }
 }
@@ -245,19 +292,19 @@ TEST(GeneralWall, RotatingTheWallFieldAndDirectionLeavesTheReferencesUnchanged) 
   rot << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
   for (const auto& c : corner_cases()) {
     Scene s = c.scene;
-    s.field = AffineField{0.5, Vec3Param(1.0, -2.0, 0)};
+    gradient(s).field = AffineField{0.5, Vec3Param(1.0, -2.0, 0)};
     Scene r = s;
-    for (Vec2& v : r.polygon.vertices) v = rot * v;
-    for (Vec2& x : r.probe_points) x = rot * x;
+    for (Vec2& v : std::get<PolygonSpec>(r.wall).vertices) v = rot * v;
+    for (Vec3& x : probe_points(r)) x.head<2>() = rot * x.head<2>();
     const Vec2 g = rot * Vec2(1.0, -2.0);
-    r.field = AffineField{0.5, Vec3Param(g.x(), g.y(), 0)};
-    r.direction = rot * s.direction;
+    gradient(r).field = AffineField{0.5, Vec3Param(g.x(), g.y(), 0)};
+    gradient(r).direction.head<2>() = rot * gradient(s).direction.head<2>();
     const auto pa = evaluate(s).probes, pb = evaluate(r).probes;
     for (std::size_t p = 0; p < pa.size(); ++p) {
       EXPECT_NEAR(pb[p].gamma, pa[p].gamma, 1e-13) << c.name;
       EXPECT_NEAR(pb[p].d_over_R, pa[p].d_over_R, 1e-13) << c.name;
-      EXPECT_NEAR(pb[p].fluid.exact, pa[p].fluid.exact, 1e-10) << c.name;
-      EXPECT_NEAR(pb[p].boundary.exact, pa[p].boundary.exact, 1e-10) << c.name;
+      EXPECT_NEAR(pb[p].fluid.exact.value(), pa[p].fluid.exact.value(), 1e-10) << c.name;
+      EXPECT_NEAR(pb[p].boundary.exact.value(), pa[p].boundary.exact.value(), 1e-10) << c.name;
     }
   }
 }
@@ -266,15 +313,21 @@ TEST(GeneralWall, AProbeMovedAlongThePlaneByWholeLatticeAndFaceSpacingsGivesTheS
   Scene s;
   s.particles.R_over_dx = 4;
   s.faces.R_over_dl = 2;
-  s.field = AffineField{1.0, Vec3Param(1.0, 0.0, 0)};
-  s.probe_points = {Vec2(0.3, 0.0), Vec2(0.3, 1.0), Vec2(0.3, -3.5)};  // 0, 1, -3.5 R: 2n dx, n dl... 
-  const auto p = evaluate(s).probes;
-  for (std::size_t i = 1; i < p.size(); ++i) {
-    EXPECT_NEAR(p[i].fluid.discrete, p[0].fluid.discrete, 1e-13);
-    EXPECT_NEAR(p[i].boundary.discrete, p[0].boundary.discrete, 1e-13);
-    EXPECT_NEAR(p[i].fluid.exact, p[0].fluid.exact, 1e-12);
-    EXPECT_EQ(p[i].cost.particles, p[0].cost.particles);
-    EXPECT_NEAR(p[i].position.y(), s.probe_points[i].y(), 0.0);
+  s.quantity = Gradient{AffineField{1.0, Vec3Param(1.0, 0.0, 0)}};
+  // 0, 1, -3.5 R: 2n dx, n dl...
+  s.probes = points({Vec2(0.3, 0.0), Vec2(0.3, 1.0), Vec2(0.3, -3.5)});
+  // The plane's own geometry and its polygon geometry.
+  Evaluator plane;
+  Evaluator polygon = plane_as_polygon();
+  for (Evaluator* evaluator : {&plane, &polygon}) {
+    const auto p = evaluator->evaluate(s).probes;
+    for (std::size_t i = 1; i < p.size(); ++i) {
+      EXPECT_NEAR(p[i].fluid.discrete.value(), p[0].fluid.discrete.value(), 1e-13);
+      EXPECT_NEAR(p[i].boundary.discrete.value(), p[0].boundary.discrete.value(), 1e-13);
+      EXPECT_NEAR(p[i].fluid.exact.value(), p[0].fluid.exact.value(), 1e-12);
+      EXPECT_EQ(p[i].cost.particles, p[0].cost.particles);
+      EXPECT_NEAR(p[i].position.y(), probe_points(s)[i].y(), 0.0);
+    }
   }
 }
 
@@ -313,12 +366,13 @@ TEST(GeneralWall, TermsAreContinuousIntoTheTipOfAWedgeAndOntoTheWall) {
            {Vec2(0, 0), Vec2(1e-14 * std::cos(a / 2), 1e-14 * std::sin(a / 2))},
            {Vec2(0.5, 0), Vec2(0.5, 1e-14)}}) {
     Scene s = polygon_scene(wedge(10), {at, near});
-    s.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+    gradient(s).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
     s.particles.R_over_dx = 16;
     const auto p = evaluate(s).probes;
-    const double scale = std::abs(p[0].fluid.exact) + std::abs(p[0].boundary.exact);
-    EXPECT_LE(std::abs(p[1].fluid.exact - p[0].fluid.exact), 1e-10 * scale) << near.transpose();
-    EXPECT_LE(std::abs(p[1].boundary.exact - p[0].boundary.exact), 1e-10 * scale);
+    const double F0 = p[0].fluid.exact.value(), B0 = p[0].boundary.exact.value();
+    const double scale = std::abs(F0) + std::abs(B0);
+    EXPECT_LE(std::abs(p[1].fluid.exact.value() - F0), 1e-10 * scale) << near.transpose();
+    EXPECT_LE(std::abs(p[1].boundary.exact.value() - B0), 1e-10 * scale);
     EXPECT_LE(std::abs(value_of(p[1].E_smooth) - value_of(p[0].E_smooth)), 1e-10 * scale);
     EXPECT_NEAR(p[1].gamma, p[0].gamma, 1e-12);
   }
@@ -330,13 +384,13 @@ TEST(GeneralWall, StiffFieldsAtACornerKeepTheIntegrationByPartsIdentity) {
   for (const Field& field : {Field(ExponentialField{1.0, Vec3Param(-1000, 0, 0)}),
                              Field(SineField{1.0, Vec3Param(100, 0, 0), 0.3})}) {
     Scene s = polygon_scene(quadrant(), {Vec2(0.25, 0.25)});
-    s.field = field;
+    gradient(s).field = field;
     const ProbeResult p = evaluate(s).probes.at(0);
     const double smoothed = p.exact_gradient - value_of(p.E_smooth);
-    const double scale = std::abs(p.fluid.exact) + std::abs(p.boundary.exact);
-    EXPECT_LE(std::abs(p.fluid.exact + p.boundary.exact - smoothed), 1e-10 * scale)
-        << field_type_name(field);
-    EXPECT_TRUE(std::isfinite(p.fluid.discrete));
+    const double F = p.fluid.exact.value(), B = p.boundary.exact.value();
+    const double scale = std::abs(F) + std::abs(B);
+    EXPECT_LE(std::abs(F + B - smoothed), 1e-10 * scale) << field_type_name(field);
+    EXPECT_TRUE(std::isfinite(p.fluid.discrete.value()));
   }
 }
 
@@ -346,11 +400,11 @@ TEST(GeneralWall, ErrorsAreScaleInvariantFrom1eMinus8To1e8) {
     for (const double L : {1e-8, 1e8}) {
       Scene s = c.scene;
       s.kernel.R = L;
-      for (Vec2& v : s.polygon.vertices) v *= L;
-      for (Vec2& x : s.probe_points) x *= L;
+      for (Vec2& v : std::get<PolygonSpec>(s.wall).vertices) v *= L;
+      for (Vec3& x : probe_points(s)) x *= L;
       // phi(x) = phi_1(x / L): the same field in units of R.
-      const auto& q = std::get<QuadraticField>(c.scene.field);
-      s.field = QuadraticField{q.c, q.g / L, q.H / (L * L)};
+      const auto& q = std::get<QuadraticField>(field_of(c.scene));
+      gradient(s).field = QuadraticField{q.c, q.g / L, q.H / (L * L)};
       const ProbeResult p = evaluate(s).probes.at(0);
       EXPECT_NEAR(p.gamma, unit.gamma, 1e-13) << c.name << " L " << L;
       EXPECT_EQ(p.cost.particles, unit.cost.particles) << c.name << " L " << L;
@@ -365,10 +419,15 @@ TEST(GeneralWall, OtherKernelsGetGammaByQuadratureAndStillCancelAConstant) {
   for (const KernelType k : {KernelType::wendland_c4, KernelType::wendland_c6}) {
     for (auto c : corner_cases()) {
       c.scene.kernel.type = k;
-      c.scene.field = AffineField{2.0, Vec3Param(0.5, -1, 0)};
+      gradient(c.scene).field = AffineField{2.0, Vec3Param(0.5, -1, 0)};
       for (const ProbeResult& p : evaluate(c.scene).probes) {
         EXPECT_GT(p.gamma, 0.0);
-        EXPECT_LE(std::abs(value_of(p.E_smooth)), 1e-11) << c.name;  // gamma and int W agree
+        // An affine field's smoothed gradient is grad phi gamma in closed form (E_smooth = 0):
+        // gamma and int W agree when the terms add up to grad phi.
+        EXPECT_EQ(value_of(p.E_smooth), 0.0) << c.name;
+        EXPECT_LE(std::abs(p.fluid.exact.value() + p.boundary.exact.value() - p.exact_gradient),
+                  1e-11)
+            << c.name;
       }
     }
   }
@@ -376,7 +435,7 @@ TEST(GeneralWall, OtherKernelsGetGammaByQuadratureAndStillCancelAConstant) {
 
 TEST(GeneralWall, RefusesPositionsSoFarThatTheirRoundOffReachesTheSupport) {
   Scene s;
-  s.probe_points = {Vec2(0.5, 2e8)};
+  s.probes = points({Vec2(0.5, 2e8)});
   EXPECT_THROW(validate(s), InvalidScene);
   Scene p = polygon_scene({Vec2(0, 1e9), Vec2(0, 0), Vec2(5, 0)}, {Vec2(0.2, 0.2)});
   try {
@@ -390,71 +449,90 @@ TEST(GeneralWall, RefusesPositionsSoFarThatTheirRoundOffReachesTheSupport) {
 // ---- disorder ------------------------------------------------------------------------------
 
 TEST(GeneralWall, DisorderOnThePlaneThroughTheGeneralPathIsThePlanarPathsRealization) {
-  // The same sites, the same counter-based draws and the same redraw into the fluid: each
-  // realization's sum agrees up to the order of summation, so the statistics do too.
+  // The plane's geometry and its polygon geometry give the same sites, the same counter-based
+  // draws and the same redraw into the fluid: each realization's sum agrees up to the order of
+  // summation, so the statistics do too.
   Scene planar;
   planar.particles.R_over_dx = 6;
   planar.particles.disorder = {0.05, SigmaRelativeTo::R, 42, 20};
-  planar.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
-  planar.probes_d_over_R = {0.0, 0.3};
-  Scene general = planar;
-  general.probe_points = {Vec2(0.0, 0.0), Vec2(0.3, 0.0)};
-  const auto a = evaluate(planar).probes, b = evaluate(general).probes;
+  gradient(planar).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+  planar.probes = NormalProbes{{0.0, 0.3}};
+  Scene as_points = planar;
+  as_points.probes = points({Vec2(0.0, 0.0), Vec2(0.3, 0.0)});
+  Evaluator general = plane_as_polygon();
+  const auto a = evaluate(planar).probes, b = general.evaluate(as_points).probes;
+  ASSERT_EQ(a.size(), b.size());
   for (std::size_t p = 0; p < a.size(); ++p) {
-    ASSERT_TRUE(a[p].E_dx.stats && b[p].E_dx.stats);
+    ASSERT_TRUE(a[p].E_dx && b[p].E_dx && a[p].E_discr && b[p].E_discr);
+    ASSERT_TRUE(a[p].E_dx->stats && b[p].E_dx->stats);
+    ASSERT_TRUE(a[p].E_discr->stats && b[p].E_discr->stats);
     EXPECT_EQ(b[p].cost.realizations, 20);
-    EXPECT_NEAR(b[p].fluid.discrete, a[p].fluid.discrete, 1e-13 * std::abs(a[p].fluid.exact));
-    EXPECT_NEAR(b[p].E_dx.stats->mean, a[p].E_dx.stats->mean, 1e-11);
-    EXPECT_NEAR(b[p].E_dx.stats->std, a[p].E_dx.stats->std, 1e-11);
-    EXPECT_NEAR(b[p].E_discr.stats->max, a[p].E_discr.stats->max, 1e-11);
-    EXPECT_NEAR(static_cast<double>(b[p].cost.particles), static_cast<double>(a[p].cost.particles),
-                1.0);
+    EXPECT_NEAR(b[p].fluid.discrete.value(), a[p].fluid.discrete.value(),
+                1e-13 * std::abs(a[p].fluid.exact.value()));
+    EXPECT_NEAR(b[p].E_dx->stats->mean, a[p].E_dx->stats->mean, 1e-11);
+    EXPECT_NEAR(b[p].E_dx->stats->std, a[p].E_dx->stats->std, 1e-11);
+    EXPECT_NEAR(b[p].E_discr->stats->max, a[p].E_discr->stats->max, 1e-11);
+    EXPECT_EQ(b[p].cost.particles, a[p].cost.particles);
   }
 }
 
 TEST(GeneralWall, DisorderAtACornerKeepsEveryParticleInTheFluidAndIsReproducible) {
+  // R = 1: the wall and the lattice are in units of R as the geometry wants them.
   const PolygonWall wall = PolygonWall::open(quadrant());
-  const Vec2 x(0.05, 0.05);
-  std::vector<detail::PieceInSupport> near;
-  detail::pieces_in_support(wall, x, 1.4, near);
-  std::vector<Vec2> sites, particles, again;
-  std::vector<detail::SiteIndex> indices;
-  detail::fluid_sites(wall, near, {0.125, Vec3(0.5, 0.5, 0), 2}, x, 1.4, sites, &indices);
-  ASSERT_GT(sites.size(), 100u);
-  const detail::DisorderDraw draw{0.1, 7, 3, 0.4};  // sigma 0.8 dx: many draws cross a wall
-  detail::displace_sites(wall, false, sites, indices, draw, particles);
-  detail::displace_sites(wall, false, sites, indices, draw, again);
-  ASSERT_EQ(particles.size(), sites.size());
-  int moved = 0;
-  for (std::size_t j = 0; j < particles.size(); ++j) {
-    EXPECT_TRUE(wall.contains(particles[j])) << particles[j].transpose();
-    EXPECT_EQ(particles[j], again[j]);  // bitwise: keyed by (seed, realization, i, k)
-    moved += particles[j] != sites[j] ? 1 : 0;
+  const detail::PolygonGeometry geometry(wall);
+  const detail::Lattice lattice{0.125, Vec3(0.5, 0.5, 0), 2};
+  const Vec3 x(0.05, 0.05, 0.0);
+  std::vector<detail::SiteRun> runs;
+  geometry.site_runs(lattice, {detail::Ball{x, 1.4}}, runs);
+  std::vector<Vec3> sites;
+  std::vector<std::array<std::int64_t, 2>> indices;
+  for (const detail::SiteRun& run : runs) {
+    for (std::int64_t n = 0; n < run.count; ++n) {
+      const std::int64_t k = run.first + n;
+      sites.emplace_back(lattice.coordinate(0, run.i), lattice.coordinate(1, k), 0.0);
+      indices.push_back({run.i, k});
+    }
   }
-  EXPECT_EQ(moved, static_cast<int>(particles.size()));
+  ASSERT_GT(sites.size(), 100u);
+  const detail::DisorderDraw draw{0.1, 7, 3};  // sigma 0.8 dx: many draws cross a wall
+  int moved = 0;
+  for (std::size_t j = 0; j < sites.size(); ++j) {
+    const auto [i, k] = indices[j];
+    const Vec3 particle = detail::displaced(geometry, lattice, draw, i, k, 0, sites[j]);
+    const Vec3 again = detail::displaced(geometry, lattice, draw, i, k, 0, sites[j]);
+    EXPECT_TRUE(wall.contains(particle.head<2>())) << particle.transpose();
+    EXPECT_EQ(particle.z(), 0.0);
+    EXPECT_EQ(particle, again);  // bitwise: keyed by (seed, realization, i, k)
+    moved += particle != sites[j] ? 1 : 0;
+  }
+  EXPECT_EQ(moved, static_cast<int>(sites.size()));
   // A realization is the same whichever probes asked for it; another seed is another one.
   Scene s = polygon_scene(quadrant(), {Vec2(0.25, 0.25)});
   s.particles.disorder = {0.05, SigmaRelativeTo::R, 9, 5};
   Scene two = s;
-  two.probe_points = {Vec2(0.6, 0.2), Vec2(0.25, 0.25)};
-  EXPECT_EQ(evaluate(s).probes[0].fluid.discrete, evaluate(two).probes[1].fluid.discrete);
+  two.probes = points({Vec2(0.6, 0.2), Vec2(0.25, 0.25)});
+  EXPECT_EQ(evaluate(s).probes[0].fluid.discrete.value(),
+            evaluate(two).probes[1].fluid.discrete.value());
   Scene other = s;
   other.particles.disorder.seed = 10;
-  EXPECT_NE(evaluate(s).probes[0].fluid.discrete, evaluate(other).probes[0].fluid.discrete);
+  EXPECT_NE(evaluate(s).probes[0].fluid.discrete.value(),
+            evaluate(other).probes[0].fluid.discrete.value());
 }
 
 TEST(GeneralWall, VanishingDisorderAtACornerTendsToTheOrderedLattice) {
   Scene ordered = polygon_scene(quadrant(), {Vec2(0.25, 0.25), Vec2(0.0, 0.0)});
-  ordered.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+  gradient(ordered).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
   ordered.particles.R_over_dx = 8;
   ordered.particles.offset = Vec3(0.5, 0.5, 0);
   Scene tiny = ordered;
   tiny.particles.disorder = {1e-9, SigmaRelativeTo::dx, 1, 3};
   const auto a = evaluate(ordered).probes, b = evaluate(tiny).probes;
   for (std::size_t p = 0; p < a.size(); ++p) {
-    EXPECT_NEAR(b[p].fluid.discrete, a[p].fluid.discrete, 1e-7 * std::abs(a[p].fluid.exact));
+    EXPECT_NEAR(b[p].fluid.discrete.value(), a[p].fluid.discrete.value(),
+                1e-7 * std::abs(a[p].fluid.exact.value()));
     EXPECT_EQ(b[p].cost.particles, a[p].cost.particles);
-    EXPECT_LT(b[p].E_dx.stats->std, 1e-7);
+    ASSERT_TRUE(b[p].E_dx && b[p].E_dx->stats);
+    EXPECT_LT(b[p].E_dx->stats->std, 1e-7);
   }
 }
 
@@ -462,22 +540,24 @@ TEST(GeneralWall, VanishingDisorderAtACornerTendsToTheOrderedLattice) {
 
 TEST(GeneralWall, TheDivergenceIsTheSumOfTheComponentsGradients) {
   for (const auto& c : corner_cases()) {
-    Scene div = c.scene;
-    div.quantity = Quantity::divergence;
-    div.vector_field = {QuadraticField{0.1, Vec3Param(1, 2, 0), Mat3Param::Identity()},
+    const VectorField u{QuadraticField{0.1, Vec3Param(1, 2, 0), Mat3Param::Identity()},
                         SineField{1.0, Vec3Param(1.5, -1, 0), 0.2}};
+    Scene div = c.scene;
+    div.quantity = Divergence{u};
     Scene gx = c.scene, gy = c.scene;
-    gx.field = div.vector_field.x;
-    gy.field = div.vector_field.y;
-    gy.direction = Vec2(0, 1);
+    gradient(gx).field = u.x;
+    gradient(gy).field = u.y;
+    gradient(gy).direction = Vec3(0, 1, 0);
     const auto d = evaluate(div).probes, a = evaluate(gx).probes, b = evaluate(gy).probes;
     for (std::size_t p = 0; p < d.size(); ++p) {
       EXPECT_FALSE(d[p].vectors.has_value());
       EXPECT_NEAR(d[p].exact_gradient, a[p].exact_gradient + b[p].exact_gradient, 1e-14);
-      EXPECT_NEAR(d[p].fluid.exact, a[p].fluid.exact + b[p].fluid.exact, 1e-14);
-      EXPECT_NEAR(d[p].fluid.discrete, a[p].fluid.discrete + b[p].fluid.discrete, 1e-14);
-      EXPECT_NEAR(d[p].boundary.exact, a[p].boundary.exact + b[p].boundary.exact, 1e-14);
-      EXPECT_NEAR(d[p].boundary.discrete, a[p].boundary.discrete + b[p].boundary.discrete, 1e-14);
+      const Term &dF = d[p].fluid, &aF = a[p].fluid, &bF = b[p].fluid;
+      const Term &dB = d[p].boundary, &aB = a[p].boundary, &bB = b[p].boundary;
+      EXPECT_NEAR(dF.exact.value(), aF.exact.value() + bF.exact.value(), 1e-14);
+      EXPECT_NEAR(dF.discrete.value(), aF.discrete.value() + bF.discrete.value(), 1e-14);
+      EXPECT_NEAR(dB.exact.value(), aB.exact.value() + bB.exact.value(), 1e-14);
+      EXPECT_NEAR(dB.discrete.value(), aB.discrete.value() + bB.discrete.value(), 1e-14);
       EXPECT_NEAR(value_of(d[p].E_smooth), value_of(a[p].E_smooth) + value_of(b[p].E_smooth),
                   1e-13);
     }
@@ -485,21 +565,27 @@ TEST(GeneralWall, TheDivergenceIsTheSumOfTheComponentsGradients) {
 }
 
 TEST(GeneralWall, TheDivergenceOfARigidShiftOnThePlaneIsTheGradientOfItsNormalComponent) {
-  // u = (phi, 0) has div u = d phi / dx: the planar path's gradient along e_x, term by term.
+  // u = (phi, 0) has div u = d phi / dx: the plane's gradient along e_x, term by term, whether
+  // the divergence is evaluated on the plane's geometry or on its polygon geometry.
   Scene planar;
-  planar.field = QuadraticField{0.2, Vec3Param(1, 0.3, 0), Mat3Param::Identity()};
-  planar.probes_d_over_R = {0.0, 0.4, 0.8};
+  gradient(planar).field = QuadraticField{0.2, Vec3Param(1, 0.3, 0), Mat3Param::Identity()};
+  planar.probes = NormalProbes{{0.0, 0.4, 0.8}};
   planar.particles.R_over_dx = 5;
   planar.faces.R_over_dl = 3;
   Scene div = planar;
-  div.quantity = Quantity::divergence;
-  div.vector_field = {planar.field, AffineField{0.0, Vec3Param::Zero()}};
-  const auto a = evaluate(planar).probes, b = evaluate(div).probes;
-  for (std::size_t p = 0; p < a.size(); ++p) {
-    EXPECT_NEAR(b[p].fluid.discrete, a[p].fluid.discrete, 1e-13);
-    EXPECT_NEAR(b[p].boundary.discrete, a[p].boundary.discrete, 1e-13);
-    EXPECT_NEAR(b[p].fluid.exact, a[p].fluid.exact, 1e-10);
-    EXPECT_NEAR(value_of(b[p].E_dx), value_of(a[p].E_dx), 1e-9);
+  div.quantity = Divergence{VectorField{field_of(planar), AffineField{0.0, Vec3Param::Zero()}}};
+  Evaluator plane;
+  Evaluator polygon = plane_as_polygon();
+  const auto a = evaluate(planar).probes;
+  for (Evaluator* evaluator : {&plane, &polygon}) {
+    const auto b = evaluator->evaluate(div).probes;
+    ASSERT_EQ(b.size(), a.size());
+    for (std::size_t p = 0; p < a.size(); ++p) {
+      EXPECT_NEAR(b[p].fluid.discrete.value(), a[p].fluid.discrete.value(), 1e-13);
+      EXPECT_NEAR(b[p].boundary.discrete.value(), a[p].boundary.discrete.value(), 1e-13);
+      EXPECT_NEAR(b[p].fluid.exact.value(), a[p].fluid.exact.value(), 1e-10);
+      EXPECT_NEAR(value_of(b[p].E_dx), value_of(a[p].E_dx), 1e-9);
+    }
   }
 }
 
@@ -530,7 +616,7 @@ TEST(GeneralWall, AtCornersTheFacesConvergeAtSecondOrderNotTheFourthOfThePlane) 
   const std::vector<double> n = {8, 16, 32, 64};
   for (const auto& wall : {quadrant(), step()}) {
     Scene s = polygon_scene(wall, {Vec2(0.25, wall == step() ? -0.25 : 0.25)});
-    s.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+    gradient(s).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
     const Orders o = order_of(s, n, false);
     std::printf("[ E_dl at a corner ] %s\n", describe(o).c_str());
     EXPECT_GT(o.fitted, 1.9) << describe(o);
@@ -557,7 +643,7 @@ TEST(GeneralWall, AtCornersTheParticlesConvergeAtSecondOrderWithRowsBetweenTheWa
   };
   for (const Case& c : cases) {
     Scene s = polygon_scene(c.wall, {c.probe});
-    s.field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
+    gradient(s).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
     s.particles.offset = c.offset;
     const Orders o = order_of(s, {8, 16, 32, 64}, true);
     std::printf("[ E_dx at a %s ] %s\n", c.name, describe(o).c_str());
@@ -579,8 +665,11 @@ TEST(GeneralWall, RefusesProbesOutsideTheFluidAndWhatThePathDoesNotHave) {
   };
   EXPECT_EQ(key_of(polygon_scene(quadrant(), {Vec2(0.2, 0.2), Vec2(-0.1, 0.3)})),
             "probes.points[1]");
-  EXPECT_EQ(key_of(polygon_scene(quadrant(), {})), "probes");
+  EXPECT_EQ(key_of(polygon_scene(quadrant(), {})), "probes.points");
   Scene s = polygon_scene(quadrant(), {Vec2(0.2, 0.2)});
+  s.probes = NormalProbes{};  // a polygon has no single normal line
+  EXPECT_EQ(key_of(s), "probes");
+  s = polygon_scene(quadrant(), {Vec2(0.2, 0.2)});
   s.faces.offset = 0.5;
   EXPECT_EQ(key_of(s), "faces.offset");
   s = polygon_scene(quadrant(), {Vec2(0.2, 0.2)});
@@ -594,14 +683,14 @@ TEST(GeneralWall, RefusesProbesOutsideTheFluidAndWhatThePathDoesNotHave) {
   s = polygon_scene(cylinder(0.5, 16), {Vec2(0.9, 0)}, true, FluidSide::inside);
   EXPECT_EQ(key_of(s).substr(0, 4), "wall");  // clockwise vertices with the fluid inside
   Scene plane;
-  plane.direction = Vec2(2, 0);
+  gradient(plane).direction = Vec3(2, 0, 0);
   EXPECT_EQ(key_of(plane), "probes.direction");
   plane = Scene{};
   plane.dimension = 3;
-  plane.probe_points = {Vec2(0.5, 0)};
+  plane.probes = points({Vec2(0.5, 0)});
   EXPECT_EQ(key_of(plane), "probes.points");
   plane = Scene{};
-  plane.probe_points = {Vec2(0.5, std::nan(""))};
+  plane.probes = points({Vec2(0.5, std::nan(""))});
   EXPECT_EQ(key_of(plane), "probes.points[0]");
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -39,6 +40,11 @@ double central(const ErrorValue& e) {
   return e.value ? *e.value : (e.stats ? e.stats->mean : std::nan(""));
 }
 
+double central(const std::optional<ErrorValue>& e) {
+  EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
+  return e ? central(*e) : std::nan("");
+}
+
 Field quadratic_field() {
   QuadraticField q;
   q.c = 2.0;
@@ -58,13 +64,13 @@ struct InvarianceCase {
 
 Scene base_scene(const InvarianceCase& c) {
   Scene scene;
-  scene.field = c.field;
+  scene.quantity = Gradient{c.field};
   scene.op = c.op;
   scene.particles.R_over_dx = 5.3;
   scene.particles.offset = Vec3(0.5, 0.2, 0.0);
   scene.faces.R_over_dl = 2.7;
   scene.faces.offset = 0.1;
-  scene.probes_d_over_R = {0.0, 0.37, 0.8};
+  scene.probes = NormalProbes{{0.0, 0.37, 0.8}};
   if (c.sigma > 0) {
     scene.particles.disorder.sigma = c.sigma;
     scene.particles.disorder.seed = 99;
@@ -75,7 +81,7 @@ Scene base_scene(const InvarianceCase& c) {
 
 /// 1e-10 of the scene's gradient scale: the bound for absolute (signed) errors and terms.
 Tolerance gradient_tolerance(const ProbeResult& p) {
-  const double g = std::abs(p.exact_gradient) + std::abs(p.fluid.exact);
+  const double g = std::abs(p.exact_gradient) + std::abs(p.fluid.exact.value());
   return Tolerance{1e-10 * g, 1e-10};
 }
 
@@ -98,7 +104,7 @@ TEST_P(InvarianceTest, ScalingEveryLengthLeavesRelativeErrorsUnchanged) {
     SCOPED_TRACE("scale " + std::to_string(s));
     Scene scaled = unit;
     scaled.kernel.R = s;
-    scaled.field = rescaled(unit.field, s);
+    scaled.quantity = Gradient{rescaled(std::get<Gradient>(unit.quantity).field, s)};
     const SceneResult b = evaluate(scaled);
     ASSERT_EQ(a.probes.size(), b.probes.size());
     for (std::size_t i = 0; i < a.probes.size(); ++i) {
@@ -106,8 +112,8 @@ TEST_P(InvarianceTest, ScalingEveryLengthLeavesRelativeErrorsUnchanged) {
       SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
       expect_same_errors(p, q, s);
       const Tolerance t = gradient_tolerance(p);
-      EXPECT_WITHIN(s * q.fluid.discrete, p.fluid.discrete, t);
-      EXPECT_WITHIN(s * q.boundary.discrete, p.boundary.discrete, t);
+      EXPECT_WITHIN(s * q.fluid.discrete.value(), p.fluid.discrete.value(), t);
+      EXPECT_WITHIN(s * q.boundary.discrete.value(), p.boundary.discrete.value(), t);
       EXPECT_WITHIN(q.gamma, p.gamma, tol::kRoundOff);
     }
   }
@@ -127,8 +133,8 @@ TEST_P(InvarianceTest, TranslatingAlongTheWallLeavesRelativeErrorsUnchanged) {
     SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
     expect_same_errors(p, q, 1.0);
     const Tolerance t = gradient_tolerance(p);
-    EXPECT_WITHIN(q.fluid.exact, p.fluid.exact, t);
-    EXPECT_WITHIN(q.boundary.exact, p.boundary.exact, t);
+    EXPECT_WITHIN(q.fluid.exact.value(), p.fluid.exact.value(), t);
+    EXPECT_WITHIN(q.boundary.exact.value(), p.boundary.exact.value(), t);
   }
 }
 

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "independent.hpp"
+#include "numerics/quadrature.hpp"
 #include "sphbim/kernel.hpp"
-#include "sphbim/quadrature.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {

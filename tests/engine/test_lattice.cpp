@@ -1,4 +1,4 @@
-// The disorder generator (engine/src/lattice.hpp, internal): counter-based normals drawn by a
+// The disorder generator (engine/src/numerics/disorder.hpp, internal): counter-based normals drawn by a
 // ziggurat. Its moments and tails are checked against N(0, 1) with their sampling errors, so
 // a wrong layer table or a biased tail would fail.
 
@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "lattice.hpp"
+#include "numerics/disorder.hpp"
 
 namespace sphbim::test {
 namespace {

@@ -6,11 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "independent.hpp"
-#include "lattice.hpp"
+#include "numerics/disorder.hpp"
 #include "orders.hpp"
 #include "sphbim/sphbim.hpp"
 #include "tolerance.hpp"
@@ -31,6 +32,11 @@ Scene scene_3d(double R_over_dx = 4, double R_over_dl = 4) {
 double single(const ErrorValue& e) {
   EXPECT_TRUE(e.value.has_value()) << "expected one realization's value";
   return e.value.value_or(std::nan(""));
+}
+
+double single(const std::optional<ErrorValue>& e) {
+  EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
+  return e ? single(*e) : std::nan("");
 }
 
 std::string describe(const Orders& o) {
@@ -72,7 +78,7 @@ TEST(Plane3dGamma, MatchesASlabQuadratureForEveryKernel) {
 
 TEST(Plane3dGamma, EvaluationReportsThePolynomial) {
   Scene s = scene_3d();
-  s.probes_d_over_R = {0.0, 0.125, 0.25, 0.5, 0.75};
+  s.probes = NormalProbes{{0.0, 0.125, 0.25, 0.5, 0.75}};
   s.outputs = OutputSet{false, false, true, false, false};
   const double table[] = {0.5, 0.6809345781803, 0.8275833129883, 0.974609375, 0.999397277832};
   const auto result = evaluate(s);
@@ -137,15 +143,15 @@ TEST(Plane3dReferences, MatchATensorQuadratureAtTheWall) {
   for (const FieldCase& c : general_fields()) {
     for (const Operator op : {Operator::plain, Operator::difference}) {
       Scene s = scene_3d();
-      s.field = c.field;
+      s.quantity = Gradient{c.field};
       s.op = op;
       s.outputs = OutputSet{true, false, false, false, false};
       const ProbeResult p = evaluate(s).probes.at(0);
       const BruteForce ref = brute_force_at_wall(c.field, op);
       // The engine's terms are divided by gamma(0) = 1/2.
-      EXPECT_WITHIN(p.fluid.exact * 0.5, ref.fluid, tol::kReference)
+      EXPECT_WITHIN(p.fluid.exact.value() * 0.5, ref.fluid, tol::kReference)
           << c.name << " " << to_string(op);
-      EXPECT_WITHIN(p.boundary.exact * 0.5, ref.boundary, tol::kReference)
+      EXPECT_WITHIN(p.boundary.exact.value() * 0.5, ref.boundary, tol::kReference)
           << c.name << " " << to_string(op);
     }
   }
@@ -160,13 +166,14 @@ TEST(Plane3dReferences, FluidPlusBoundaryIsTheGradientForAffineFields) {
       Scene s = scene_3d();
       s.kernel.type = type;
       s.op = op;
-      s.field = AffineField{1.3, Vec3Param(0.8, -0.6, 0.45)};
-      s.probes_d_over_R = {0.0, 0.3, 0.7, 0.99, 1.0};
+      s.quantity = Gradient{AffineField{1.3, Vec3Param(0.8, -0.6, 0.45)}};
+      s.probes = NormalProbes{{0.0, 0.3, 0.7, 0.99, 1.0}};
       s.outputs = OutputSet{true, false, false, false, true};
       for (const ProbeResult& p : evaluate(s).probes) {
-        EXPECT_WITHIN(p.fluid.exact + p.boundary.exact, 0.8, tol::kReference)
+        EXPECT_WITHIN(p.fluid.exact.value() + p.boundary.exact.value(), 0.8, tol::kReference)
             << to_string(type) << " " << to_string(op) << ", d/R " << p.d_over_R;
-        EXPECT_WITHIN(single(p.E_smooth), 0.0, tol::kRoundOff);
+        // An affine field is smoothed exactly: no round-off in its E_smooth.
+        EXPECT_EQ(single(p.E_smooth), 0.0);
       }
     }
   }
@@ -176,13 +183,14 @@ TEST(Plane3dReferences, FluidPlusBoundaryIsTheSmoothedGradientAwayFromTheWall) {
   // The divergence theorem: F + B = (1/gamma) int W d phi/dx, integrated separately.
   for (const FieldCase& c : general_fields()) {
     Scene s = scene_3d();
-    s.field = c.field;
-    s.probes_d_over_R = {0.0, 0.35, 0.8};
+    s.quantity = Gradient{c.field};
+    s.probes = NormalProbes{{0.0, 0.35, 0.8}};
     s.outputs = OutputSet{true, false, false, false, true};
     for (const ProbeResult& p : evaluate(s).probes) {
       const double smoothed = p.exact_gradient - single(p.E_smooth);
-      const double scale = std::abs(p.fluid.exact) + std::abs(p.boundary.exact);
-      EXPECT_WITHIN(p.fluid.exact + p.boundary.exact, smoothed, (Tolerance{1e-12 * scale, 0}))
+      const double scale = std::abs(p.fluid.exact.value()) + std::abs(p.boundary.exact.value());
+      EXPECT_WITHIN(p.fluid.exact.value() + p.boundary.exact.value(), smoothed,
+                    (Tolerance{1e-12 * scale, 0}))
           << c.name << ", d/R " << p.d_over_R;
     }
   }
@@ -194,18 +202,18 @@ TEST(Plane3dSums, DifferenceFormVanishesOnAConstantField) {
   for (const double rdx : {1.0, 2.7, 6.0}) {
     for (const double rdl : {0.7, 2.0, 5.3}) {
       Scene s = scene_3d(rdx, rdl);
-      s.field = AffineField{3.7, Vec3Param::Zero()};
+      s.quantity = Gradient{AffineField{3.7, Vec3Param::Zero()}};
       s.op = Operator::difference;
       s.particles.offset = Vec3(0.3, 0.1, 0.45);
       s.faces.offset = 0.2;
       s.faces.points_per_face = 2;
-      s.probes_d_over_R = {0.0, 0.4, 1.0};
+      s.probes = NormalProbes{{0.0, 0.4, 1.0}};
       s.outputs = OutputSet{true, false, false, false, false};
       for (const ProbeResult& p : evaluate(s).probes) {
-        EXPECT_LE(std::abs(p.fluid.discrete), kDifferenceFormZero) << rdx << " " << rdl;
-        EXPECT_LE(std::abs(p.boundary.discrete), kDifferenceFormZero) << rdx << " " << rdl;
-        EXPECT_LE(std::abs(p.fluid.exact), kDifferenceFormZero);
-        EXPECT_LE(std::abs(p.boundary.exact), kDifferenceFormZero);
+        EXPECT_LE(std::abs(p.fluid.discrete.value()), kDifferenceFormZero) << rdx << " " << rdl;
+        EXPECT_LE(std::abs(p.boundary.discrete.value()), kDifferenceFormZero) << rdx << " " << rdl;
+        EXPECT_LE(std::abs(p.fluid.exact.value()), kDifferenceFormZero);
+        EXPECT_LE(std::abs(p.boundary.exact.value()), kDifferenceFormZero);
       }
     }
   }
@@ -215,13 +223,13 @@ TEST(Plane3dSums, MatchABruteForceSumOverTheBoundingBox) {
   const RefKernel k{KernelType::wendland_c2, 1.0, 3};
   const Field field = general_fields().front().field;
   Scene s = scene_3d(5.3, 3.4);
-  s.field = field;
+  s.quantity = Gradient{field};
   s.particles.offset = Vec3(0.5, 0.2, 0.35);
   s.faces.offset = 0.25;
   s.faces.points_per_face = 2;
   s.outputs = OutputSet{true, false, false, false, false};
   for (const double d : {0.0, 0.37, 0.9}) {
-    s.probes_d_over_R = {d};
+    s.probes = NormalProbes{{d}};
     const ProbeResult p = evaluate(s).probes.at(0);
     const double dx = 1 / 5.3, dl = 1 / 3.4;
     long double fluid = 0;
@@ -251,8 +259,11 @@ TEST(Plane3dSums, MatchABruteForceSumOverTheBoundingBox) {
             ++points;
           }
     const double gamma = p.gamma;
-    EXPECT_WITHIN(p.fluid.discrete * gamma, static_cast<double>(fluid), tol::kSameSum) << d;
-    EXPECT_WITHIN(p.boundary.discrete * gamma, static_cast<double>(boundary), tol::kSameSum) << d;
+    EXPECT_WITHIN(p.fluid.discrete.value() * gamma, static_cast<double>(fluid), tol::kSameSum)
+        << d;
+    EXPECT_WITHIN(p.boundary.discrete.value() * gamma, static_cast<double>(boundary),
+                  tol::kSameSum)
+        << d;
     EXPECT_EQ(p.cost.particles, particles) << d;
     EXPECT_EQ(particles_in_support(s, d), particles) << d;
     EXPECT_EQ(p.cost.faces, points) << d;
@@ -314,12 +325,14 @@ TEST(Plane3dTable1, IsSolvedAndStable) {
     Scene s = scene_3d(row.R_over_dx, row.R_over_dl);
     s.outputs = OutputSet{true, false, false, false, false};
     const ProbeResult p = evaluator.evaluate(s).probes.at(0);
-    const double eps_dx = std::abs(p.fluid.exact - p.fluid.discrete);
-    EXPECT_WITHIN(std::abs(p.boundary.exact - p.boundary.discrete), eps_dx, (Tolerance{0, 1e-6}));
+    const double eps_dx = std::abs(p.fluid.exact.value() - p.fluid.discrete.value());
+    EXPECT_WITHIN(std::abs(p.boundary.exact.value() - p.boundary.discrete.value()), eps_dx,
+                  (Tolerance{0, 1e-6}));
     for (double r = 1.0; r < row.R_over_dl - 0.02; r += 0.05) {
       s.faces.R_over_dl = r;
       const ProbeResult q = evaluator.evaluate(s).probes.at(0);
-      EXPECT_GT(std::abs(q.boundary.exact - q.boundary.discrete), eps_dx) << "R/dl = " << r;
+      EXPECT_GT(std::abs(q.boundary.exact.value() - q.boundary.discrete.value()), eps_dx)
+          << "R/dl = " << r;
     }
     RecordProperty("R_over_dl_at_R_over_dx_" + std::to_string(row.R_over_dx),
                    std::to_string(row.R_over_dl));
@@ -338,7 +351,7 @@ TEST(Plane3dValidation, RefusesWhatIsNotImplementedInThreeDimensions) {
     EXPECT_EQ(e.key(), "particles.disorder.sigma") << e.what();
   }
   s = scene_3d();
-  s.probe_points = {Vec2(0.5, 0.0)};
+  s.probes = PointProbes{{Vec3(0.5, 0.0, 0.0)}};
   EXPECT_THROW(validate(s), InvalidScene);  // point probes are 2D only
   s = scene_3d();
   s.dimension = 4;
@@ -352,16 +365,17 @@ TEST(Plane3dValidation, RefusesWhatIsNotImplementedInThreeDimensions) {
 
 TEST(Plane3dDisorder, OneRealizationIsTheSumOverTheDisplacedSitesComputedHere) {
   // Every site within R + 8 sigma of the probe, displaced by the documented draws (y, z, then x,
-  // x redrawn while it is not in the fluid), summed here by brute force.
+  // x redrawn while it is not in the fluid, 64 draws at most before the particle stays on its
+  // site), summed here by brute force.
   Scene s = scene_3d(4, 4);
-  s.field = QuadraticField{1.0, Vec3Param(1, 0.5, -0.3), Mat3Param::Identity()};
+  s.quantity = Gradient{QuadraticField{1.0, Vec3Param(1, 0.5, -0.3), Mat3Param::Identity()}};
   s.particles.disorder = {0.1, SigmaRelativeTo::dx, 3, 1};
   for (const double d_over_R : {0.0, 0.4}) {
-    s.probes_d_over_R = {d_over_R};
+    s.probes = NormalProbes{{d_over_R}};
     const ProbeResult p = evaluate(s).probes.at(0);
     const double R = 1.0, dx = 0.25, sigma = 0.025, reach = R + 8 * sigma, d = d_over_R;
     const WendlandC2 kernel(R, 3);
-    const auto& f = std::get<QuadraticField>(s.field);
+    const auto& f = std::get<QuadraticField>(std::get<Gradient>(s.quantity).field);
     const double phi_i = f.value(d, 0.0, 0.0);
     double sum = 0;
     long long inside = 0;
@@ -373,9 +387,15 @@ TEST(Plane3dDisorder, OneRealizationIsTheSumOverTheDisplacedSitesComputedHere) {
           const double ys = k * dx, zs = m * dx;
           if ((xs - d) * (xs - d) + ys * ys + zs * zs >= reach * reach) continue;
           detail::SiteRandom random(3, 0, i, k, m);
-          const double y = ys + sigma * random.normal(), z = zs + sigma * random.normal();
+          double y = ys + sigma * random.normal(), z = zs + sigma * random.normal();
           double x = xs + sigma * random.normal();
-          while (!(x > 0)) x = xs + sigma * random.normal();
+          for (int draws = 1; !(x > 0); ++draws) {
+            if (draws == 64) {
+              x = xs, y = ys, z = zs;
+              break;
+            }
+            x = xs + sigma * random.normal();
+          }
           const double r = std::sqrt((d - x) * (d - x) + y * y + z * z);
           if (r < R) ++inside;
           sum += f.value(x, y, z) * kernel.grad_factor(r) * (d - x);
@@ -383,28 +403,30 @@ TEST(Plane3dDisorder, OneRealizationIsTheSumOverTheDisplacedSitesComputedHere) {
       }
     }
     sum *= dx * dx * dx;
-    EXPECT_NEAR(p.fluid.discrete * p.gamma, sum, 1e-13 * std::abs(sum)) << "d/R " << d_over_R;
+    EXPECT_NEAR(p.fluid.discrete.value() * p.gamma, sum, 1e-13 * std::abs(sum))
+        << "d/R " << d_over_R;
     EXPECT_EQ(p.cost.particles, inside);
   }
 }
 
 TEST(Plane3dDisorder, VanishingDisorderIsTheOrderedLatticeAndASeedIsReproducible) {
   Scene ordered = scene_3d(8, 4);
-  ordered.probes_d_over_R = {0.0, 0.5};
+  ordered.probes = NormalProbes{{0.0, 0.5}};
   Scene tiny = ordered;
   tiny.particles.disorder = {1e-9, SigmaRelativeTo::dx, 1, 4};
   const auto a = evaluate(ordered).probes, b = evaluate(tiny).probes;
   for (std::size_t p = 0; p < a.size(); ++p) {
-    EXPECT_NEAR(b[p].fluid.discrete, a[p].fluid.discrete, 1e-7 * std::abs(a[p].fluid.exact));
-    ASSERT_TRUE(b[p].E_dx.stats.has_value());
-    EXPECT_EQ(b[p].E_dx.stats->count, 4);
+    EXPECT_NEAR(b[p].fluid.discrete.value(), a[p].fluid.discrete.value(),
+                1e-7 * std::abs(a[p].fluid.exact.value()));
+    ASSERT_TRUE(b[p].E_dx && b[p].E_dx->stats);
+    EXPECT_EQ(b[p].E_dx->stats->count, 4);
   }
   Scene s = ordered;
   s.particles.disorder = {0.05, SigmaRelativeTo::R, 11, 3};
-  const double first = evaluate(s).probes[0].fluid.discrete;
-  EXPECT_EQ(evaluate(s).probes[0].fluid.discrete, first);  // bitwise
+  const double first = evaluate(s).probes[0].fluid.discrete.value();
+  EXPECT_EQ(evaluate(s).probes[0].fluid.discrete.value(), first);  // bitwise
   s.particles.disorder.seed = 12;
-  EXPECT_NE(evaluate(s).probes[0].fluid.discrete, first);
+  EXPECT_NE(evaluate(s).probes[0].fluid.discrete.value(), first);
 }
 
 TEST(Plane3dValidation, SupportOfFourMillionParticlesIsWithinTheCap) {

@@ -13,9 +13,9 @@
 #include <tuple>
 #include <vector>
 
+#include "numerics/quadrature.hpp"
 #include "sphbim/kernel.hpp"
 #include "sphbim/polygon_wall.hpp"
-#include "sphbim/quadrature.hpp"
 #include "sphbim/wall.hpp"
 #include "tolerance.hpp"
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "independent.hpp"
-#include "sphbim/quadrature.hpp"
+#include "numerics/quadrature.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {

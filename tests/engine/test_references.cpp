@@ -27,7 +27,7 @@ std::string describe(KernelType k, Operator op, double d) {
 
 /// The scale of a cancellation: the sizes of the terms that cancel.
 double term_scale(const ProbeResult& p) {
-  return std::max({1.0, std::abs(p.fluid.exact), std::abs(p.boundary.exact)});
+  return std::max({1.0, std::abs(p.fluid.exact.value()), std::abs(p.boundary.exact.value())});
 }
 
 // --- affine fields: exactness of the smoothed gradient ----------------------------------------
@@ -46,19 +46,21 @@ TEST_P(AffineConsistencyTest, FluidPlusBoundaryIsTheGradientAtEveryProbe) {
       Scene scene;
       scene.kernel.type = kt;
       scene.kernel.R = 0.8;
-      scene.field = GetParam().field;
+      scene.quantity = Gradient{GetParam().field};
       scene.op = op;
       for (const Scalar d : kProbes) {
         SCOPED_TRACE(describe(kt, op, d));
         const auto probe = evaluate_probe(scene, d, describe(kt, op, d));
         if (!probe) continue;
         const ProbeResult& p = *probe;
-        ASSERT_TRUE(p.fluid.has_exact && p.boundary.has_exact);
+        ASSERT_TRUE(p.fluid.exact && p.boundary.exact);
         EXPECT_WITHIN(p.exact_gradient, GetParam().field.g[0], tol::kRoundOff);
         const Tolerance t{1e-12 * term_scale(p), 0};
-        EXPECT_WITHIN(p.fluid.exact + p.boundary.exact, p.exact_gradient, t);
-        ASSERT_TRUE(p.E_smooth.value.has_value());
-        EXPECT_WITHIN(*p.E_smooth.value, 0.0, t);
+        EXPECT_WITHIN(p.fluid.exact.value() + p.boundary.exact.value(), p.exact_gradient, t);
+        // An affine field's smoothed gradient is the gradient times gamma in closed form: its
+        // smoothing error is exactly zero.
+        ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
+        EXPECT_EQ(*p.E_smooth->value, 0.0);
       }
     }
   }
@@ -99,7 +101,7 @@ TEST_P(ReferenceTest, TermsMatchAnIndependentQuadrature) {
     for (const Operator op : kOperators) {
       Scene scene;
       scene.kernel.type = kt;
-      scene.field = GetParam().field;
+      scene.quantity = Gradient{GetParam().field};
       scene.op = op;
       for (const Scalar d : probes) {
         SCOPED_TRACE(describe(kt, op, d));
@@ -107,22 +109,22 @@ TEST_P(ReferenceTest, TermsMatchAnIndependentQuadrature) {
         if (!probe) continue;
         const ProbeResult& p = *probe;
         EXPECT_WITHIN(p.d_over_R, d, tol::kRoundOff);
-        const RefTerms ref = ref_terms(RefKernel{kt, 1.0, 2}, scene.field, op, p.d_over_R);
+        const RefTerms ref = ref_terms(RefKernel{kt, 1.0, 2}, GetParam().field, op, p.d_over_R);
         const double scale = std::abs(ref.fluid) + std::abs(ref.boundary) + std::abs(ref.total);
         const Tolerance t{1e-13 * scale, 1e-12};
         EXPECT_WITHIN(p.gamma, ref.gamma, tol::kGamma);
         EXPECT_WITHIN(p.exact_gradient, ref.exact_gradient, tol::kRoundOff);
-        EXPECT_WITHIN(p.fluid.exact, ref.fluid, t);
-        EXPECT_WITHIN(p.boundary.exact, ref.boundary, t);
+        EXPECT_WITHIN(p.fluid.exact.value(), ref.fluid, t);
+        EXPECT_WITHIN(p.boundary.exact.value(), ref.boundary, t);
         // The divergence theorem: the two terms add up to (1/gamma) int_Omega W grad phi.
         EXPECT_WITHIN(ref.fluid + ref.boundary, ref.total, t) << "(the test's own quadrature)";
-        ASSERT_TRUE(p.E_smooth.value.has_value());
-        EXPECT_WITHIN(*p.E_smooth.value, ref.exact_gradient - ref.total, t);
+        ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
+        EXPECT_WITHIN(*p.E_smooth->value, ref.exact_gradient - ref.total, t);
         // The reported error estimates are tiny: 1e-12 of the size of the terms involved.
-        EXPECT_LE(p.fluid.exact_error_estimate, 1e-12 * scale);
-        EXPECT_LE(p.boundary.exact_error_estimate, 1e-12 * scale);
-        EXPECT_GE(p.fluid.exact_error_estimate, 0.0);
-        EXPECT_GE(p.boundary.exact_error_estimate, 0.0);
+        EXPECT_LE(p.fluid.exact_error_estimate.value(), 1e-12 * scale);
+        EXPECT_LE(p.boundary.exact_error_estimate.value(), 1e-12 * scale);
+        EXPECT_GE(p.fluid.exact_error_estimate.value(), 0.0);
+        EXPECT_GE(p.boundary.exact_error_estimate.value(), 0.0);
       }
     }
   }
@@ -150,12 +152,12 @@ TEST(SmoothingError, IsNonZeroAndFiniteForNonAffineFields) {
                           ExponentialField{0.7, Vec3Param(-3.0, 0.5, 0)}};
   for (const Field& field : fields) {
     Scene scene;
-    scene.field = field;
-    scene.probes_d_over_R = {0.0, 0.5};
+    scene.quantity = Gradient{field};
+    scene.probes = NormalProbes{{0.0, 0.5}};
     for (const ProbeResult& p : evaluate(scene).probes) {
-      ASSERT_TRUE(p.E_smooth.value.has_value());
-      EXPECT_TRUE(std::isfinite(*p.E_smooth.value));
-      EXPECT_GT(std::abs(*p.E_smooth.value), 1e-6)
+      ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
+      EXPECT_TRUE(std::isfinite(*p.E_smooth->value));
+      EXPECT_GT(std::abs(*p.E_smooth->value), 1e-6)
           << field_type_name(field) << ", d/R = " << p.d_over_R;
     }
   }
@@ -168,12 +170,12 @@ TEST(SmoothingError, QuadraticFieldHasTheFirstMomentError) {
   for (const double R : {1.0, 0.5, 0.25}) {
     Scene scene;
     scene.kernel.R = R;
-    scene.field = field;
-    scene.probes_d_over_R = {0.0, 0.1, 0.5, 0.9, 1.0};
+    scene.quantity = Gradient{field};
+    scene.probes = NormalProbes{{0.0, 0.1, 0.5, 0.9, 1.0}};
     for (const ProbeResult& p : evaluate(scene).probes) {
       const double expected = -H_xx * R * first_moment(p.d_over_R) / p.gamma;
-      ASSERT_TRUE(p.E_smooth.value.has_value());
-      EXPECT_WITHIN(*p.E_smooth.value, expected, (Tolerance{1e-13, 1e-11}))
+      ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
+      EXPECT_WITHIN(*p.E_smooth->value, expected, (Tolerance{1e-13, 1e-11}))
           << "R = " << R << ", d/R = " << p.d_over_R;
     }
   }
@@ -182,12 +184,12 @@ TEST(SmoothingError, QuadraticFieldHasTheFirstMomentError) {
 double smoothing_error(const Field& field, double R, double d_over_R) {
   Scene scene;
   scene.kernel.R = R;
-  scene.field = field;
-  scene.probes_d_over_R = {d_over_R};
+  scene.quantity = Gradient{field};
+  scene.probes = NormalProbes{{d_over_R}};
   scene.outputs = OutputSet{false, false, false, false, true};
   const ProbeResult p = evaluate(scene).probes.at(0);
-  EXPECT_TRUE(p.E_smooth.value.has_value());
-  return p.E_smooth.value.value_or(0.0);
+  EXPECT_TRUE(p.E_smooth && p.E_smooth->value);
+  return p.E_smooth ? p.E_smooth->value.value_or(0.0) : 0.0;
 }
 
 /// The least-squares slope of log|e| against log R: the order of e = O(R^p).

@@ -4,13 +4,16 @@
 // grid of extreme scenes that must each give finite numbers or a named refusal, never a NaN.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "discrete_sums.hpp"
+#include "geometry/plane_geometry.hpp"
 #include "independent.hpp"
-#include "scene_geometry.hpp"
+#include "numerics/quadrature.hpp"
+#include "numerics/sums.hpp"
 #include "sphbim/sphbim.hpp"
 #include "tolerance.hpp"
 
@@ -45,7 +48,7 @@ double smoothed_1d(const Dphi& dphi, double d, std::vector<double> breaks) {
 }
 
 ProbeResult probe(Scene s, double d) {
-  s.probes_d_over_R = {d};
+  s.probes = NormalProbes{{d}};
   return evaluate(s).probes.at(0);
 }
 
@@ -61,21 +64,23 @@ class ExponentialLayer : public ::testing::TestWithParam<StiffCase> {};
 TEST_P(ExponentialLayer, ReferencesMatchA1DClosedFormWithinTheirEstimates) {
   const double lambda = GetParam().lambda_or_k, d = GetParam().d;
   Scene s;
-  s.field = ExponentialField{1.0, Vec3Param(-1.0 / lambda, 0, 0)};
+  s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-1.0 / lambda, 0, 0)}};
   const ProbeResult p = probe(s, d);
   std::vector<double> breaks = {0.0};
   for (double x = lambda / 4; x < d + 1.0; x *= 2) breaks.push_back(x);  // graded on the layer
-  const double T = smoothed_1d([&](double x) { return -std::exp(-x / lambda) / lambda; }, d, breaks);
-  const double got = (p.fluid.exact + p.boundary.exact) * p.gamma;
-  const double estimate = (p.fluid.exact_error_estimate + p.boundary.exact_error_estimate) * p.gamma;
+  const double T =
+      smoothed_1d([&](double x) { return -std::exp(-x / lambda) / lambda; }, d, breaks);
+  const double got = (p.fluid.exact.value() + p.boundary.exact.value()) * p.gamma;
+  const double estimate =
+      (p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value()) * p.gamma;
   // The promise, and the estimate covers the true error (up to the 1D rule's round-off).
   EXPECT_WITHIN(got, T, (Tolerance{0, 1e-10}));
   EXPECT_LE(std::abs(got - T), estimate + 1e-14 * std::abs(T));
   // phi = 1 on the wall: the boundary term is -S(d), closed form.
-  EXPECT_WITHIN(p.boundary.exact * p.gamma, -line_integral(d), (Tolerance{0, 1e-12}));
+  EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, -line_integral(d), (Tolerance{0, 1e-12}));
   // E_smooth from its own reference.
-  ASSERT_TRUE(p.E_smooth.value);
-  EXPECT_WITHIN(*p.E_smooth.value, p.exact_gradient - T / p.gamma, (Tolerance{1e-13, 1e-10}));
+  ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
+  EXPECT_WITHIN(*p.E_smooth->value, p.exact_gradient - T / p.gamma, (Tolerance{1e-13, 1e-10}));
 }
 
 INSTANTIATE_TEST_SUITE_P(LambdaDownTo1e3, ExponentialLayer,
@@ -89,26 +94,27 @@ class Oscillation : public ::testing::TestWithParam<StiffCase> {};
 TEST_P(Oscillation, SineAcrossTheWallMatchesA1DClosedForm) {
   const double k = GetParam().lambda_or_k, d = GetParam().d;
   Scene s;
-  s.field = SineField{1.0, Vec3Param(k, 0, 0), 0.0};
+  s.quantity = Gradient{SineField{1.0, Vec3Param(k, 0, 0), 0.0}};
   s.outputs = OutputSet{true, false, false, false, true};
   const ProbeResult p = probe(s, d);
   std::vector<double> breaks;
   for (double x = 0; x < d + 1.0; x += 1.0 / k) breaks.push_back(x);
   const double T = smoothed_1d([&](double x) { return k * std::cos(k * x); }, d, breaks);
-  const double got = (p.fluid.exact + p.boundary.exact) * p.gamma;
-  const double estimate = (p.fluid.exact_error_estimate + p.boundary.exact_error_estimate) * p.gamma;
+  const double got = (p.fluid.exact.value() + p.boundary.exact.value()) * p.gamma;
+  const double estimate =
+      (p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value()) * p.gamma;
   // The smoothed gradient of a fast sine is tiny (T ~ 1e-5 at kR = 100) while the integrands
   // are O(1): the promise is 1e-10 of T or the reported estimate, which covers the true error.
   EXPECT_LE(std::abs(got - T), std::max(1e-10 * std::abs(T), estimate)) << "T = " << T;
   EXPECT_LE(std::abs(got - T), estimate + 1e-14);
-  ASSERT_TRUE(p.E_smooth.value);
-  EXPECT_WITHIN(*p.E_smooth.value, p.exact_gradient - T / p.gamma, (Tolerance{1e-12, 1e-12}));
+  ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
+  EXPECT_WITHIN(*p.E_smooth->value, p.exact_gradient - T / p.gamma, (Tolerance{1e-12, 1e-12}));
 }
 
 TEST_P(Oscillation, CosineAlongTheWallHasFEqualMinusBAndB1DClosedForm) {
   const double k = GetParam().lambda_or_k;
   Scene s;
-  s.field = SineField{1.0, Vec3Param(0, k, 0), 0.5 * kPi};
+  s.quantity = Gradient{SineField{1.0, Vec3Param(0, k, 0), 0.5 * kPi}};
   s.outputs = OutputSet{true, false, false, false, true};
   const ProbeResult p = probe(s, 0.0);
   double B = 0;  // -2 int_0^1 cos(k t) W(t) dt, one panel per radian
@@ -117,11 +123,11 @@ TEST_P(Oscillation, CosineAlongTheWallHasFEqualMinusBAndB1DClosedForm) {
     B -= 2 * ref_integrate([&](double t) { return std::cos(k * t) * kC2.W(t); },
                            static_cast<double>(i) / n, static_cast<double>(i + 1) / n, 32);
   }
-  EXPECT_WITHIN(p.boundary.exact * p.gamma, B, (Tolerance{1e-15, 1e-10}));
-  EXPECT_LE(std::abs(p.fluid.exact + p.boundary.exact),
-            p.fluid.exact_error_estimate + p.boundary.exact_error_estimate);
-  ASSERT_TRUE(p.E_smooth.value);
-  EXPECT_EQ(*p.E_smooth.value, 0.0) << "d phi/dx = 0: the smoothed gradient is exactly zero";
+  EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, B, (Tolerance{1e-15, 1e-10}));
+  EXPECT_LE(std::abs(p.fluid.exact.value() + p.boundary.exact.value()),
+            p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value());
+  ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
+  EXPECT_EQ(*p.E_smooth->value, 0.0) << "d phi/dx = 0: the smoothed gradient is exactly zero";
 }
 
 INSTANTIATE_TEST_SUITE_P(KRUpTo100, Oscillation,
@@ -130,25 +136,25 @@ INSTANTIATE_TEST_SUITE_P(KRUpTo100, Oscillation,
 
 TEST(StiffFields, FieldsThatOverflowOrCannotBeResolvedAreRefusedWithTheirKey) {
   Scene s;
-  s.field = ExponentialField{1.0, Vec3Param(1e3, 0, 0)};  // e^1000 at x = d + R = 1
+  s.quantity = Gradient{ExponentialField{1.0, Vec3Param(1e3, 0, 0)}};  // e^1000 at x = d + R = 1
   try {
     validate(s);
     ADD_FAILURE() << "exp(1000 x) accepted";
   } catch (const InvalidScene& e) {
     EXPECT_EQ(e.key(), "field");
   }
-  s.field = ExponentialField{1.0, Vec3Param(6e2, 0, 0)};  // e^600 = 4e260 > 1e250
+  s.quantity = Gradient{ExponentialField{1.0, Vec3Param(6e2, 0, 0)}};  // e^600 = 4e260 > 1e250
   EXPECT_THROW(validate(s), InvalidScene);
-  s.field = ExponentialField{1.0, Vec3Param(5e2, 0, 0)};  // e^500 = 1.4e217: accepted
+  s.quantity = Gradient{ExponentialField{1.0, Vec3Param(5e2, 0, 0)}};  // e^500 = 1.4e217: accepted
   EXPECT_NO_THROW(validate(s));
-  s.field = SineField{1.0, Vec3Param(0, 1000.5, 0), 0};
+  s.quantity = Gradient{SineField{1.0, Vec3Param(0, 1000.5, 0), 0}};
   try {
     validate(s);
     ADD_FAILURE() << "kR = 1000.5 accepted";
   } catch (const InvalidScene& e) {
     EXPECT_EQ(e.key(), "field.k");
   }
-  s.field = SineField{1.0, Vec3Param(0, 999, 0), 0};
+  s.quantity = Gradient{SineField{1.0, Vec3Param(0, 999, 0), 0}};
   EXPECT_NO_THROW(validate(s));
 }
 
@@ -203,13 +209,18 @@ TEST(RoundOff, CompensatedLatticeSumOfMillionsOfTermsStaysBelow1e13WhereANaiveSu
     naive += term;
     ++n;
   });
+  // R = 1: the pipeline's units of R are the test's lengths.
   const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
-  const auto engine = detail::fluid_sum_ordered(kernel, AffineField{c, Vec3Param(1, 0, 0)},
-                                                Operator::plain, {dx, Vec3(0.5, 0.0, 0.0)}, d);
+  const detail::Lattice unit_lattice{dx, Vec3(0.5, 0.0, 0.0), 2};
+  const Vec3 x(d, 0.0, 0.0);
+  std::vector<detail::SiteRun> runs;
+  detail::PlaneGeometry(2).site_runs(unit_lattice, {detail::Ball{x, 1.0}}, runs);
+  const detail::VectorSample engine = detail::fluid_sum(
+      kernel, AffineField{c, Vec3Param(1, 0, 0)}, Operator::plain, unit_lattice, runs, x);
   const double ref = exact.value();
   EXPECT_GE(n, 1'000'000);
   EXPECT_EQ(engine.points, n);
-  EXPECT_LE(relative_difference(engine.value, ref), 1e-13);
+  EXPECT_LE(relative_difference(engine.value.x(), ref), 1e-13);
   EXPECT_GT(relative_difference(naive, ref), 1e-13) << "the data must be hard for a naive sum";
 }
 
@@ -226,10 +237,11 @@ TEST(RoundOff, BoundaryReferenceStaysRelativeAsItsValueVanishesAtTheEdgeOfTheSup
       const double weight = op == Operator::plain ? 1.0 : -delta;
       const double expected = -weight * line_integral(delta);
       SCOPED_TRACE(std::string(to_string(op)) + ", 1 - d/R = 1e-" + std::to_string(e));
-      EXPECT_WITHIN(p.boundary.exact * p.gamma, expected, (Tolerance{0, 1e-11}));
-      EXPECT_LE(p.boundary.exact_error_estimate, 1e-12 * std::abs(p.boundary.exact));
-      ASSERT_TRUE(p.E_dl.value);
-      EXPECT_TRUE(std::isfinite(*p.E_dl.value));
+      EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, expected, (Tolerance{0, 1e-11}));
+      EXPECT_LE(p.boundary.exact_error_estimate.value(),
+                1e-12 * std::abs(p.boundary.exact.value()));
+      ASSERT_TRUE(p.E_dl && p.E_dl->value);
+      EXPECT_TRUE(std::isfinite(*p.E_dl->value));
     }
   }
 }
@@ -238,17 +250,23 @@ TEST(RoundOff, BoundaryReferenceStaysRelativeAsItsValueVanishesAtTheEdgeOfTheSup
 
 /// Every number of a result is finite (an undefined relative error is empty, never NaN).
 ::testing::AssertionResult all_finite(const SceneResult& r) {
-  auto bad = [](const ErrorValue& e) {
-    if (e.value && !std::isfinite(*e.value)) return true;
-    if (e.stats && !(std::isfinite(e.stats->mean) && std::isfinite(e.stats->rms) &&
-                     std::isfinite(e.stats->std)))
+  auto bad = [](const std::optional<ErrorValue>& e) {
+    if (!e) return false;
+    if (e->value && !std::isfinite(*e->value)) return true;
+    if (e->stats && !(std::isfinite(e->stats->mean) && std::isfinite(e->stats->rms) &&
+                      std::isfinite(e->stats->std)))
       return true;
     return false;
   };
   for (const ProbeResult& p : r.probes) {
-    const double numbers[] = {p.gamma, p.fluid.exact, p.fluid.discrete, p.boundary.exact,
-                              p.boundary.discrete, p.exact_gradient,
-                              p.fluid.exact_error_estimate, p.boundary.exact_error_estimate};
+    const double numbers[] = {p.gamma,
+                              p.fluid.exact.value(),
+                              p.fluid.discrete.value(),
+                              p.boundary.exact.value(),
+                              p.boundary.discrete.value(),
+                              p.exact_gradient,
+                              p.fluid.exact_error_estimate.value(),
+                              p.boundary.exact_error_estimate.value()};
     for (const double v : numbers)
       if (!std::isfinite(v)) return ::testing::AssertionFailure() << "d/R " << p.d_over_R;
     if (bad(p.E_dx) || bad(p.E_dl) || bad(p.E_discr) || bad(p.E_smooth))
@@ -266,12 +284,12 @@ TEST(ExtremeScenes, EachGivesFiniteNumbersOrANamedRefusal) {
           for (const double origin : {0.0, 1e8}) {
             Scene s;
             s.kernel.R = R;
-            s.field = AffineField{1.0, Vec3Param(1.0 / R, 0.3 / R, 0)};
+            s.quantity = Gradient{AffineField{1.0, Vec3Param(1.0 / R, 0.3 / R, 0)}};
             s.particles.R_over_dx = rdx;
             s.particles.disorder = {sigma, SigmaRelativeTo::dx, 7, 3};
             s.faces.R_over_dl = rdl;
             s.origin_along_wall = origin;
-            s.probes_d_over_R = {0.0, 1e-14, 0.5, 1.0 - 1e-14, 1.0};
+            s.probes = NormalProbes{{0.0, 1e-14, 0.5, 1.0 - 1e-14, 1.0}};
             SCOPED_TRACE("R/dx " + std::to_string(rdx) + ", R/dl " + std::to_string(rdl) +
                          ", sigma " + std::to_string(sigma) + " dx, R " + std::to_string(R));
             try {
@@ -303,9 +321,9 @@ TEST(ExtremeScenes, StiffFieldsAtEveryExtremeProbeAreFinite) {
       // catalogue and the tests above cover d = 0 and 0.5).
       if (std::holds_alternative<SineField>(f) && op == Operator::difference) continue;
       Scene s;
-      s.field = f;
+      s.quantity = Gradient{f};
       s.op = op;
-      s.probes_d_over_R = {1e-14, 1.0 - 1e-14};
+      s.probes = NormalProbes{{1e-14, 1.0 - 1e-14}};
       EXPECT_TRUE(all_finite(evaluate(s))) << field_type_name(f) << ", " << to_string(op);
     }
   }

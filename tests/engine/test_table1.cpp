@@ -59,8 +59,8 @@ TEST_F(Table1Test, ErrorsAreEqualInMagnitudeAtTheSolution) {
     scene.particles.R_over_dx = row.R_over_dx;
     scene.faces.R_over_dl = row.R_over_dl;
     const ProbeResult p = evaluate(scene).probes.at(0);
-    const double eps_dx = std::abs(p.fluid.exact - p.fluid.discrete);
-    const double eps_dl = std::abs(p.boundary.exact - p.boundary.discrete);
+    const double eps_dx = std::abs(*p.fluid.exact - *p.fluid.discrete);
+    const double eps_dl = std::abs(*p.boundary.exact - *p.boundary.discrete);
     // The root is refined to 1e-10 in R/dl; |eps_dl| varies by O(1) relative per unit R/dl.
     EXPECT_WITHIN(eps_dl, eps_dx, (Tolerance{0, 1e-6})) << "R/dx = " << row.R_over_dx;
     EXPECT_WITHIN(row.eps_dx, eps_dx, (Tolerance{0, 1e-12})) << "R/dx = " << row.R_over_dx;
@@ -76,8 +76,8 @@ TEST_F(Table1Test, IsTheFirstCrossingAboveTheScanStart) {
       scene.particles.R_over_dx = row.R_over_dx;
       scene.faces.R_over_dl = r;
       const ProbeResult p = evaluate(scene).probes.at(0);
-      EXPECT_GT(std::abs(p.boundary.exact - p.boundary.discrete),
-                std::abs(p.fluid.exact - p.fluid.discrete))
+      EXPECT_GT(std::abs(*p.boundary.exact - *p.boundary.discrete),
+                std::abs(*p.fluid.exact - *p.fluid.discrete))
           << "R/dx = " << row.R_over_dx << ", R/dl = " << r;
     }
   }

@@ -75,7 +75,7 @@ std::vector<BadCase> bad_cases() {
   for (const auto& [label, v] : bad_probes) {
     cases.push_back({std::string("probe_") + label,
                      [v = v](Scene& s) {
-                       s.probes_d_over_R = {0.0, v, 0.5};
+                       s.probes = NormalProbes{{0.0, v, 0.5}};
                      },
                      "probes.d_over_R"});
   }
@@ -99,7 +99,7 @@ std::vector<BadCase> bad_cases() {
   cases.push_back({"face_offset_inf", [](Scene& s) { s.faces.offset = kInf; }, "faces.offset"});
   cases.push_back({"field_nan",
                    [](Scene& s) {
-                     s.field = AffineField{kNaN, Vec3Param(1, 0, 0)};
+                     s.quantity = Gradient{AffineField{kNaN, Vec3Param(1, 0, 0)}};
                    },
                    "field"});
   cases.push_back({"too_many_particles_for_the_default_cap",
@@ -139,7 +139,7 @@ TEST(Validation, ParticleCapIsCheckedBeforeAnyWork) {
 TEST(Validation, AcceptsValidScenes) {
   Scene scene;
   EXPECT_NO_THROW(validate(scene));
-  scene.probes_d_over_R = {0.0, 1.0};
+  scene.probes = NormalProbes{{0.0, 1.0}};
   scene.particles.disorder.sigma = 0.05;
   scene.particles.disorder.realizations = 10;
   scene.faces.points_per_face = 5;
