@@ -18,7 +18,9 @@ add_executable(engine_tests
   test_stability.cpp
   test_plane_3d.cpp
   test_general_wall.cpp)
-# test_lattice.cpp checks an internal header of the engine (the disorder generator).
+# Some suites check internal headers of the engine (engine/src: the quadrature, the disorder
+# generator, the geometries and the sums); test_stability.cpp runs the verification catalogue.
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/src)
-target_link_libraries(engine_tests PRIVATE sphbim::engine sphbim::verification GTest::gtest_main sphbim::warnings)
+target_link_libraries(engine_tests PRIVATE sphbim::engine sphbim::verification GTest::gtest_main
+                                           sphbim::warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -148,9 +148,10 @@ TEST_P(DifferenceFormTest, IsExactlyZeroOnAConstantField) {
   scene.probes = NormalProbes{{0.0, 0.05, 0.3, 0.77, 1.0}};
   for (const ProbeResult& p : evaluate(scene).probes) {
     SCOPED_TRACE("d/R = " + std::to_string(p.d_over_R));
-    EXPECT_LE(std::abs(p.fluid.discrete.value() + p.boundary.discrete.value()), kDifferenceFormZero);
-    EXPECT_LE(std::abs(p.fluid.discrete.value()), kDifferenceFormZero);
-    EXPECT_LE(std::abs(p.boundary.discrete.value()), kDifferenceFormZero);
+    const double F = p.fluid.discrete.value(), B = p.boundary.discrete.value();
+    EXPECT_LE(std::abs(F + B), kDifferenceFormZero);
+    EXPECT_LE(std::abs(F), kDifferenceFormZero);
+    EXPECT_LE(std::abs(B), kDifferenceFormZero);
     // And so is the continuous form: E_discr is zero too.
     ASSERT_TRUE(p.E_discr.has_value());
     const ErrorValue& e = *p.E_discr;

@@ -217,8 +217,9 @@ TEST_P(CostTest, CountsWhatLiesInsideTheSupport) {
   scene.faces.R_over_dl = c.R_over_dl;
   scene.faces.offset = c.face_offset;
   scene.faces.points_per_face = c.points_per_face;
-  // Not d/R = 1: a face centre would lie exactly on the support circle, where "inside" is a
-  // matter of convention (it contributes W(R) = 0 either way).
+  // Not d/R = 1: a face centre would lie exactly on the support circle, where the engine's
+  // r < R (in units of R) and this test's r < R (in absolute lengths) may round differently (it
+  // contributes W(R) = 0 either way).
   scene.probes = NormalProbes{{0.0, 0.3, 0.77, 0.95}};
   const RefLattice lattice{scene.kernel.R / c.R_over_dx, c.offset};
   const RefFaces faces{scene.kernel.R / c.R_over_dl, c.face_offset, c.points_per_face};

@@ -1,6 +1,6 @@
-// The disorder generator (engine/src/numerics/disorder.hpp, internal): counter-based normals drawn by a
-// ziggurat. Its moments and tails are checked against N(0, 1) with their sampling errors, so
-// a wrong layer table or a biased tail would fail.
+// The disorder generator (engine/src/numerics/disorder.hpp, internal): counter-based normals
+// drawn by a ziggurat. Its moments and tails are checked against N(0, 1) with their sampling
+// errors, so a wrong layer table or a biased tail would fail.
 
 #include <gtest/gtest.h>
 
