@@ -320,7 +320,9 @@ TEST(Plane3dTable1, IsSolvedAndStable) {
     // Sane: more than one face per support radius, fewer faces than particles per radius.
     EXPECT_GT(row.R_over_dl, 1.0);
     EXPECT_LT(row.R_over_dl, row.R_over_dx);
-    if (i > 0) EXPECT_GT(row.R_over_dl, rows[i - 1].R_over_dl);  // monotone in R/dx
+    if (i > 0) {
+      EXPECT_GT(row.R_over_dl, rows[i - 1].R_over_dl);  // monotone in R/dx
+    }
     // The two errors are equal in magnitude there, and the faces were worse below it.
     Scene s = scene_3d(row.R_over_dx, row.R_over_dl);
     s.outputs = OutputSet{true, false, false, false, false};
@@ -376,7 +378,6 @@ TEST(Plane3dDisorder, OneRealizationIsTheSumOverTheDisplacedSitesComputedHere) {
     const double R = 1.0, dx = 0.25, sigma = 0.025, reach = R + 8 * sigma, d = d_over_R;
     const WendlandC2 kernel(R, 3);
     const auto& f = std::get<QuadraticField>(std::get<Gradient>(s.quantity).field);
-    const double phi_i = f.value(d, 0.0, 0.0);
     double sum = 0;
     long long inside = 0;
     for (int i = 0; i <= 8; ++i) {

@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -76,13 +77,22 @@ std::vector<Sector> sectors_of(const Section& section);
 /// The angular breaks of the sectors: their ends, and the field's initial panels inside each.
 std::vector<Scalar> angular_breaks(const std::vector<Sector>& sectors, const FieldVariation& v);
 
+/// The round-off of an integrand's data that no refinement removes (the rounding of phi_i in
+/// c(phi_j, phi_i)), integrated over the region: `floor` widens the budget, `noise` (its
+/// measured size) enters the estimate.
+struct DataRoundOff {
+  Scalar floor = 0;
+  Scalar noise = 0;
+};
+
 /// The integral over the fluid part of the unit disc about the section's x of g(r, e), which
-/// holds the Jacobian r (and the axial weight), r in (0, 1], e the unit direction. `floor` is the
-/// absolute round-off floor of the integrand's data, integrated over the region. Throws
-/// NumericalError, naming `what`, when the budget is not met.
+/// holds the Jacobian r (and the axial weight), r in (0, 1], e the unit direction. Throws
+/// NumericalError, naming `what`, when the budget is not met. The estimate is the angular
+/// rule's, plus 2 pi times the mean radial estimate of the rays it evaluated and the largest of
+/// a radial integral that missed its target, plus the data's noise.
 template <class T, class G>
 PolarResult<T> integrate_over_fluid(const Section& section, const FieldVariation& v, const G& g,
-                                    Scalar floor, const char* what) {
+                                    DataRoundOff data, const char* what) {
   const std::vector<Sector> sectors = sectors_of(section);
   const std::vector<Scalar> breaks = angular_breaks(sectors, v);
   std::vector<Scalar> radial_breaks;
@@ -91,7 +101,8 @@ PolarResult<T> integrate_over_fluid(const Section& section, const FieldVariation
   // integral that met its target carries at most the target and its round-off floor (50 eps of
   // its integral of |g|, whose integral over theta is 50 eps of the scale); the largest error of
   // one that did not is kept, and counts 2 pi times against the budget.
-  Scalar worst_radial = 0;
+  Scalar worst_radial = 0, radial_sum = 0;
+  std::int64_t rays = 0;
   auto ray = [&](Scalar theta, Scalar target, Scalar coarse, int refinements) {
     const auto it = std::upper_bound(sectors.begin(), sectors.end(), theta,
                                      [](Scalar t, const Sector& s) { return t < s.b; });
@@ -107,6 +118,7 @@ PolarResult<T> integrate_over_fluid(const Section& section, const FieldVariation
       const auto q = integrate_adaptive_panels([&](Scalar r) -> T { return g(r, e); },
                                                radial_breaks, coarse, target, refinements);
       if (!q.converged) worst_radial = std::max(worst_radial, q.error_estimate);
+      radial_sum += q.error_estimate;
       sum.value += q.value;
       sum.l1 += q.l1;
     };
@@ -119,6 +131,7 @@ PolarResult<T> integrate_over_fluid(const Section& section, const FieldVariation
       inside = !inside;
     }
     if (inside && 1.0 > from) add(from, 1.0);
+    ++rays;
     return sum;
   };
   // 1. The scale: the integral of |g| over the region, to a few digits.
@@ -126,21 +139,24 @@ PolarResult<T> integrate_over_fluid(const Section& section, const FieldVariation
       [&](Scalar theta) { return ray(theta, 0.0, 1e-3, 50).l1; }, breaks, 1e-2, 0.0, 200);
   const Scalar scale = scale_pass.value;
   // 2. The value to the whole budget; each ray's intervals to a share of it per radian.
-  const Scalar budget = kReferenceTolerance * scale + floor;
+  const Scalar budget = kReferenceTolerance * scale + data.floor;
   const Scalar radial_target = 0.05 * budget / (2.0 * kPi);
-  worst_radial = 0;
+  worst_radial = radial_sum = 0;
+  rays = 0;
   // The angular rule gets what the radial targets and their round-off leave of the budget.
   const Scalar angular_target = 0.8 * budget;
   const auto q = integrate_adaptive_panels(
       [&](Scalar theta) { return ray(theta, radial_target, 0.0, 400).value; }, breaks, 0.0,
       angular_target, 4000);
-  const Scalar error = q.error_estimate + 2.0 * kPi * (worst_radial + radial_target) +
-                       50.0 * kEpsilon * scale;
-  if (!(error <= budget + floor))
+  // What the radial integrals may add to the budget: their targets, their round-off floors
+  // (50 eps of the scale in all), and 2 pi times any that missed.
+  const Scalar reserved = 2.0 * kPi * (radial_target + worst_radial) + 50.0 * kEpsilon * scale;
+  if (!q.converged || !(q.error_estimate + reserved <= budget))
     throw NumericalError(std::string(what) + " reference did not reach its tolerance (" +
-                         "estimated error " + sci(error) + " against a budget of " + sci(budget) +
-                         ")");
-  return {q.value, error + floor, scale};
+                         "estimated error " + sci(q.error_estimate + reserved) +
+                         " against a budget of " + sci(budget) + ")");
+  const Scalar mean_radial = rays > 0 ? radial_sum / static_cast<Scalar>(rays) : 0.0;
+  return {q.value, q.error_estimate + 2.0 * kPi * (mean_radial + worst_radial) + data.noise, scale};
 }
 
 /// A piece of the section seen from x: its line at distance delta, its chord half length L
@@ -160,7 +176,7 @@ std::vector<PieceFromProbe> pieces_from_probe(const Section& section);
 /// share of the whole budget.
 template <class T, class F>
 PolarResult<T> integrate_along_wall(const Section& section, const FieldVariation& v, const F& f,
-                                    Scalar floor, const char* what) {
+                                    DataRoundOff data, const char* what) {
   const std::vector<PieceFromProbe> pieces = pieces_from_probe(section);
   std::vector<std::vector<Scalar>> breaks(pieces.size());
   Scalar total_length = 0;
@@ -184,7 +200,7 @@ PolarResult<T> integrate_along_wall(const Section& section, const FieldVariation
   Scalar scale = 0;
   for (std::size_t p = 0; p < pieces.size(); ++p)
     scale += integrate_adaptive_panels(integrand(pieces[p]), breaks[p], 1e-3, 0.0, 50).l1;
-  const Scalar budget = kReferenceTolerance * scale + floor;
+  const Scalar budget = kReferenceTolerance * scale + data.floor;
   PolarResult<T> out{zero_like<T>(), 0.0, scale};
   CompensatedSum<T> sum;
   for (std::size_t p = 0; p < pieces.size(); ++p) {
@@ -194,10 +210,12 @@ PolarResult<T> integrate_along_wall(const Section& section, const FieldVariation
     sum.add(q.value);
     out.error_estimate += q.error_estimate;
   }
-  if (!(out.error_estimate <= budget + floor))
-    throw NumericalError(std::string(what) + " reference did not reach its tolerance");
+  if (!(out.error_estimate <= budget))
+    throw NumericalError(std::string(what) + " reference did not reach its tolerance (" +
+                         "estimated error " + sci(out.error_estimate) + " against a budget of " +
+                         sci(budget) + ")");
   out.value = sum.value();
-  out.error_estimate += floor;
+  out.error_estimate += data.noise;
   return out;
 }
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "numerics/dispatch.hpp"
 #include "numerics/polar_integrator.hpp"
 
 namespace sphbim::detail {
@@ -104,24 +103,45 @@ Scalar grad_moment(const K& kernel, bool three_d) {
   return three_d ? 4.0 * kPi * q.value : 2.0 * kPi * q.value;
 }
 
+/// The operator's combination c(phi_j, phi_i), chosen at run time: the integrands are not the
+/// hot loops of the engine, and one instantiation per kernel and field keeps this file small.
+Scalar combine(Operator op, Scalar phi_j, Scalar phi_i) {
+  switch (op) {
+    case Operator::difference:
+      return phi_j - phi_i;
+    case Operator::symmetric:
+      return phi_j + phi_i;
+    case Operator::plain:
+      break;
+  }
+  return phi_j;
+}
+
+/// c(phi_j, phi_i) carries the rounding of phi_i, eps |phi_i| per term, which no refinement
+/// removes: the budget has a floor on the scale |phi_i| times the integral of the kernel part,
+/// and the estimate its noise.
+DataRoundOff phi_i_round_off(Operator op, Scalar phi_i, Scalar kernel_integral) {
+  if (op == Operator::plain) return {};
+  const Scalar scale = std::abs(phi_i) * kernel_integral;
+  return {kReferenceTolerance * scale, 4.0 * kEpsilon * scale};
+}
+
 // ---------------------------------------------------------------------------------------------
 // The integrands, on the section (2D) or the meridian plane (axial 3D).
 
-template <class K, class F, class C>
-ReferenceValue fluid(const Section& sec, const K& kernel, const F& field, const Vec3& x) {
+template <class K, class F>
+ReferenceValue fluid(const Section& sec, const K& kernel, const F& field, Operator op,
+                     const Vec3& x) {
   const Scalar phi_i = sec.axial ? field.value(x) : field.value(x.x(), x.y());
-  // c(phi_j, phi_i) carries the rounding of phi_i, eps |phi_i| per term, which no refinement
-  // removes: the target has a floor on the scale |phi_i| int |grad W|.
-  const Scalar floor = C::uses_phi_i ? kReferenceTolerance * std::abs(phi_i) *
-                                           grad_moment(kernel, sec.axial)
-                                     : 0.0;
+  const DataRoundOff data =
+      phi_i_round_off(op, phi_i, op == Operator::plain ? 0.0 : grad_moment(kernel, sec.axial));
   if (!sec.axial) {
     // grad_x W(|x - y|) = W'(r) (x - y) / r = -grad_factor(r) r e.
     auto g = [&](Scalar r, const Vec2& e) -> Vec2 {
       const Vec2 y = sec.x + r * e;
-      return (-C::apply(field.value(y.x(), y.y()), phi_i) * kernel.grad_factor(r) * r * r) * e;
+      return (-combine(op, field.value(y.x(), y.y()), phi_i) * kernel.grad_factor(r) * r * r) * e;
     };
-    const auto q = integrate_over_fluid<Vec2>(sec, variation_2d(field), g, floor, "fluid");
+    const auto q = integrate_over_fluid<Vec2>(sec, variation_2d(field), g, data, "fluid");
     return {as_vec3(q.value), q.error_estimate};
   }
   // The meridian plane: X = d + r cos theta, s = r sin theta, the weight pi |s| r.
@@ -129,29 +149,30 @@ ReferenceValue fluid(const Section& sec, const K& kernel, const F& field, const 
     const Scalar X = sec.x.x() + r * e.x(), s = std::abs(r * e.y());
     const AxialMeans m = axial(field, X, s);
     const Scalar w = kPi * s * r * kernel.grad_factor(r);
-    return Vec3(-w * C::apply(m.mean, phi_i) * r * e.x(), -w * s * m.cos, -w * s * m.sin);
+    return Vec3(-w * combine(op, m.mean, phi_i) * r * e.x(), -w * s * m.cos, -w * s * m.sin);
   };
-  const auto q = integrate_over_fluid<Vec3>(sec, variation_meridian(field), g, floor, "fluid");
+  const auto q = integrate_over_fluid<Vec3>(sec, variation_meridian(field), g, data, "fluid");
   return {q.value, q.error_estimate};
 }
 
-template <class K, class F, class C>
-ReferenceValue boundary(const Section& sec, const K& kernel, const F& field, const Vec3& x) {
+template <class K, class F>
+ReferenceValue boundary(const Section& sec, const K& kernel, const F& field, Operator op,
+                        const Vec3& x) {
   const Scalar phi_i = sec.axial ? field.value(x) : field.value(x.x(), x.y());
-  // The rounding of phi_i, on the scale of the kernel on the chords.
-  Scalar floor = 0;
-  if constexpr (C::uses_phi_i) {
+  // The rounding of phi_i, on the scale of the kernel on the chords (largest at the foot).
+  Scalar chords = 0;
+  if (op != Operator::plain) {
     for (const PieceFromProbe& p : pieces_from_probe(sec))
-      floor += kernel.W(p.delta) * p.L * (p.sigma_hi - p.sigma_lo) * (sec.axial ? kPi * p.L : 1.0);
-    floor *= kReferenceTolerance * std::abs(phi_i);
+      chords += kernel.W(p.delta) * p.L * (p.sigma_hi - p.sigma_lo) * (sec.axial ? kPi * p.L : 1.0);
   }
+  const DataRoundOff data = phi_i_round_off(op, phi_i, chords);
   if (!sec.axial) {
     auto f = [&](const PieceFromProbe& p, Scalar sigma, Scalar, Scalar gap) -> Vec2 {
       const Vec2 y = p.foot + (p.L * sigma) * p.tangent;
       const Scalar W = kernel.norm() * K::w_of_gap(gap);
-      return (-C::apply(field.value(y.x(), y.y()), phi_i) * W) * p.normal;  // n_out = -n
+      return (-combine(op, field.value(y.x(), y.y()), phi_i) * W) * p.normal;  // n_out = -n
     };
-    const auto q = integrate_along_wall<Vec2>(sec, variation_2d(field), f, floor, "boundary");
+    const auto q = integrate_along_wall<Vec2>(sec, variation_2d(field), f, data, "boundary");
     return {as_vec3(q.value), q.error_estimate};
   }
   // The wall's disc in the meridian plane: the line X = 0, s = L sigma, weight pi |s|; its
@@ -159,9 +180,9 @@ ReferenceValue boundary(const Section& sec, const K& kernel, const F& field, con
   auto f = [&](const PieceFromProbe& p, Scalar sigma, Scalar, Scalar gap) -> Scalar {
     const Scalar s = std::abs(p.L * sigma);
     const Scalar W = kernel.norm() * K::w_of_gap(gap);
-    return -kPi * s * C::apply(axial(field, 0.0, s).mean, phi_i) * W;
+    return -kPi * s * combine(op, axial(field, 0.0, s).mean, phi_i) * W;
   };
-  const auto q = integrate_along_wall<Scalar>(sec, variation_meridian(field), f, floor, "boundary");
+  const auto q = integrate_along_wall<Scalar>(sec, variation_meridian(field), f, data, "boundary");
   return {Vec3(q.value, 0.0, 0.0), q.error_estimate};
 }
 
@@ -172,7 +193,7 @@ ReferenceValue smoothed(const Section& sec, const K& kernel, const F& field) {
       return (kernel.W(r) * r) * field.gradient(Vec2(sec.x + r * e));
     };
     const auto q =
-        integrate_over_fluid<Vec2>(sec, variation_2d(field), g, 0.0, "smoothed gradient");
+        integrate_over_fluid<Vec2>(sec, variation_2d(field), g, {}, "smoothed gradient");
     return {as_vec3(q.value), q.error_estimate};
   }
   auto g = [&](Scalar r, const Vec2& e) -> Vec3 {
@@ -180,7 +201,7 @@ ReferenceValue smoothed(const Section& sec, const K& kernel, const F& field) {
     return (kPi * s * r * kernel.W(r)) * axial_gradient(field, X, s);
   };
   const auto q =
-      integrate_over_fluid<Vec3>(sec, variation_meridian(field), g, 0.0, "smoothed gradient");
+      integrate_over_fluid<Vec3>(sec, variation_meridian(field), g, {}, "smoothed gradient");
   return {q.value, q.error_estimate};
 }
 
@@ -202,12 +223,11 @@ F scaled(F f, Scalar R) {
 ReferenceSet references(const Section& section, const Kernel& unit_kernel, const Field& unit_field,
                         Operator op, const Vec3& x, ReferenceRequest request, Scalar gamma) {
   ReferenceSet out;
-  dispatch(unit_kernel, unit_field, op, [&](const auto& k, const auto& f, auto combine) {
-    using K = std::decay_t<decltype(k)>;
+  std::visit(
+      [&](const auto& k, const auto& f) {
     using F = std::decay_t<decltype(f)>;
-    using C = decltype(combine);
-    if (request.fluid) out.fluid = fluid<K, F, C>(section, k, f, x);
-    if (request.boundary) out.boundary = boundary<K, F, C>(section, k, f, x);
+    if (request.fluid) out.fluid = fluid(section, k, f, op, x);
+    if (request.boundary) out.boundary = boundary(section, k, f, op, x);
     if (request.smoothed) {
       if constexpr (F::is_affine) {
         // grad phi is constant: int W grad phi = g gamma.
@@ -217,7 +237,8 @@ ReferenceSet references(const Section& section, const Kernel& unit_kernel, const
         out.smoothed = smoothed(section, k, f);
       }
     }
-  });
+      },
+      unit_kernel, unit_field);
   return out;
 }
 
@@ -226,12 +247,12 @@ WallFactorAt wall_factor_by_quadrature(const Kernel& unit_kernel, const Section&
       [&](const auto& kernel) {
         using K = std::decay_t<decltype(kernel)>;
         const auto gamma = integrate_over_fluid<Scalar>(
-            section, FieldVariation{}, [&](Scalar r, const Vec2&) { return kernel.W(r) * r; }, 0.0,
+            section, FieldVariation{}, [&](Scalar r, const Vec2&) { return kernel.W(r) * r; }, {},
             "gamma");
         auto w = [&](const PieceFromProbe& p, Scalar, Scalar, Scalar gap) -> Vec2 {
           return (kernel.norm() * K::w_of_gap(gap)) * p.normal;
         };
-        const auto grad = integrate_along_wall<Vec2>(section, FieldVariation{}, w, 0.0, "grad gamma");
+        const auto grad = integrate_along_wall<Vec2>(section, FieldVariation{}, w, {}, "grad gamma");
         const Scalar g = std::clamp(gamma.value, 0.0, 1.0);
         return WallFactorAt{g, 1.0 - g, as_vec3(grad.value)};
       },
