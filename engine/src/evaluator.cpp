@@ -228,27 +228,39 @@ struct Evaluator::Impl {
       return;
     }
     for (const std::size_t p : missing) {
-      Discrete d;
-      d.values.assign(1, PerField{});
-      std::int64_t points = 0;
-      const detail::Timed t = detail::time_repeated(options.timing, [&] {
-        balls.assign(1, detail::Ball{unit.probes[p], 1.0});
-        geometry->site_runs(unit.lattice, balls, runs);
-        for (std::size_t c = 0; c < unit.fields.size(); ++c) {
-          const detail::VectorSample v = detail::fluid_sum(unit.kernel, unit.fields[c], s.op,
-                                                           unit.lattice, runs, unit.probes[p]);
-          d.values[0][c] = v.value;
-          points = v.points;
+      // The sites are generated inside the timed work: they are part of the sum's cost.
+      *fluid_found[p].entry = timed_term([&](std::size_t c) {
+        if (c == 0) {
+          balls.assign(1, detail::Ball{unit.probes[p], 1.0});
+          geometry->site_runs(unit.lattice, balls, runs);
         }
+        return detail::fluid_sum(unit.kernel, unit.fields[c], s.op, unit.lattice, runs,
+                                 unit.probes[p]);
       });
-      d.points = static_cast<Scalar>(points);
-      d.seconds = t.seconds;
-      d.repetitions = t.repetitions;
-      d.computed = true;
-      *fluid_found[p].entry = std::move(d);
-      counters.particles_generated += points;
+      counters.particles_generated += static_cast<std::int64_t>(fluid_found[p].entry->points);
       ++counters.fluid_discrete;
     }
+  }
+
+  /// An ordered discrete term of every field, timed as TimingOptions asks: `sum(c)` gives field
+  /// c's sample.
+  template <class Sum>
+  Discrete timed_term(Sum&& sum) {
+    Discrete d;
+    d.values.assign(1, PerField{});
+    std::int64_t points = 0;
+    const detail::Timed t = detail::time_repeated(options.timing, [&] {
+      for (std::size_t c = 0; c < unit.fields.size(); ++c) {
+        const detail::VectorSample v = sum(c);
+        d.values[0][c] = v.value;
+        points = v.points;
+      }
+    });
+    d.points = static_cast<Scalar>(points);
+    d.seconds = t.seconds;
+    d.repetitions = t.repetitions;
+    d.computed = true;
+    return d;
   }
 
   void disordered_terms(const Scene& s) {
@@ -299,23 +311,11 @@ struct Evaluator::Impl {
       ++counters.cache_hits;
       return {&entry, true};
     }
-    Discrete d;
-    d.values.assign(1, PerField{});
-    std::int64_t points = 0;
-    const detail::Timed t = detail::time_repeated(options.timing, [&] {
-      for (std::size_t c = 0; c < unit.fields.size(); ++c) {
-        const detail::VectorSample v = detail::boundary_sum(unit.kernel, unit.fields[c], s.op,
-                                                            *geometry, unit.faces, unit.probes[p]);
-        d.values[0][c] = v.value;
-        points = v.points;
-      }
+    entry = timed_term([&](std::size_t c) {
+      return detail::boundary_sum(unit.kernel, unit.fields[c], s.op, *geometry, unit.faces,
+                                  unit.probes[p]);
     });
-    d.points = static_cast<Scalar>(points);
-    d.seconds = t.seconds;
-    d.repetitions = t.repetitions;
-    d.computed = true;
-    entry = std::move(d);
-    counters.faces_generated += points;
+    counters.faces_generated += static_cast<std::int64_t>(entry.points);
     ++counters.boundary_discrete;
     return {&entry, false};
   }
