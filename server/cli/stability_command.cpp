@@ -1,4 +1,4 @@
-// sphbim stability [--json] [--case NAME]: the engine's stability catalogue (stiff fields,
+// sphbim stability [--json] [--case NAME]: the verification catalogue (stiff fields,
 // extreme ratios, long sums, probes at the wall and at the edge of the support, huge and tiny
 // lengths, refusals), case by case: expectation, observation, pass or fail. Exit status 0 only
 // if every case run passes.
@@ -9,10 +9,14 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "sphbim/stability.hpp"
+#include "sphbim/verification/stability.hpp"
 
 namespace sphbim::cli {
 namespace {
+
+using verification::stability_catalogue;
+using verification::StabilityCase;
+using verification::StabilityResult;
 
 struct StabilityOptions {
   bool json = false;

@@ -1,14 +1,21 @@
-// The stability catalogue (sphbim/stability.hpp): every case passes, and the runner reports a
-// failing or throwing case as a failure rather than hiding it.
+// The stability catalogue (sphbim/verification/stability.hpp): every case passes, and the runner
+// reports a failing or throwing case as a failure rather than hiding it.
 #include <gtest/gtest.h>
 
 #include <set>
 #include <string>
 
-#include "sphbim/stability.hpp"
+#include "sphbim/verification/stability.hpp"
 
 namespace sphbim::test {
 namespace {
+
+using verification::ExpectationKind;
+using verification::run_stability_case;
+using verification::stability_catalogue;
+using verification::StabilityCase;
+using verification::StabilityOutcome;
+using verification::StabilityResult;
 
 std::vector<std::string> case_names() {
   std::vector<std::string> names;

@@ -1,4 +1,4 @@
-#include "sphbim/stability.hpp"
+#include "sphbim/verification/stability.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -7,19 +7,22 @@
 #include <optional>
 #include <string>
 
-#include "numerics/quadrature.hpp"
 #include "sphbim/evaluator.hpp"
+#include "sphbim/verification/exact_sum.hpp"
+#include "sphbim/verification/orders.hpp"
+#include "sphbim/verification/references_1d.hpp"
+#include "sphbim/verification/scenes.hpp"
 #include "sphbim/wall.hpp"
 
-namespace sphbim {
+namespace sphbim::verification {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
 /// x as the C formats "%.*e", "%.*f" and "%.*g" write it (std::to_chars is specified so), for
-/// the observations: the engine includes no I/O header. 512 characters hold any double in
-/// fixed notation at the few digits asked for here.
+/// the observations: the catalogue is a library and includes no I/O header. 512 characters hold
+/// any double in fixed notation at the few digits asked for here.
 std::string to_text(Scalar x, std::chars_format style, int precision) {
   char buffer[512];
   const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, x, style, precision);
@@ -35,58 +38,14 @@ std::string general(Scalar x, int digits) {
   return to_text(x, std::chars_format::general, digits);
 }
 
-/// The default scene (phi = 1 + x, R/dx = R/dl = 4, Wendland C2) in 2 or 3 dimensions.
-Scene scene_in(int dimension, OutputSet outputs = {}) {
-  Scene s;
-  s.dimension = dimension;
-  s.outputs = outputs;
-  return s;
-}
-
-ProbeResult probe(Scene scene, Scalar d_over_R) {
-  scene.probes = NormalProbes{{d_over_R}};
-  return evaluate(scene).probes.at(0);
-}
-
 /// |a - b| / |b|, or |a - b| when b = 0.
 Scalar rel(Scalar a, Scalar b) {
   return b == 0.0 ? std::abs(a - b) : std::abs(a - b) / std::abs(b);
 }
 
-/// S(s): the integral of the Wendland C2 kernel of support R over the line (2D) or the plane
-/// (3D) at distance s, |grad gamma| of a planar wall at that distance (formulas.md's closed
-/// forms up to 3/4, a cancellation-free quadrature beyond).
-Scalar wall_integral_c2(Scalar s, Scalar R, int dimension) {
-  static const Kernel kernel_2d = make_kernel(KernelType::wendland_c2, 1.0, 2);
-  static const Kernel kernel_3d = make_kernel(KernelType::wendland_c2, 1.0, 3);
-  const Kernel& kernel = dimension == 2 ? kernel_2d : kernel_3d;
-  return plane_wall_factor(kernel, std::min(std::abs(s) / R, 1.0)).grad_gamma_normal / R;
-}
-
-/// int_Omega W grad phi . e_x for a field phi(x) of x alone, as a 1D integral: the kernel
-/// integrated over each line (3D: plane) x = const is wall_integral_c2, so the reference
-/// reduces to int_0^{d+R} phi'(x) S(|x - d|) dx. Panels: at x = d (|s|^4 log|s| there in 2D), at
-/// x = 0 and on `scale` (a layer's thickness or an oscillation's 1/k), so each panel is smooth.
-template <class Dphi>
-Scalar smoothed_gradient_1d(const Dphi& dphi, Scalar d, Scalar R, Scalar scale, bool graded,
-                            int dimension) {
-  std::vector<Scalar> breaks = {0.0};
-  const Scalar end = d + R;
-  if (graded) {
-    for (Scalar x = scale; x < end; x *= 2.0) breaks.push_back(x);
-  } else {
-    const auto n = static_cast<int>(std::ceil(end / scale));
-    for (int i = 1; i < n; ++i) breaks.push_back(end * i / n);
-  }
-  breaks.push_back(end);
-  if (d > 0.0) breaks.push_back(d);
-  std::sort(breaks.begin(), breaks.end());
-  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
-  const auto res = integrate_adaptive_panels(
-      [&](Scalar x) { return dphi(x) * wall_integral_c2(x - d, R, dimension); }, breaks, 1e-15, 0.0,
-      20000);
-  if (!res.converged) throw NumericalError("stability: 1D reference did not converge");
-  return res.value;
+/// The paper's kernel, Wendland C2 of support R = 1, typed again (references_1d.hpp).
+RefKernel c2(int dimension) {
+  return RefKernel{KernelType::wendland_c2, 1.0, dimension};
 }
 
 /// (F + B) gamma, the reference estimates included, against an independent value `expected`.
@@ -99,21 +58,17 @@ SmoothCheck smoothed_check(const ProbeResult& p, Scalar expected, Scalar rel_tol
   return {std::abs(got - expected), rel_tol * std::abs(expected) + estimates};
 }
 
-/// Least-squares order p of e ~ ratio^-p, ratio = R/dx or R/dl (the slope of log e against
-/// log h, h = 1/ratio).
-Scalar observed_order(const std::vector<Scalar>& ratios, const std::vector<Scalar>& e) {
-  Scalar sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const auto n = static_cast<Scalar>(ratios.size());
-  for (std::size_t i = 0; i < ratios.size(); ++i) {
-    const Scalar x = -std::log(ratios[i]), y = std::log(std::abs(e[i]));
-    sx += x, sy += y, sxx += x * x, sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
 /// The error's single value, NaN where it has none (not asked for, or undefined).
 Scalar value_of(const std::optional<ErrorValue>& e) {
   return e && e->value ? *e->value : std::nan("");
+}
+
+/// |F + B - smoothed| / (|F| + |B|): integration by parts, the smoothed gradient
+/// exact_gradient - E_smooth being int W grad phi / gamma, integrated apart from F and B.
+Scalar by_parts_gap(const ProbeResult& p) {
+  const Scalar F = p.fluid.exact.value(), B = p.boundary.exact.value();
+  const Scalar smoothed = p.exact_gradient - value_of(p.E_smooth);
+  return std::abs(F + B - smoothed) / (std::abs(F) + std::abs(B));
 }
 
 void set_R_over_dx(Scene& s, Scalar ratio) {
@@ -131,7 +86,7 @@ std::vector<ProbeResult> refined_at_wall(Scene s, const std::vector<Scalar>& rat
   for (const Scalar ratio : ratios) {
     refine(s, ratio);
     results.push_back(std::holds_alternative<PointProbes>(s.probes) ? evaluate(s).probes.at(0)
-                                                                    : probe(s, 0.0));
+                                                                    : probe_at(s, 0.0));
   }
   return results;
 }
@@ -151,24 +106,18 @@ std::string list(const std::vector<Scalar>& xs, int digits) {
   return text;
 }
 
-Scene exponential_layer(Scalar lambda_over_R, int dimension) {
-  Scene s = scene_in(dimension);
-  s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-1.0 / lambda_over_R, 0.0, 0.0)}};
-  return s;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Stiff fields: the continuous references against 1D closed-form integrals
 
 StabilityOutcome exp_layer(Scalar lambda, Scalar d, int dimension) {
-  const ProbeResult p = probe(exponential_layer(lambda, dimension), d);
-  auto dphi = [&](Scalar x) { return -std::exp(-x / lambda) / lambda; };
-  const Scalar T = smoothed_gradient_1d(dphi, d, 1.0, lambda, true, dimension);
+  const ProbeResult p = probe_at(exponential_layer(lambda, dimension), d);
+  auto dphi = [&](long double x) { return -std::exp(-x / lambda) / lambda; };
+  const Scalar T = smoothed_gradient_1d(c2(dimension), dphi, d, graded_breaks(lambda, d + 1.0));
   const SmoothCheck c = smoothed_check(p, T, 1e-10);
-  // The boundary term alone is closed form: phi = 1 on the wall, B gamma = -S(d).
-  const Scalar B = -wall_integral_c2(d, 1.0, dimension);
+  // The boundary term alone is a plane integral: phi = 1 on the wall, B gamma = -S(d).
+  const Scalar B = -plane_integral(c2(dimension), d);
   const Scalar b_diff = rel(p.boundary.exact.value() * p.gamma, B);
-  // E_smooth from its own reference, against the same closed form.
+  // E_smooth from its own reference, against the same 1D reference.
   const Scalar smooth = p.exact_gradient - T / p.gamma;
   const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
   return {c.difference <= c.bound && b_diff <= 1e-12 && s_diff <= 1e-10,
@@ -181,9 +130,9 @@ StabilityOutcome sine_x(Scalar kR, Scalar d) {
   Scene s;
   s.quantity = Gradient{SineField{1.0, Vec3Param(kR, 0.0, 0.0), 0.0}};
   s.outputs = OutputSet{true, false, false, false, true};
-  const ProbeResult p = probe(s, d);
-  auto dphi = [&](Scalar x) { return kR * std::cos(kR * x); };
-  const Scalar T = smoothed_gradient_1d(dphi, d, 1.0, 1.0 / kR, false, 2);
+  const ProbeResult p = probe_at(s, d);
+  auto dphi = [&](long double x) { return kR * std::cos(kR * x); };
+  const Scalar T = smoothed_gradient_1d(c2(2), dphi, d, uniform_breaks(1.0 / kR, d + 1.0));
   const SmoothCheck c = smoothed_check(p, T, 1e-10);
   const Scalar smooth = p.exact_gradient - T / p.gamma;
   const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
@@ -197,16 +146,9 @@ StabilityOutcome cosine_y(Scalar kR) {
   Scene s;
   s.quantity = Gradient{SineField{1.0, Vec3Param(0.0, kR, 0.0), 0.5 * kPi}};
   s.outputs = OutputSet{true, false, false, false, true};
-  const ProbeResult p = probe(s, 0.0);
-  // B gamma = -int_{-R}^{R} cos(k t) W(|t|) dt, one panel per radian of phase.
-  const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
-  const auto& w = std::get<WendlandC2>(kernel);
-  std::vector<Scalar> breaks;
-  const auto n = static_cast<int>(std::ceil(kR));
-  for (int i = 0; i <= n; ++i) breaks.push_back(static_cast<Scalar>(i) / n);
-  const auto res = integrate_adaptive_panels(
-      [&](Scalar t) { return std::cos(kR * t) * w.W(t); }, breaks, 1e-15, 0.0, 20000);
-  const Scalar B = -2.0 * res.value;
+  const ProbeResult p = probe_at(s, 0.0);
+  // B gamma = -int_{-R}^{R} cos(k t) W(|t|) dt along the wall.
+  const Scalar B = -line_cosine_integral(c2(2), kR, 0.0);
   const Scalar b_diff = std::abs(p.boundary.exact.value() * p.gamma - B);
   const Scalar b_bound = 1e-10 * std::abs(B) + p.boundary.exact_error_estimate.value() * p.gamma;
   // d phi/dx = 0: the smoothed gradient is exactly 0, so F = -B.
@@ -227,7 +169,7 @@ StabilityOutcome exp_layer_orders() {
   const auto results = refined_at_wall(exponential_layer(0.1, 2), ratios, set_R_over_dx);
   const auto e = errors_of(results, &ProbeResult::E_dx);
   const auto smooth = errors_of(results, &ProbeResult::E_smooth);
-  const Scalar order = observed_order(ratios, e);
+  const Scalar order = observed_orders(ratios, e).fitted;
   const bool same = smooth[0] == smooth[1] && smooth[1] == smooth[2];  // bitwise: no particles
   return {std::abs(order - 2.0) <= 0.3 && same && std::isfinite(smooth[0]),
           "E_dx " + list(e, 2) + ": order " + fixed(order, 3) + "; E_smooth " +
@@ -238,9 +180,9 @@ StabilityOutcome exp_layer_orders() {
 // Extreme ratios
 
 StabilityOutcome one_particle_per_support(int dimension) {
-  Scene s = scene_in(dimension);
+  Scene s = default_scene(dimension);
   s.particles.R_over_dx = 1.0;
-  const ProbeResult p = probe(s, 0.0);
+  const ProbeResult p = probe_at(s, 0.0);
   // One site, (dx/2, 0[, 0]), in the support of the probe at the wall: phi = 1.5, volume 1,
   // grad_x W = W'(r)/r (0 - 1/2), W'(r)/r = -20 alpha (1 - r)^3, alpha pi = 7 or 21/2.
   const Scalar alpha_pi = dimension == 2 ? 7.0 : 10.5;
@@ -259,7 +201,7 @@ StabilityOutcome fine_lattice_order() {
   const std::vector<Scalar> ratios = {1024.0, 2048.0, 4096.0};
   const auto results = refined_at_wall(s, ratios, set_R_over_dx);
   const auto e = errors_of(results, &ProbeResult::E_dx);
-  const Scalar order = observed_order(ratios, e);
+  const Scalar order = observed_orders(ratios, e).fitted;
   return {std::abs(order - 2.0) <= 0.2 && e[2] < 1e-6,
           "E_dx " + list(e, 3) + " (" + std::to_string(results.back().cost.particles) +
               " particles at 4096): order " + fixed(order, 3)};
@@ -271,24 +213,19 @@ StabilityOutcome order_in_band(Scene s, const std::vector<Scalar>& ratios,
                                void (*refine)(Scene&, Scalar), std::optional<ErrorValue> ProbeResult::*error,
                                Scalar low, Scalar high) {
   const auto e = errors_of(refined_at_wall(std::move(s), ratios, refine), error);
-  const Scalar order = observed_order(ratios, e);
-  bool ok = low <= order && order <= high;  // false for a NaN
-  std::string local;
-  for (std::size_t i = 1; i < e.size(); ++i) {
-    const Scalar o = observed_order({ratios[i - 1], ratios[i]}, {e[i - 1], e[i]});
-    ok = ok && low <= o && o <= high;
-    local.append(" ").append(fixed(o, 2));
-  }
-  return {ok, "errors " + list(e, 3) + ": order " + fixed(order, 3) + " (local" + local + ")"};
+  const Orders o = observed_orders(ratios, e);
+  bool ok = low <= o.fitted && o.fitted <= high;  // false for a NaN
+  for (const Scalar local : o.local) ok = ok && low <= local && local <= high;
+  return {ok, "errors " + list(e, 3) + ": order " + to_string(o)};
 }
 
 StabilityOutcome long_faces(int dimension, Scalar offset, Scalar expected_E_dl,
                             std::int64_t expected_faces) {
-  Scene s = scene_in(dimension);
+  Scene s = default_scene(dimension);
   s.faces.R_over_dl = 0.1;
   s.faces.offset = offset;
   s.outputs = OutputSet{true, false, true, false, false};
-  const ProbeResult p = probe(s, 0.0);
+  const ProbeResult p = probe_at(s, 0.0);
   const Scalar E = value_of(p.E_dl);
   return {p.cost.faces == expected_faces && rel(E, expected_E_dl) <= 1e-13,
           std::to_string(p.cost.faces) + " face point(s) in the support, E_dl " + general(E, 15)};
@@ -298,7 +235,7 @@ StabilityOutcome fine_faces() {
   Scene s;
   s.faces.R_over_dl = 1e5;
   s.outputs = OutputSet{false, false, true, false, false};
-  const ProbeResult p = probe(s, 0.0);
+  const ProbeResult p = probe_at(s, 0.0);
   const Scalar E = value_of(p.E_dl);
   return {std::isfinite(E) && E <= 1e-12, "E_dl " + sci(E, 2) + " with " +
                                               std::to_string(p.cost.faces) +
@@ -328,8 +265,8 @@ StabilityOutcome strong_disorder() {
 // Probes at the wall and at the edge of the support
 
 StabilityOutcome near_wall(int dimension) {
-  const Scene s = scene_in(dimension);
-  const ProbeResult a = probe(s, 0.0), b = probe(s, 1e-14);
+  const Scene s = default_scene(dimension);
+  const ProbeResult a = probe_at(s, 0.0), b = probe_at(s, 1e-14);
   const Scalar worst = std::max({rel(b.fluid.exact.value(), a.fluid.exact.value()), rel(b.fluid.discrete.value(), a.fluid.discrete.value()),
                                  rel(b.boundary.exact.value(), a.boundary.exact.value()),
                                  rel(b.boundary.discrete.value(), a.boundary.discrete.value())});
@@ -348,9 +285,9 @@ bool all_finite(const ProbeResult& p) {
 }
 
 StabilityOutcome edge_of_support(int dimension) {
-  const Scene s = scene_in(dimension);  // R/dl = 4, a face centre on the probe line
+  const Scene s = default_scene(dimension);  // R/dl = 4, a face centre on the probe line
   const Scalar delta = 1.0 - 1e-14;
-  const ProbeResult p = probe(s, delta), q = probe(s, 1.0);
+  const ProbeResult p = probe_at(s, delta), q = probe_at(s, 1.0);
   // One face point inside the chord 2L (3D: the disc of radius L): W ~ 5 alpha g^4 (1 - t^2/L^2)^4
   // there (g = 1 - delta), of integral 5 alpha g^4 L 256/315 (3D: pi L^2 / 5), so E_dl tends to
   // dl / (L 256/315) - 1 (3D: dl^2 / (pi L^2 / 5) - 1) as delta -> 1.
@@ -370,11 +307,10 @@ StabilityOutcome edge_of_support(int dimension) {
 }
 
 StabilityOutcome undefined_relative_errors(int dimension) {
-  Scene s = scene_in(dimension);
+  Scene s = default_scene(dimension);
   s.op = Operator::difference;  // phi = 1 + x: phi_s - phi_i = 0 on the wall at d = 0
-  const ProbeResult p = probe(s, 0.0);
-  const Scene t = scene_in(dimension);
-  const ProbeResult q = probe(t, 1.0);  // the boundary term vanishes at d = R
+  const ProbeResult p = probe_at(s, 0.0);
+  const ProbeResult q = probe_at(default_scene(dimension), 1.0);  // B vanishes at d = R
   const bool ok = !p.E_dl->value && !q.E_dl->value && p.E_dx->value && q.E_dx->value &&
                   p.boundary.exact.value() == 0.0 && q.boundary.exact.value() == 0.0;
   return {ok, std::string("difference form at the wall: E_dl ") +
@@ -387,7 +323,7 @@ StabilityOutcome undefined_relative_errors(int dimension) {
 
 /// Every length times R: the kernel and the field phi = 1 + x/R (so grad phi scales as 1/R).
 StabilityOutcome scaled(int dimension, Scalar R) {
-  const Scene base = scene_in(dimension);
+  const Scene base = default_scene(dimension);
   Scene s = base;
   s.kernel.R = R;
   s.quantity = Gradient{AffineField{1.0, Vec3Param(1.0 / R, 0.0, 0.0)}};
@@ -396,7 +332,7 @@ StabilityOutcome scaled(int dimension, Scalar R) {
   Scalar relative = 0, discr = 0, smooth = 0;
   auto excess = [](Scalar b, Scalar a) { return std::abs(b - a) / (1e-10 * std::abs(a) + 1e-14); };
   for (const Scalar d : {0.0, 0.5}) {
-    const ProbeResult a = probe(base, d), b = probe(s, d);
+    const ProbeResult a = probe_at(base, d), b = probe_at(s, d);
     relative = std::max({relative, excess(value_of(b.E_dx), value_of(a.E_dx)),
                          excess(value_of(b.E_dl), value_of(a.E_dl))});
     discr = std::max(discr, rel(value_of(b.E_discr) * R, value_of(a.E_discr)));  // a gradient
@@ -409,7 +345,7 @@ StabilityOutcome scaled(int dimension, Scalar R) {
 }
 
 StabilityOutcome translated(int dimension) {
-  Scene base = scene_in(dimension), s = base;
+  Scene base = default_scene(dimension), s = base;
   s.origin_along_wall = 1e8;
   base.probes = s.probes = NormalProbes{{0.0, 0.5, 1.0}};
   const SceneResult a = evaluate(base), b = evaluate(s);
@@ -426,38 +362,13 @@ StabilityOutcome translated(int dimension) {
 // ---------------------------------------------------------------------------------------------
 // Round-off of a long sum
 
-/// Shewchuk's exact summation (Python's math.fsum): the partials represent the sum exactly.
-class ExactSum {
- public:
-  void add(Scalar x) {
-    std::size_t i = 0;
-    for (Scalar y : partials_) {
-      if (std::abs(x) < std::abs(y)) std::swap(x, y);
-      const Scalar hi = x + y, lo = y - (hi - x);
-      if (lo != 0.0) partials_[i++] = lo;
-      x = hi;
-    }
-    partials_.resize(i);
-    partials_.push_back(x);
-  }
-  Scalar value() const {
-    Scalar total = 0;
-    for (auto it = partials_.rbegin(); it != partials_.rend(); ++it) total += *it;
-    return total;  // the partials are non-overlapping: this is correctly rounded but for ties
-  }
-
- private:
-  std::vector<Scalar> partials_;
-};
-
 StabilityOutcome long_sum(Scalar R_over_dx, Scalar c, Scalar d) {
   Scene s;
   s.particles.R_over_dx = R_over_dx;
   s.quantity = Gradient{AffineField{c, Vec3Param(1.0, 0.0, 0.0)}};
   s.outputs = OutputSet{true, false, false, false, false};
-  const ProbeResult p = probe(s, d);
-  const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
-  const auto& w = std::get<WendlandC2>(kernel);
+  const ProbeResult p = probe_at(s, d);
+  const RefKernel kernel = c2(2);
   const Scalar R = 1.0, dx = R / R_over_dx, ox = s.particles.offset.x();
   // The engine's sum before the division by gamma (1 at d = R).
   const Scalar engine = p.fluid.discrete.value() * p.gamma;
@@ -471,7 +382,7 @@ StabilityOutcome long_sum(Scalar R_over_dx, Scalar c, Scalar d) {
     for (std::int64_t k = -k1; k <= k1; ++k) {
       const Scalar y = static_cast<Scalar>(k) * dx, r = std::sqrt(rx * rx + y * y);
       if (r >= R) continue;
-      const Scalar term = (c + x) * w.grad_factor(r) * rx * dx * dx;
+      const Scalar term = (c + x) * kernel.G(r) * rx * dx * dx;
       exact.add(term);
       naive += term;
       ++n;
@@ -516,12 +427,12 @@ void add_3d_cases(Add& add) {
       [] { return one_particle_per_support(3); });
   add("3d_E_dx_order", "3d", K::order,
       "3D: E_dx at the wall of order 1.8..2.2 over R/dx = 8, 16, 32, 64 (fitted and local)", [] {
-        const Scene s = scene_in(3, OutputSet{false, true, false, false, false});
+        const Scene s = default_scene(3, OutputSet{false, true, false, false, false});
         return order_in_band(s, {8, 16, 32, 64}, set_R_over_dx, &ProbeResult::E_dx, 1.8, 2.2);
       });
   add("3d_E_dl_order", "3d", K::order,
       "3D: E_dl at the wall of order 4.5..5.5 over R/dl = 2, 4, 8, 16, 32 (fitted and local)", [] {
-        const Scene s = scene_in(3, OutputSet{false, false, true, false, false});
+        const Scene s = default_scene(3, OutputSet{false, false, true, false, false});
         return order_in_band(s, {2, 4, 8, 16, 32}, set_R_over_dl, &ProbeResult::E_dl, 4.5, 5.5);
       });
   add("3d_R_over_dl_0.1_no_face", "3d", K::value,
@@ -550,11 +461,11 @@ void add_3d_cases(Add& add) {
       [] { return translated(3); });
   add("3d_disorder_vanishing", "3d", K::value,
       "3D, sigma = 1e-9 dx, 4 realizations: the ordered lattice's fluid term to 1e-7", [] {
-        Scene ordered = scene_in(3);
+        Scene ordered = default_scene(3);
         ordered.particles.R_over_dx = 8;
         Scene tiny = ordered;
         tiny.particles.disorder = {1e-9, SigmaRelativeTo::dx, 1, 4};
-        const ProbeResult a = probe(ordered, 0.0), b = probe(tiny, 0.0);
+        const ProbeResult a = probe_at(ordered, 0.0), b = probe_at(tiny, 0.0);
         const Scalar diff = std::abs(b.fluid.discrete.value() - a.fluid.discrete.value()) / std::abs(a.fluid.exact.value());
         return StabilityOutcome{diff <= 1e-7, "fluid terms differ by " + sci(diff, 1) +
                                                   " of the term, over " +
@@ -577,31 +488,19 @@ void add_3d_cases(Add& add) {
 // ---------------------------------------------------------------------------------------------
 // Walls beyond the plane: the general 2D path at corners, tips and vertices
 
-/// An open polygon wall with its probes, the quadratic field of the corner tests.
-Scene wall_scene(std::vector<Vec2> vertices, std::vector<Vec2> probes, bool closed = false,
-                 FluidSide fluid = FluidSide::inside) {
-  Scene s;
-  s.wall = PolygonSpec{std::move(vertices), closed, fluid};
-  std::vector<Vec3> points;
-  for (const Vec2& p : probes) points.emplace_back(p.x(), p.y(), 0.0);
-  s.probes = PointProbes{points};
+/// A polygon wall with its probes, the quadratic field of the corner tests.
+Scene wall_scene(std::vector<Vec2> vertices, const std::vector<Vec2>& probes, bool closed = false) {
+  Scene s = polygon_scene(std::move(vertices), probes, closed);
   s.quantity = Gradient{QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()}};
   s.particles.R_over_dx = 16;
   s.faces.R_over_dl = 8;
   return s;
 }
 
-const std::vector<Vec2> kQuadrant = {Vec2(0, 4), Vec2(0, 0), Vec2(4, 0)};
-
-std::vector<Vec2> wedge_of(Scalar degrees) {
-  const Scalar a = degrees * kPi / 180.0;
-  return {Vec2(4 * std::cos(a), 4 * std::sin(a)), Vec2(0, 0), Vec2(4, 0)};
-}
-
 StabilityOutcome wedge_tip_continuity() {
   const Scalar half = 5.0 * kPi / 180.0;
   const Scene s =
-      wall_scene(wedge_of(10), {Vec2(0, 0), Vec2(1e-14 * std::cos(half), 1e-14 * std::sin(half))});
+      wall_scene(wedge(10), {Vec2(0, 0), Vec2(1e-14 * std::cos(half), 1e-14 * std::sin(half))});
   const auto p = evaluate(s).probes;
   const Scalar scale = std::abs(p[0].fluid.exact.value()) + std::abs(p[0].boundary.exact.value());
   const Scalar worst = std::max({std::abs(p[1].fluid.exact.value() - p[0].fluid.exact.value()),
@@ -613,12 +512,7 @@ StabilityOutcome wedge_tip_continuity() {
 }
 
 StabilityOutcome vertex_of_polygon_of_diameter_R() {
-  std::vector<Vec2> v;
-  for (int i = 0; i < 64; ++i) {
-    const Scalar t = -2.0 * kPi * i / 64;
-    v.emplace_back(0.5 * std::cos(t), 0.5 * std::sin(t));
-  }
-  const PolygonWall wall = PolygonWall::closed(v, FluidSide::outside);
+  const PolygonWall wall = PolygonWall::closed(cylinder(0.5, 64), FluidSide::outside);
   const Vec2 x(0.5, 0);
   const Scalar closed = polygon_wall_factor(wall, WendlandC2(1.0, 2), x).gamma;
   // The polar quadrature of the general path, independent of the closed form.
@@ -631,20 +525,16 @@ StabilityOutcome vertex_of_polygon_of_diameter_R() {
 }
 
 StabilityOutcome corner_integration_by_parts(const Field& field) {
-  Scene s = wall_scene(kQuadrant, {Vec2(0.25, 0.25), Vec2(0, 0)});
+  Scene s = wall_scene(quadrant(), {Vec2(0.25, 0.25), Vec2(0, 0)});
   s.quantity = Gradient{field};
   Scalar worst = 0;
-  for (const ProbeResult& p : evaluate(s).probes) {
-    const Scalar smoothed = p.exact_gradient - value_of(p.E_smooth);
-    worst = std::max(worst, std::abs(p.fluid.exact.value() + p.boundary.exact.value() - smoothed) /
-                                (std::abs(p.fluid.exact.value()) + std::abs(p.boundary.exact.value())));
-  }
+  for (const ProbeResult& p : evaluate(s).probes) worst = std::max(worst, by_parts_gap(p));
   return {worst <= 1e-10, "|F + B - smoothed| " + sci(worst, 1) + " of |F| + |B|"};
 }
 
 StabilityOutcome corner_long_faces() {
-  Scene s = wall_scene(kQuadrant, {Vec2(0.25, 0.25)});
-  s.faces.R_over_dl = 0.1;  // each 4 R segment is one face, its centre 2 R from the corner
+  Scene s = wall_scene(quadrant(), {Vec2(0.25, 0.25)});
+  s.faces.R_over_dl = 0.1;  // each arm (kArm R) is one face, its centre kArm R / 2 from the corner
   const ProbeResult p = evaluate(s).probes.at(0);
   const Scalar E = value_of(p.E_dl);
   return {p.cost.faces == 0 && E == 1.0,
@@ -671,13 +561,13 @@ void add_wall_cases(Add& add) {
       [] { return corner_long_faces(); });
   add("corner_E_dl_order_2", "walls", K::order,
       "90-degree corner: E_dl of order 1.9..2.1 over R/dl = 8, 16, 32, 64 (the plane's is 4)", [] {
-        Scene s = wall_scene(kQuadrant, {Vec2(0.25, 0.25)});
+        Scene s = wall_scene(quadrant(), {Vec2(0.25, 0.25)});
         s.outputs = OutputSet{false, false, true, false, false};
         return order_in_band(s, {8, 16, 32, 64}, set_R_over_dl, &ProbeResult::E_dl, 1.9, 2.1);
       });
   add("polygon_probe_outside_refused", "walls", K::refusal,
       "a probe behind the wall: InvalidScene \"probes.points[0]\"", [] {
-        return refused([](Scene& s) { s = wall_scene(kQuadrant, {Vec2(-0.1, 0.5)}); },
+        return refused([](Scene& s) { s = wall_scene(quadrant(), {Vec2(-0.1, 0.5)}); },
                        "probes.points[0]");
       });
   add("polygon_self_intersecting_refused", "walls", K::refusal,
@@ -837,4 +727,4 @@ std::vector<StabilityResult> run_stability_catalogue() {
   return results;
 }
 
-}  // namespace sphbim
+}  // namespace sphbim::verification

@@ -1,9 +1,10 @@
 #pragma once
 // The stability catalogue: scenes at the edges of what the engine accepts (stiff fields,
 // extreme ratios, long sums, probes at the wall and at the edge of the support, huge and tiny
-// lengths; the 3D planar wall and the polygon walls in groups of their own), each with the behaviour it must show: a
-// value within a tolerance, a bound, an observed order, or a refusal with a named reason.
-// `sphbim stability` prints it case by case and the engine tests assert that every case passes.
+// lengths; the 3D planar wall and the polygon walls in groups of their own), each with the
+// behaviour it must show: a value within a tolerance, a bound, an observed order, or a refusal
+// with a named reason. `sphbim stability` prints it case by case and the engine tests assert
+// that every case passes.
 
 #include <functional>
 #include <string>
@@ -11,7 +12,7 @@
 
 #include "sphbim/types.hpp"
 
-namespace sphbim {
+namespace sphbim::verification {
 
 /// What a case expects.
 enum class ExpectationKind { value, bound, order, refusal };
@@ -25,8 +26,9 @@ struct StabilityOutcome {
 };
 
 struct StabilityCase {
-  std::string name;         ///< snake_case, unique
-  std::string group;  ///< "stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d", "walls"
+  std::string name;  ///< snake_case, unique
+  std::string
+      group;  ///< "stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d", "walls"
   ExpectationKind kind = ExpectationKind::value;
   std::string expectation;  ///< in words, with its tolerance
   std::function<StabilityOutcome()> run;
@@ -48,4 +50,4 @@ StabilityResult run_stability_case(const StabilityCase& c);
 /// Runs every case of the catalogue.
 std::vector<StabilityResult> run_stability_catalogue();
 
-}  // namespace sphbim
+}  // namespace sphbim::verification
