@@ -1,127 +1,30 @@
 #pragma once
 // Independent references computed by the tests themselves. They share no numerical code with
-// the engine: their own Gauss-Legendre rule (Newton on P_k in long double), their own kernel
-// formulas (typed from formulas.md), their own integration regions and their own lattice and
-// face sums. Only the field types (plain header structs) are shared; test_field.cpp checks them.
+// the engine: the verification target's Gauss-Legendre rule (Newton on P_k in long double) and
+// kernel formulas (typed from formulas.md), which the stability catalogue uses too, and here
+// their own integration regions and their own lattice and face sums. Only the field types
+// (plain header structs) are shared with the engine; test_field.cpp checks them.
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <vector>
 
 #include "sphbim/field.hpp"
 #include "sphbim/kernel.hpp"
 #include "sphbim/scene.hpp"
+#include "sphbim/verification/references_1d.hpp"
 
 namespace sphbim::test {
 
-// ---------------------------------------------------------------------------------------------
-// Gauss-Legendre rule of the tests
-
-struct RefRule {
-  std::vector<double> x, w;  ///< nodes and weights on [-1, 1]
-};
-
-/// k-point Gauss-Legendre rule by Newton's iteration on P_k in long double.
-inline RefRule make_ref_rule(int k) {
-  RefRule rule;
-  const long double pi = 3.141592653589793238462643383279502884L;
-  for (int i = 0; i < k; ++i) {
-    long double x = std::cos(pi * (i + 0.75L) / (k + 0.5L));
-    long double dp = 1;
-    for (int it = 0; it < 100; ++it) {
-      long double p0 = 1, p1 = x;
-      for (int j = 2; j <= k; ++j) {
-        const long double p2 = ((2 * j - 1) * x * p1 - (j - 1) * p0) / j;
-        p0 = p1;
-        p1 = p2;
-      }
-      // p1 = P_k(x), p0 = P_{k-1}(x)
-      dp = k * (x * p1 - p0) / (x * x - 1);
-      const long double step = p1 / dp;
-      x -= step;
-      if (std::abs(step) < 1e-19L) break;
-    }
-    rule.x.push_back(static_cast<double>(x));
-    rule.w.push_back(static_cast<double>(2 / ((1 - x * x) * dp * dp)));
-  }
-  return rule;
-}
-
-inline const RefRule& ref_rule(int k) {
-  static std::map<int, RefRule> cache;
-  auto it = cache.find(k);
-  if (it == cache.end()) it = cache.emplace(k, make_ref_rule(k)).first;
-  return it->second;
-}
-
-/// The integral of f over [a, b] by the k-point rule, accumulated in long double.
-template <class F>
-double ref_integrate(const F& f, double a, double b, int k) {
-  const RefRule& rule = ref_rule(k);
-  const double c = 0.5 * (a + b), h = 0.5 * (b - a);
-  long double sum = 0;
-  for (int i = 0; i < k; ++i) sum += static_cast<long double>(rule.w[i]) * f(c + h * rule.x[i]);
-  return static_cast<double>(sum * h);
-}
+using verification::plane_integral;
+using verification::ref_integrate;
+using verification::ref_rule;
+using verification::RefKernel;
+using verification::RefRule;
 
 // ---------------------------------------------------------------------------------------------
-// Kernels, typed again from formulas.md
-
-struct RefKernel {
-  KernelType type = KernelType::wendland_c2;
-  double R = 1;
-  int dim = 2;
-
-  double alpha() const {
-    const double pi = 3.141592653589793238462643383279502884;
-    switch (type) {
-      case KernelType::wendland_c2:
-        return dim == 2 ? 7.0 / pi : 21.0 / (2.0 * pi);
-      case KernelType::wendland_c4:
-        return dim == 2 ? 9.0 / pi : 495.0 / (32.0 * pi);
-      case KernelType::wendland_c6:
-        return dim == 2 ? 78.0 / (7.0 * pi) : 1365.0 / (64.0 * pi);
-    }
-    return 0;
-  }
-  /// alpha_n / R^n
-  double norm() const { return alpha() / std::pow(R, dim); }
-  /// w(u) in terms of the gap e = 1 - u, exact near the edge of the support.
-  double w_gap(double e) const {
-    if (e <= 0) return 0;
-    const double u = 1 - e;
-    switch (type) {
-      case KernelType::wendland_c2:
-        return std::pow(e, 4) * (1 + 4 * u);
-      case KernelType::wendland_c4:
-        return std::pow(e, 6) * (1 + 6 * u + 35.0 / 3.0 * u * u);
-      case KernelType::wendland_c6:
-        return std::pow(e, 8) * (1 + 8 * u + 25 * u * u + 32 * u * u * u);
-    }
-    return 0;
-  }
-  /// w'(u) / u in terms of the gap.
-  double dw_over_u_gap(double e) const {
-    if (e <= 0) return 0;
-    const double u = 1 - e;
-    switch (type) {
-      case KernelType::wendland_c2:
-        return -20 * std::pow(e, 3);
-      case KernelType::wendland_c4:
-        return -56.0 / 3.0 * (1 + 5 * u) * std::pow(e, 5);
-      case KernelType::wendland_c6:
-        return -22 * (1 + 7 * u + 16 * u * u) * std::pow(e, 7);
-    }
-    return 0;
-  }
-  double W(double r) const { return norm() * w_gap(1 - r / R); }
-  /// W'(r) / r, the factor of (x_i - x_j) in grad_i W_ij.
-  double G(double r) const { return norm() / (R * R) * dw_over_u_gap(1 - r / R); }
-};
-
-// ---------------------------------------------------------------------------------------------
-// Wall factor gamma of the plane, dimensionless (delta = d / R)
+// Wall factor gamma of the plane, dimensionless (delta = d / R); R |grad gamma| is the shared
+// plane_integral(kernel, delta) of a kernel with R = 1
 
 /// 1 - gamma in 2D: 2 alpha int_delta^1 w(r) r acos(delta / r) dr, with r = delta + (1-delta) q^2
 /// (removes the square-root endpoint) and the gap (1-delta)(1-q^2) free of cancellation.
@@ -136,30 +39,11 @@ inline double ref_tail_2d(const RefKernel& k, double delta) {
   return ref_integrate(f, 0.0, 1.0, 128);
 }
 
-/// R |grad gamma| in 2D: the line integral of W along the wall, 2 alpha int w r / sqrt(r^2 -
-/// delta^2) dr, with the same substitution.
-inline double ref_grad_2d(const RefKernel& k, double delta) {
-  const double E = 1 - delta;
-  const auto f = [&](double q) {
-    const double r = delta + E * q * q;
-    const double e = E * (1 - q) * (1 + q);
-    return 2 * k.alpha() * k.w_gap(e) * r * 2 * std::sqrt(E) / std::sqrt(r + delta);
-  };
-  return ref_integrate(f, 0.0, 1.0, 128);
-}
-
 /// 1 - gamma in 3D: 2 pi alpha int_0^E (E - e) w(e) (1 - e) de, E = 1 - delta (a polynomial:
 /// the rule is exact).
 inline double ref_tail_3d(const RefKernel& k, double delta) {
   const double E = 1 - delta, pi = 3.141592653589793238462643383279502884;
   const auto f = [&](double e) { return 2 * pi * k.alpha() * (E - e) * k.w_gap(e) * (1 - e); };
-  return ref_integrate(f, 0.0, E, 16);
-}
-
-/// R |grad gamma| in 3D: 2 pi alpha int_0^E w(e) (1 - e) de.
-inline double ref_grad_3d(const RefKernel& k, double delta) {
-  const double E = 1 - delta, pi = 3.141592653589793238462643383279502884;
-  const auto f = [&](double e) { return 2 * pi * k.alpha() * k.w_gap(e) * (1 - e); };
   return ref_integrate(f, 0.0, E, 16);
 }
 

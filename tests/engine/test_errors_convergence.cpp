@@ -9,12 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "orders.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/orders.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
+
+using verification::observed_orders;
+using verification::Orders;
 
 double single(const ErrorValue& e) {
   EXPECT_TRUE(e.value.has_value()) << "expected one realization's value";

@@ -17,11 +17,21 @@
 #include "geometry/lattice.hpp"
 #include "geometry/polygon_geometry.hpp"
 #include "numerics/disorder.hpp"
-#include "orders.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/orders.hpp"
+#include "sphbim/verification/scenes.hpp"
 
 namespace sphbim::test {
 namespace {
+
+using verification::cylinder;
+using verification::observed_orders;
+using verification::Orders;
+using verification::point_probes;
+using verification::polygon_scene;
+using verification::quadrant;
+using verification::step;
+using verification::wedge;
 
 constexpr double kPiTest = 3.141592653589793238462643383279502884;
 
@@ -33,21 +43,6 @@ double value_of(const ErrorValue& e) {
 double value_of(const std::optional<ErrorValue>& e) {
   EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
   return e ? value_of(*e) : std::nan("");
-}
-
-/// Probes at 2D points of the scene frame (z = 0).
-PointProbes points(const std::vector<Vec2>& xs) {
-  PointProbes p;
-  for (const Vec2& x : xs) p.points.emplace_back(x.x(), x.y(), 0.0);
-  return p;
-}
-
-Scene polygon_scene(std::vector<Vec2> vertices, const std::vector<Vec2>& probes,
-                    bool closed = false, FluidSide fluid = FluidSide::inside) {
-  Scene s;
-  s.wall = PolygonSpec{std::move(vertices), closed, fluid};
-  s.probes = points(probes);
-  return s;
 }
 
 Gradient& gradient(Scene& s) {
@@ -66,30 +61,6 @@ Evaluator plane_as_polygon() {
   EvaluatorOptions options;
   options.plane_as_polygon = true;
   return Evaluator(options);
-}
-
-/// The fluid quadrant x > 0, y > 0 as an open wall (corner at the origin).
-std::vector<Vec2> quadrant() {
-  return {Vec2(0, 5), Vec2(0, 0), Vec2(5, 0)};
-}
-/// A wedge of opening `degrees` between the x axis and the ray at that angle.
-std::vector<Vec2> wedge(double degrees) {
-  const double a = degrees * kPiTest / 180;
-  return {Vec2(5 * std::cos(a), 5 * std::sin(a)), Vec2(0, 0), Vec2(5, 0)};
-}
-/// A convex step: the floor y = 0 for x < 0, a riser to y = -R/2, then the floor y = -R/2
-/// (fluid above): the fluid turns a 270-degree corner at the origin, a 90-degree one below.
-std::vector<Vec2> step() {
-  return {Vec2(-5, 0), Vec2(0, 0), Vec2(0, -0.5), Vec2(5, -0.5)};
-}
-/// A cylinder of radius a as an N-gon, the fluid outside (clockwise vertices).
-std::vector<Vec2> cylinder(double a, int n) {
-  std::vector<Vec2> v;
-  for (int i = 0; i < n; ++i) {
-    const double t = -2 * kPiTest * i / n;
-    v.emplace_back(a * std::cos(t), a * std::sin(t));
-  }
-  return v;
 }
 
 // ---- the plane as a polygon equals the plane -------------------------------------------------
@@ -125,7 +96,7 @@ TEST(GeneralWall, ThePlaneThroughTheGeneralPathEqualsThePlanarPath) {
       planar.probes = NormalProbes{{d}};
       // The polygon geometry of the plane, the probe given as a point.
       Scene as_points = planar;
-      as_points.probes = points({Vec2(d * planar.kernel.R, 0.0)});
+      as_points.probes = point_probes({Vec2(d * planar.kernel.R, 0.0)});
       const ProbeResult a = evaluate(planar).probes.at(0);
       const ProbeResult b = general.evaluate(as_points).probes.at(0);
       const std::string what = std::string(to_string(c.kernel)) + " d/R " + std::to_string(d);
@@ -315,7 +286,7 @@ TEST(GeneralWall, AProbeMovedAlongThePlaneByWholeLatticeAndFaceSpacingsGivesTheS
   s.faces.R_over_dl = 2;
   s.quantity = Gradient{AffineField{1.0, Vec3Param(1.0, 0.0, 0)}};
   // 0, 1, -3.5 R: 2n dx, n dl...
-  s.probes = points({Vec2(0.3, 0.0), Vec2(0.3, 1.0), Vec2(0.3, -3.5)});
+  s.probes = point_probes({Vec2(0.3, 0.0), Vec2(0.3, 1.0), Vec2(0.3, -3.5)});
   // The plane's own geometry and its polygon geometry.
   Evaluator plane;
   Evaluator polygon = plane_as_polygon();
@@ -435,7 +406,7 @@ TEST(GeneralWall, OtherKernelsGetGammaByQuadratureAndStillCancelAConstant) {
 
 TEST(GeneralWall, RefusesPositionsSoFarThatTheirRoundOffReachesTheSupport) {
   Scene s;
-  s.probes = points({Vec2(0.5, 2e8)});
+  s.probes = point_probes({Vec2(0.5, 2e8)});
   EXPECT_THROW(validate(s), InvalidScene);
   Scene p = polygon_scene({Vec2(0, 1e9), Vec2(0, 0), Vec2(5, 0)}, {Vec2(0.2, 0.2)});
   try {
@@ -458,7 +429,7 @@ TEST(GeneralWall, DisorderOnThePlaneThroughTheGeneralPathIsThePlanarPathsRealiza
   gradient(planar).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
   planar.probes = NormalProbes{{0.0, 0.3}};
   Scene as_points = planar;
-  as_points.probes = points({Vec2(0.0, 0.0), Vec2(0.3, 0.0)});
+  as_points.probes = point_probes({Vec2(0.0, 0.0), Vec2(0.3, 0.0)});
   Evaluator general = plane_as_polygon();
   const auto a = evaluate(planar).probes, b = general.evaluate(as_points).probes;
   ASSERT_EQ(a.size(), b.size());
@@ -510,7 +481,7 @@ TEST(GeneralWall, DisorderAtACornerKeepsEveryParticleInTheFluidAndIsReproducible
   Scene s = polygon_scene(quadrant(), {Vec2(0.25, 0.25)});
   s.particles.disorder = {0.05, SigmaRelativeTo::R, 9, 5};
   Scene two = s;
-  two.probes = points({Vec2(0.6, 0.2), Vec2(0.25, 0.25)});
+  two.probes = point_probes({Vec2(0.6, 0.2), Vec2(0.25, 0.25)});
   EXPECT_EQ(evaluate(s).probes[0].fluid.discrete.value(),
             evaluate(two).probes[1].fluid.discrete.value());
   Scene other = s;
@@ -603,12 +574,6 @@ Orders order_of(const Scene& base, const std::vector<double>& refinements, bool 
   return observed_orders(refinements, errors);
 }
 
-std::string describe(const Orders& o) {
-  std::string text = "fitted " + std::to_string(o.fitted) + ", local";
-  for (const double l : o.local) text += " " + std::to_string(l);
-  return text;
-}
-
 TEST(GeneralWall, AtCornersTheFacesConvergeAtSecondOrderNotTheFourthOfThePlane) {
   // On the plane the face sum of a smooth integrand vanishing at the support edge converges at
   // order 4 (Table I's premise). A segment ending at a vertex inside the support cuts the
@@ -618,9 +583,9 @@ TEST(GeneralWall, AtCornersTheFacesConvergeAtSecondOrderNotTheFourthOfThePlane) 
     Scene s = polygon_scene(wall, {Vec2(0.25, wall == step() ? -0.25 : 0.25)});
     gradient(s).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
     const Orders o = order_of(s, n, false);
-    std::printf("[ E_dl at a corner ] %s\n", describe(o).c_str());
-    EXPECT_GT(o.fitted, 1.9) << describe(o);
-    EXPECT_LT(o.fitted, 2.1) << describe(o);
+    std::printf("[ E_dl at a corner ] %s\n", to_string(o).c_str());
+    EXPECT_GT(o.fitted, 1.9) << to_string(o);
+    EXPECT_LT(o.fitted, 2.1) << to_string(o);
   }
 }
 
@@ -646,9 +611,9 @@ TEST(GeneralWall, AtCornersTheParticlesConvergeAtSecondOrderWithRowsBetweenTheWa
     gradient(s).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
     s.particles.offset = c.offset;
     const Orders o = order_of(s, {8, 16, 32, 64}, true);
-    std::printf("[ E_dx at a %s ] %s\n", c.name, describe(o).c_str());
-    EXPECT_GT(o.fitted, c.low) << c.name << ": " << describe(o);
-    EXPECT_LT(o.fitted, c.high) << c.name << ": " << describe(o);
+    std::printf("[ E_dx at a %s ] %s\n", c.name, to_string(o).c_str());
+    EXPECT_GT(o.fitted, c.low) << c.name << ": " << to_string(o);
+    EXPECT_LT(o.fitted, c.high) << c.name << ": " << to_string(o);
   }
 }
 
@@ -687,10 +652,10 @@ TEST(GeneralWall, RefusesProbesOutsideTheFluidAndWhatThePathDoesNotHave) {
   EXPECT_EQ(key_of(plane), "probes.direction");
   plane = Scene{};
   plane.dimension = 3;
-  plane.probes = points({Vec2(0.5, 0)});
+  plane.probes = point_probes({Vec2(0.5, 0)});
   EXPECT_EQ(key_of(plane), "probes.points");
   plane = Scene{};
-  plane.probes = points({Vec2(0.5, std::nan(""))});
+  plane.probes = point_probes({Vec2(0.5, std::nan(""))});
   EXPECT_EQ(key_of(plane), "probes.points[0]");
 }
 

@@ -12,18 +12,22 @@
 
 #include "independent.hpp"
 #include "numerics/disorder.hpp"
-#include "orders.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/orders.hpp"
+#include "sphbim/verification/scenes.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
 
+using verification::observed_orders;
+using verification::Orders;
+
 constexpr double kPiTest = 3.141592653589793238462643383279502884;
 
+/// The default scene in 3D at the given ratios.
 Scene scene_3d(double R_over_dx = 4, double R_over_dl = 4) {
-  Scene s;
-  s.dimension = 3;
+  Scene s = verification::default_scene(3);
   s.particles.R_over_dx = R_over_dx;
   s.faces.R_over_dl = R_over_dl;
   return s;
@@ -37,12 +41,6 @@ double single(const ErrorValue& e) {
 double single(const std::optional<ErrorValue>& e) {
   EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
   return e ? single(*e) : std::nan("");
-}
-
-std::string describe(const Orders& o) {
-  std::string text = "fitted " + std::to_string(o.fitted) + ", local";
-  for (const double l : o.local) text += " " + std::to_string(l);
-  return text;
 }
 
 // --- gamma ------------------------------------------------------------------------------------
@@ -281,9 +279,9 @@ TEST(Plane3dConvergence, ParticleErrorIsSecondOrderAtTheWall) {
     e.push_back(single(evaluate(s).probes.at(0).E_dx));
   }
   const Orders o = observed_orders(n, e);
-  RecordProperty("E_dx_orders", describe(o));
-  EXPECT_NEAR(o.fitted, 2.0, kOrderTolerance) << describe(o);
-  for (const double local : o.local) EXPECT_NEAR(local, 2.0, kOrderTolerance) << describe(o);
+  RecordProperty("E_dx_orders", to_string(o));
+  EXPECT_NEAR(o.fitted, 2.0, kOrderTolerance) << to_string(o);
+  for (const double local : o.local) EXPECT_NEAR(local, 2.0, kOrderTolerance) << to_string(o);
 }
 
 /// The face sum's order in 3D. In 2D the |t|^3 term of w makes the midpoint rule fourth
@@ -300,10 +298,10 @@ TEST(Plane3dConvergence, FaceErrorIsFifthOrderAtTheWall) {
     e.push_back(single(evaluate(s).probes.at(0).E_dl));
   }
   const Orders o = observed_orders(n, e);
-  RecordProperty("E_dl_orders", describe(o));
-  EXPECT_NEAR(o.fitted, kFaceOrder3d, kOrderTolerance) << describe(o);
+  RecordProperty("E_dl_orders", to_string(o));
+  EXPECT_NEAR(o.fitted, kFaceOrder3d, kOrderTolerance) << to_string(o);
   for (const double local : o.local)
-    EXPECT_NEAR(local, kFaceOrder3d, kOrderTolerance) << describe(o);
+    EXPECT_NEAR(local, kFaceOrder3d, kOrderTolerance) << to_string(o);
 }
 
 // --- Table I in 3D ----------------------------------------------------------------------------

@@ -15,42 +15,22 @@
 #include "numerics/quadrature.hpp"
 #include "numerics/sums.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/exact_sum.hpp"
+#include "sphbim/verification/references_1d.hpp"
+#include "sphbim/verification/scenes.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
 
+using verification::ExactSum;
+using verification::graded_breaks;
+using verification::line_cosine_integral;
+using verification::probe_at;
+using verification::smoothed_gradient_1d;
+using verification::uniform_breaks;
+
 const RefKernel kC2{KernelType::wendland_c2, 1.0, 2};
-
-/// S(s) = int W along a line at distance s: formulas.md's closed form R|grad gamma| up to
-/// 3/4 (the tests' quadrature is poor near 0, where its integrand has a sqrt(r + delta)), the
-/// tests' own quadrature beyond (where the closed form cancels).
-double line_integral(double s) {
-  const double delta = std::abs(s);
-  if (delta >= 1.0) return 0.0;
-  return delta <= 0.75 ? grad_gamma_plane_2d_c2_closed_form(delta) : ref_grad_2d(kC2, delta);
-}
-
-/// int_0^{d+1} phi'(x) S(|x - d|) dx over the given breaks (each panel 32-point Gauss in long
-/// double): gamma times the smoothed gradient of a field of x alone, R = 1.
-template <class Dphi>
-double smoothed_1d(const Dphi& dphi, double d, std::vector<double> breaks) {
-  breaks.push_back(d);
-  breaks.push_back(d + 1.0);
-  std::sort(breaks.begin(), breaks.end());
-  double total = 0;
-  for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
-    if (!(breaks[i + 1] > breaks[i]) || breaks[i + 1] > d + 1.0) continue;
-    total += ref_integrate([&](double x) { return dphi(x) * line_integral(x - d); }, breaks[i],
-                           breaks[i + 1], 32);
-  }
-  return total;
-}
-
-ProbeResult probe(Scene s, double d) {
-  s.probes = NormalProbes{{d}};
-  return evaluate(s).probes.at(0);
-}
 
 // --- 1. stiff fields ----------------------------------------------------------------------------
 
@@ -63,21 +43,17 @@ class ExponentialLayer : public ::testing::TestWithParam<StiffCase> {};
 
 TEST_P(ExponentialLayer, ReferencesMatchA1DClosedFormWithinTheirEstimates) {
   const double lambda = GetParam().lambda_or_k, d = GetParam().d;
-  Scene s;
-  s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-1.0 / lambda, 0, 0)}};
-  const ProbeResult p = probe(s, d);
-  std::vector<double> breaks = {0.0};
-  for (double x = lambda / 4; x < d + 1.0; x *= 2) breaks.push_back(x);  // graded on the layer
-  const double T =
-      smoothed_1d([&](double x) { return -std::exp(-x / lambda) / lambda; }, d, breaks);
+  const ProbeResult p = probe_at(verification::exponential_layer(lambda), d);
+  const auto dphi = [&](long double x) { return -std::exp(-x / lambda) / lambda; };
+  const double T = smoothed_gradient_1d(kC2, dphi, d, graded_breaks(lambda / 4, d + 1.0));
   const double got = (p.fluid.exact.value() + p.boundary.exact.value()) * p.gamma;
   const double estimate =
       (p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value()) * p.gamma;
   // The promise, and the estimate covers the true error (up to the 1D rule's round-off).
   EXPECT_WITHIN(got, T, (Tolerance{0, 1e-10}));
   EXPECT_LE(std::abs(got - T), estimate + 1e-14 * std::abs(T));
-  // phi = 1 on the wall: the boundary term is -S(d), closed form.
-  EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, -line_integral(d), (Tolerance{0, 1e-12}));
+  // phi = 1 on the wall: the boundary term is -S(d), the kernel's integral along the wall.
+  EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, -plane_integral(kC2, d), (Tolerance{0, 1e-12}));
   // E_smooth from its own reference.
   ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
   EXPECT_WITHIN(*p.E_smooth->value, p.exact_gradient - T / p.gamma, (Tolerance{1e-13, 1e-10}));
@@ -96,10 +72,9 @@ TEST_P(Oscillation, SineAcrossTheWallMatchesA1DClosedForm) {
   Scene s;
   s.quantity = Gradient{SineField{1.0, Vec3Param(k, 0, 0), 0.0}};
   s.outputs = OutputSet{true, false, false, false, true};
-  const ProbeResult p = probe(s, d);
-  std::vector<double> breaks;
-  for (double x = 0; x < d + 1.0; x += 1.0 / k) breaks.push_back(x);
-  const double T = smoothed_1d([&](double x) { return k * std::cos(k * x); }, d, breaks);
+  const ProbeResult p = probe_at(s, d);
+  const auto dphi = [&](long double x) { return k * std::cos(k * x); };
+  const double T = smoothed_gradient_1d(kC2, dphi, d, uniform_breaks(1.0 / k, d + 1.0));
   const double got = (p.fluid.exact.value() + p.boundary.exact.value()) * p.gamma;
   const double estimate =
       (p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value()) * p.gamma;
@@ -116,13 +91,8 @@ TEST_P(Oscillation, CosineAlongTheWallHasFEqualMinusBAndB1DClosedForm) {
   Scene s;
   s.quantity = Gradient{SineField{1.0, Vec3Param(0, k, 0), 0.5 * kPi}};
   s.outputs = OutputSet{true, false, false, false, true};
-  const ProbeResult p = probe(s, 0.0);
-  double B = 0;  // -2 int_0^1 cos(k t) W(t) dt, one panel per radian
-  const int n = static_cast<int>(std::ceil(k));
-  for (int i = 0; i < n; ++i) {
-    B -= 2 * ref_integrate([&](double t) { return std::cos(k * t) * kC2.W(t); },
-                           static_cast<double>(i) / n, static_cast<double>(i + 1) / n, 32);
-  }
+  const ProbeResult p = probe_at(s, 0.0);
+  const double B = -line_cosine_integral(kC2, k, 0.0);  // -int cos(k t) W(|t|) dt
   EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, B, (Tolerance{1e-15, 1e-10}));
   EXPECT_LE(std::abs(p.fluid.exact.value() + p.boundary.exact.value()),
             p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value());
@@ -174,33 +144,12 @@ TEST(Panels, ResolveALayerThatOneRuleCannotSee) {
 
 // --- 2. round-off -------------------------------------------------------------------------------
 
-/// Shewchuk's exact summation, written again for the tests.
-struct Partials {
-  std::vector<double> p;
-  void add(double x) {
-    std::size_t i = 0;
-    for (double y : p) {
-      if (std::abs(x) < std::abs(y)) std::swap(x, y);
-      const double hi = x + y, lo = y - (hi - x);
-      if (lo != 0.0) p[i++] = lo;
-      x = hi;
-    }
-    p.resize(i);
-    p.push_back(x);
-  }
-  double value() const {
-    long double s = 0;
-    for (const double x : p) s += x;
-    return static_cast<double>(s);
-  }
-};
-
 TEST(RoundOff, CompensatedLatticeSumOfMillionsOfTermsStaysBelow1e13WhereANaiveSumDoesNot) {
   // Probe at d = R (the whole support), phi = 100 + x: the constant part cancels between the
   // two halves, so the 3.3e6 terms have a condition number ~ 300.
   const double c = 100, d = 1.0, dx = 1.0 / 1024;
   const RefLattice lattice{dx, Vec2(0.5, 0.0)};
-  Partials exact;
+  ExactSum exact;
   double naive = 0;
   long n = 0;
   for_each_site_in_support(lattice, d, 1.0, [&](const Vec2& x) {
@@ -232,10 +181,10 @@ TEST(RoundOff, BoundaryReferenceStaysRelativeAsItsValueVanishesAtTheEdgeOfTheSup
     s.op = op;
     for (int e = 2; e <= 14; e += 2) {
       const double delta = 1.0 - std::pow(10.0, -e);
-      const ProbeResult p = probe(s, delta);
+      const ProbeResult p = probe_at(s, delta);
       // phi_s = 1 (plain) or phi_s - phi_i = -delta (difference) along the wall.
       const double weight = op == Operator::plain ? 1.0 : -delta;
-      const double expected = -weight * line_integral(delta);
+      const double expected = -weight * plane_integral(kC2, delta);
       SCOPED_TRACE(std::string(to_string(op)) + ", 1 - d/R = 1e-" + std::to_string(e));
       EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, expected, (Tolerance{0, 1e-11}));
       EXPECT_LE(p.boundary.exact_error_estimate.value(),

@@ -86,9 +86,7 @@ class WallFactorTest : public ::testing::TestWithParam<WallCase> {
   double ref_tail(double delta) const {
     return GetParam().dim == 2 ? ref_tail_2d(reference(), delta) : ref_tail_3d(reference(), delta);
   }
-  double ref_grad(double delta) const {
-    return GetParam().dim == 2 ? ref_grad_2d(reference(), delta) : ref_grad_3d(reference(), delta);
-  }
+  double ref_grad(double delta) const { return plane_integral(reference(), delta); }
 };
 
 TEST_P(WallFactorTest, IsOneHalfOnTheWallAndOneAtTheEdgeOfTheSupport) {
@@ -195,7 +193,7 @@ TEST(GammaClosedForms, TwoDimensionalFormIsAccurateAwayFromTheEdge) {
     const double delta = 0.025 * i;  // up to 0.75, where the engine still uses it
     EXPECT_WITHIN(gamma_plane_2d_c2_closed_form(delta), 1 - ref_tail_2d(c2, delta), tol::kGamma)
         << "delta = " << delta;
-    EXPECT_WITHIN(grad_gamma_plane_2d_c2_closed_form(delta), ref_grad_2d(c2, delta),
+    EXPECT_WITHIN(grad_gamma_plane_2d_c2_closed_form(delta), plane_integral(c2, delta),
                   tol::kReference)
         << "delta = " << delta;
   }
