@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "sphbim/evaluator.hpp"
 #include "sphbim/verification/exact_sum.hpp"
@@ -69,6 +70,12 @@ Scalar by_parts_gap(const ProbeResult& p) {
   const Scalar F = p.fluid.exact.value(), B = p.boundary.exact.value();
   const Scalar smoothed = p.exact_gradient - value_of(p.E_smooth);
   return std::abs(F + B - smoothed) / (std::abs(F) + std::abs(B));
+}
+
+/// The estimates of F and B over |F| + |B|.
+Scalar relative_estimates(const ProbeResult& p) {
+  return (p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value()) /
+         (std::abs(p.fluid.exact.value()) + std::abs(p.boundary.exact.value()));
 }
 
 void set_R_over_dx(Scene& s, Scalar ratio) {
@@ -174,6 +181,74 @@ StabilityOutcome exp_layer_orders() {
   return {std::abs(order - 2.0) <= 0.3 && same && std::isfinite(smooth[0]),
           "E_dx " + list(e, 2) + ": order " + fixed(order, 3) + "; E_smooth " +
               general(smooth[0], 10) + " at every R/dx" + (same ? "" : " (NOT identical)")};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Everyday fields at the wall: every kernel and operator, the terms against the 1D reference
+
+/// phi at the wall (d = 0) for the kernel, under each operator: it evaluates, F + B is the
+/// smoothed gradient to 1e-10 of |F| + |B| with estimates below that, and (F + B) gamma is the
+/// independent `T` (which no operator changes: the constant phi_i cancels) to 1e-10 + estimates.
+StabilityOutcome field_at_wall(const Field& field, KernelType kernel, Scalar T) {
+  Scene s = default_scene();
+  s.kernel.type = kernel;
+  s.quantity = Gradient{field};
+  bool ok = true;
+  Scalar gap = 0, estimates = 0, t_diff = 0;
+  for (const Operator op : {Operator::plain, Operator::difference, Operator::symmetric}) {
+    s.op = op;
+    const ProbeResult p = probe_at(s, 0.0);
+    const SmoothCheck c = smoothed_check(p, T, 1e-10);
+    ok = ok && by_parts_gap(p) <= 1e-10 && relative_estimates(p) <= 1e-10 &&
+         c.difference <= c.bound;  // false for a NaN
+    gap = std::max(gap, by_parts_gap(p));
+    estimates = std::max(estimates, relative_estimates(p));
+    t_diff = std::max(t_diff, c.difference / std::abs(T));
+  }
+  return {ok, "over plain, difference, symmetric: |F + B - smoothed| " + sci(gap, 1) +
+                  " of |F| + |B| (estimates " + sci(estimates, 1) +
+                  "); (F+B) gamma = " + sci(T, 6) + " to " + sci(t_diff, 1) + " relative"};
+}
+
+/// phi = (x^2 - y^2) / 2: d phi/dx = x, so gamma <d phi/dx> = int_0^R x S(x) dx.
+StabilityOutcome saddle_at_wall(KernelType kernel) {
+  const Mat3Param H = Vec3Param(1.0, -1.0, 0.0).asDiagonal();
+  const QuadraticField saddle{0.0, Vec3Param::Zero(), H};
+  const auto identity = [](long double x) { return x; };
+  const Scalar T = smoothed_gradient_1d(RefKernel{kernel, 1.0, 2}, identity, 0.0);
+  return field_at_wall(saddle, kernel, T);
+}
+
+/// phi = sin(x + y): d phi/dx = cos x cos y - sin x sin y, whose second part the support's
+/// symmetry in y cancels, so gamma <d phi/dx> = int_0^R cos(x) C_1(x) dx.
+StabilityOutcome diagonal_sine_at_wall(KernelType kernel) {
+  const SineField sine{1.0, Vec3Param(1.0, 1.0, 0.0), 0.0};
+  const auto cosine = [](long double x) { return std::cos(x); };
+  const Scalar T = smoothed_gradient_1d(RefKernel{kernel, 1.0, 2}, cosine, 0.0, {}, 1.0);
+  return field_at_wall(sine, kernel, T);
+}
+
+template <class Add>
+void add_everyday_cases(Add& add) {
+  using K = ExpectationKind;
+  const std::pair<KernelType, const char*> kernels[] = {{KernelType::wendland_c2, "C2"},
+                                                        {KernelType::wendland_c4, "C4"},
+                                                        {KernelType::wendland_c6, "C6"}};
+  for (const auto& [kernel, name] : kernels) {
+    add(std::string("saddle_wall_") + name, "stiff", K::value,
+        std::string("phi = (x^2 - y^2)/2, d = 0, Wendland ") + name +
+            ", every operator: evaluates; F + B = exact_gradient - E_smooth to 1e-10 of "
+            "|F| + |B|, estimates below that; (F+B) gamma = int x S(x) dx (1D) to 1e-10 + "
+            "estimates",
+        [kernel] { return saddle_at_wall(kernel); });
+  }
+  for (const auto& [kernel, name] : kernels) {
+    add(std::string("sine_x_plus_y_wall_") + name, "stiff", K::value,
+        std::string("phi = sin(x + y), d = 0, Wendland ") + name +
+            ", every operator: the same, against int cos(x) C_1(x) dx (C_1 the line integral "
+            "of W cos(t))",
+        [kernel] { return diagonal_sine_at_wall(kernel); });
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -322,15 +397,18 @@ StabilityOutcome undefined_relative_errors(int dimension) {
 // Lengths and translations
 
 /// Every length times R: the kernel and the field phi = 1 + x/R (so grad phi scales as 1/R).
-StabilityOutcome scaled(int dimension, Scalar R) {
+/// E_dx and E_dl are held to 1e-10 of themselves plus `abs_floor`.
+StabilityOutcome scaled(int dimension, Scalar R, Scalar abs_floor = 1e-14) {
   const Scene base = default_scene(dimension);
   Scene s = base;
   s.kernel.R = R;
   s.quantity = Gradient{AffineField{1.0, Vec3Param(1.0 / R, 0.0, 0.0)}};
-  // A relative error is compared to 1e-10 of itself plus 1e-14: E_dl = 6e-6 at d = 0.5 is
-  // itself only known to the references' 1e-15 relative accuracy divided by 6e-6.
+  // A floor of 1e-14 allows for E_dl = 6e-6 at d = 0.5 being itself only known to the
+  // references' 1e-15 relative accuracy divided by 6e-6.
   Scalar relative = 0, discr = 0, smooth = 0;
-  auto excess = [](Scalar b, Scalar a) { return std::abs(b - a) / (1e-10 * std::abs(a) + 1e-14); };
+  auto excess = [&](Scalar b, Scalar a) {
+    return std::abs(b - a) / (1e-10 * std::abs(a) + abs_floor);
+  };
   for (const Scalar d : {0.0, 0.5}) {
     const ProbeResult a = probe_at(base, d), b = probe_at(s, d);
     relative = std::max({relative, excess(value_of(b.E_dx), value_of(a.E_dx)),
@@ -617,6 +695,7 @@ std::vector<StabilityCase> make_catalogue() {
       "lambda/R = 0.1, d = 0: E_dx of order 2 +- 0.3 over R/dx = 32, 64, 128; E_smooth the same "
       "for every R/dx",
       exp_layer_orders);
+  add_everyday_cases(add);
   add("R_over_dx_1", "ratios", K::value,
       "R/dx = 1: one particle in the support; the fluid sum is its term to 1e-14",
       [] { return one_particle_per_support(2); });
@@ -649,6 +728,10 @@ std::vector<StabilityCase> make_catalogue() {
       "<= 1e-13 (its reference does not cancel)",
       [] { return scaled(2, 1e-8); });
   add("R_1e8", "lengths", K::value, "R = 1e8: the same", [] { return scaled(2, 1e8); });
+  add("R_1e-150", "lengths", K::value,
+      "R = 1e-150, phi = 1 + x/R (terms of size 1e150): E_dx, E_dl within 1e-10 relative of "
+      "R = 1; E_discr R within 1e-9; |E_smooth| R <= 1e-13 (as R_1e-8)",
+      [] { return scaled(2, 1e-150, 0.0); });
   add("translated_1e8", "lengths", K::value,
       "origin_along_wall = 1e8: every term identical to the untranslated scene",
       [] { return translated(2); });
@@ -683,6 +766,21 @@ std::vector<StabilityCase> make_catalogue() {
     return refused([](Scene& s) { s.quantity = Gradient{AffineField{std::nan(""), Vec3Param(1, 0, 0)}}; },
                    "field.c");
   });
+  add("R_1e-301_refused", "refusal", K::refusal,
+      "R = 1e-301: InvalidScene \"kernel.R\" (outside [1e-300, 1e300], where R and 1/R are "
+      "representable)",
+      [] { return refused([](Scene& s) { s.kernel.R = 1e-301; }, "kernel.R"); });
+  add("terms_1e320_refused", "refusal", K::refusal,
+      "R = 1e-200, phi = 1e120 + x/R: InvalidScene \"kernel.R\" (terms |phi|/R = 1e320 would "
+      "overflow)",
+      [] {
+        return refused(
+            [](Scene& s) {
+              s.kernel.R = 1e-200;
+              s.quantity = Gradient{AffineField{1e120, Vec3Param(1e200, 0, 0)}};
+            },
+            "kernel.R");
+      });
   add_3d_cases(add);
   add_wall_cases(add);
   return c;

@@ -1,10 +1,10 @@
 #pragma once
-// The stability catalogue: scenes at the edges of what the engine accepts (stiff fields,
-// extreme ratios, long sums, probes at the wall and at the edge of the support, huge and tiny
-// lengths; the 3D planar wall and the polygon walls in groups of their own), each with the
-// behaviour it must show: a value within a tolerance, a bound, an observed order, or a refusal
-// with a named reason. `sphbim stability` prints it case by case and the engine tests assert
-// that every case passes.
+// The stability catalogue: scenes at the edges of what the engine accepts (stiff and everyday
+// fields at the wall, extreme ratios, long sums, probes at the wall and at the edge of the
+// support, huge and tiny lengths; the 3D planar wall and the polygon walls in groups of their
+// own), each with the behaviour it must show: a value within a tolerance, a bound, an observed
+// order, or a refusal with a named reason. `sphbim stability` prints it case by case and the
+// engine tests assert that every case passes.
 
 #include <functional>
 #include <string>
