@@ -18,7 +18,8 @@ add_executable(engine_tests
   test_stability.cpp
   test_plane_3d.cpp
   test_general_wall.cpp
-  test_verification.cpp)
+  test_verification.cpp
+  test_pipeline.cpp)
 # Some suites check internal headers of the engine (engine/src: the quadrature, the disorder
 # generator, the geometries and the sums). sphbim::verification gives the suites the exact sum,
 # the independent 1D references, the scene builders and the order fit the stability catalogue
