@@ -3,13 +3,12 @@
 find_package(OpenSSL REQUIRED)  # SHA-256 of the point hash
 
 add_library(sphbim_io
-  json_input.cpp
-  json_read.cpp
-  scene_json.cpp
-  sweep_spec.cpp
-  result_table.cpp)
+  src/json_input.cpp
+  src/json_read.cpp
+  src/scene_json.cpp
+  src/sweep_spec.cpp
+  src/result_table.cpp)
 add_library(sphbim::io ALIAS sphbim_io)
-target_include_directories(sphbim_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(sphbim_io
-  PUBLIC sphbim::engine nlohmann_json::nlohmann_json
+  PUBLIC sphbim_server_headers sphbim::engine nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto sphbim::warnings)

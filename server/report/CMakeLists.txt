@@ -50,20 +50,19 @@ add_custom_target(sphbim_web ALL DEPENDS ${staged_files})
 
 # --- the report library ---------------------------------------------------------------
 add_library(sphbim_report
-  sweep_rows.cpp
-  sweep_source.cpp
-  cost_model.cpp
-  pareto.cpp
-  convergence.cpp
-  report.cpp
-  web_assets.cpp
-  html.cpp
-  summary.cpp
-  report_command.cpp)
+  src/sweep_rows.cpp
+  src/sweep_source.cpp
+  src/cost_model.cpp
+  src/pareto.cpp
+  src/convergence.cpp
+  src/report.cpp
+  src/web_assets.cpp
+  src/html.cpp
+  src/summary.cpp
+  src/report_command.cpp)
 add_library(sphbim::report ALIAS sphbim_report)
-target_include_directories(sphbim_report PUBLIC ${PROJECT_SOURCE_DIR}/server)
 target_link_libraries(sphbim_report
-  PUBLIC sphbim::engine sphbim::io nlohmann_json::nlohmann_json CLI11::CLI11
+  PUBLIC sphbim_server_headers sphbim::engine sphbim::io nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE PkgConfig::SPHBIM_REPORT_SQLITE sphbim::warnings)
 target_compile_definitions(sphbim_report PRIVATE SPHBIM_DEFAULT_WEB_ROOT="${SPHBIM_WEB_ROOT}")
 add_dependencies(sphbim_report sphbim_web)
@@ -71,7 +70,7 @@ add_dependencies(sphbim_report sphbim_web)
 # --- the page's routes on the service (GET / and /web/*) ----------------------------------
 if(SPHBIM_BUILD_SERVICE)
   pkg_check_modules(SPHBIM_REPORT_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-  add_library(sphbim_report_routes report_routes.cpp)
+  add_library(sphbim_report_routes src/report_routes.cpp)
   add_library(sphbim::report_routes ALIAS sphbim_report_routes)
   target_link_libraries(sphbim_report_routes
     PUBLIC sphbim::report PkgConfig::SPHBIM_REPORT_HTTPLIB Eigen3::Eigen

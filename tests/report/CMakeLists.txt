@@ -33,7 +33,7 @@ if(SPHBIM_BUILD_SERVICE)
   add_executable(test_report_page page_test.cpp)
   target_include_directories(test_report_page PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
   target_link_libraries(test_report_page
-    PRIVATE sphbim::service_tools PkgConfig::SPHBIM_REPORT_TEST_HTTPLIB Eigen3::Eigen
+    PRIVATE sphbim::service_tools sphbim::io PkgConfig::SPHBIM_REPORT_TEST_HTTPLIB Eigen3::Eigen
             nlohmann_json::nlohmann_json GTest::gtest_main sphbim::warnings)
   target_compile_definitions(test_report_page PRIVATE
     SPHBIM_SERVER_BINARY="$<TARGET_FILE:sphbim-server>"
