@@ -4,9 +4,10 @@
 # layers' own include roots replace this once the cycles between them are gone.
 add_library(sphbim_server_headers INTERFACE)
 target_include_directories(sphbim_server_headers INTERFACE
-  io/include report/include cli/include service/include)
+  io/include store/include report/include cli/include service/include)
 
 add_subdirectory(io)
+add_subdirectory(store)
 add_subdirectory(report)
 add_subdirectory(cli)
 if(SPHBIM_BUILD_SERVICE)

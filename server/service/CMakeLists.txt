@@ -1,20 +1,15 @@
-# sphbim::service — the sweep service: SQLite store, worker pool, HTTP API, sphbim-server.
-pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+# sphbim::service — the sweep service: worker pool, HTTP API, sphbim-server, on sphbim::store.
 # Debian's cpp-httplib is a compiled library: its pkg-config -D flags must match ours.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 option(SPHBIM_FUZZ "Build the libFuzzer target of the request parser (clang only)" OFF)
 
-# The core: store and queue. No engine, no JSON codec, no HTTP, so the queue tests (and the
-# ThreadSanitizer build) need nothing else.
-add_library(sphbim_service_core
-  src/sqlite.cpp
-  src/schema.cpp
-  src/store.cpp
-  src/worker_pool.cpp)
-add_library(sphbim::service_core ALIAS sphbim_service_core)
-target_link_libraries(sphbim_service_core
-  PUBLIC sphbim_server_headers PkgConfig::SQLITE nlohmann_json::nlohmann_json Threads::Threads
+# The queue: worker threads claiming points from the store. No engine, no JSON codec, no
+# HTTP, so the queue tests (and the ThreadSanitizer build) need nothing else.
+add_library(sphbim_service_queue src/worker_pool.cpp)
+add_library(sphbim::service_queue ALIAS sphbim_service_queue)
+target_link_libraries(sphbim_service_queue
+  PUBLIC sphbim::store nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE sphbim::warnings)
 
 # The adapter: request decoding, the engine as the compute function, the HTTP routes.
@@ -26,7 +21,7 @@ add_library(sphbim_service
   src/sweep_database.cpp)
 add_library(sphbim::service ALIAS sphbim_service)
 target_link_libraries(sphbim_service
-  PUBLIC sphbim::service_core sphbim::io sphbim::engine PkgConfig::HTTPLIB
+  PUBLIC sphbim::service_queue sphbim::store sphbim::io sphbim::engine PkgConfig::HTTPLIB
   PRIVATE sphbim::report_routes sphbim::warnings)
 
 add_executable(sphbim-server src/main.cpp)

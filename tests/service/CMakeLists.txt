@@ -5,7 +5,7 @@ add_executable(service_queue_test
   store_test.cpp
   queue_test.cpp)
 target_link_libraries(service_queue_test
-  PRIVATE sphbim::service_core GTest::gtest_main sphbim::warnings)
+  PRIVATE sphbim::service_queue GTest::gtest_main sphbim::warnings)
 gtest_discover_tests(service_queue_test DISCOVERY_MODE PRE_TEST)
 
 if(TARGET sphbim-server)

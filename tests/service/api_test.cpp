@@ -10,6 +10,8 @@
 namespace sphbim::service::testing {
 namespace {
 
+using store::Store;
+
 std::int64_t count(const Json& status, const char* state) {
   return status.at("counts").at(state).get<std::int64_t>();
 }

@@ -12,6 +12,9 @@
 namespace sphbim::service {
 namespace {
 
+using store::Claim;
+using store::NewPoint;
+
 const char* const kSpec = R"({
   "base": {"field": {"type": "sine", "k": [0.7, 0.2]}, "probes": {"d_over_R": [0, 0.3]}},
   "axes": [{"key": "particles.R_over_dx", "list": [2, 3.5, 6]},

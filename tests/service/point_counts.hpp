@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <string>
 
-#include "service/sqlite.hpp"
-#include "service/store.hpp"
+#include "store/sqlite.hpp"
+#include "store/store.hpp"
 
-namespace sphbim::service::testing {
+namespace sphbim::store::testing {
 
 inline StateCounts counted(const std::string& db_path, std::int64_t sweep_id) {
   Connection db(db_path, OpenMode::read_only);
@@ -41,4 +41,4 @@ inline void expect_counts_match_the_points(Store& store, std::int64_t sweep_id) 
   EXPECT_EQ(status->counts.total(), status->total) << "sweep " << sweep_id;
 }
 
-}  // namespace sphbim::service::testing
+}  // namespace sphbim::store::testing

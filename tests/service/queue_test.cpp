@@ -12,14 +12,19 @@
 #include <stdexcept>
 #include <thread>
 
-#include "service/store.hpp"
 #include "service/worker_pool.hpp"
+#include "store/store.hpp"
 #include "../common/temp_dir.hpp"
 
 namespace sphbim::service {
 namespace {
 
 using namespace std::chrono_literals;
+using store::Claim;
+using store::NewSweep;
+using store::PointState;
+using store::Store;
+using store::SweepState;
 using test_support::TempDir;
 
 constexpr auto kDeadline = 20s;

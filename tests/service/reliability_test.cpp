@@ -7,10 +7,14 @@
 
 #include "point_counts.hpp"
 #include "server_harness.hpp"
-#include "service/store.hpp"
+#include "store/store.hpp"
 
 namespace sphbim::service::testing {
 namespace {
+
+using store::PointState;
+using store::Store;
+using store::testing::expect_counts_match_the_points;
 
 /// TEST ONLY: slow points (SPHBIM_TEST_FAULTS, see engine_compute.hpp).
 std::vector<std::pair<std::string, std::string>> slow(int ms) {

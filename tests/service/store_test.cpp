@@ -1,16 +1,16 @@
 // The store against a real SQLite file: schema, submission, reuse, claims, states.
 
-#include "service/store.hpp"
+#include "store/store.hpp"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "point_counts.hpp"
-#include "service/schema.hpp"
+#include "store/schema.hpp"
 #include "../common/temp_dir.hpp"
 
-namespace sphbim::service {
+namespace sphbim::store {
 namespace {
 
 using testing::expect_counts_match_the_points;
@@ -471,4 +471,4 @@ TEST(Connection, DurabilityIsSetPerTransactionAndFullByDefault) {
 }
 
 }  // namespace
-}  // namespace sphbim::service
+}  // namespace sphbim::store

@@ -5,11 +5,14 @@
 
 #include "io/scene_json.hpp"
 #include "server_harness.hpp"
-#include "service/store.hpp"
 #include "sphbim/evaluator.hpp"
+#include "store/store.hpp"
 
 namespace sphbim::service::testing {
 namespace {
+
+using store::Store;
+using store::SweepState;
 
 TEST(SweepDatabase, TheServerServesAFileWrittenInProcess) {
   ServerHarness h("cli.db");

@@ -21,6 +21,17 @@
 
 namespace sphbim::service {
 
+using store::Conflict;
+using store::CreateOutcome;
+using store::NotFound;
+using store::ParameterFilter;
+using store::PointRow;
+using store::PointState;
+using store::ResultRow;
+using store::SqliteError;
+using store::SweepState;
+using store::SweepStatus;
+
 namespace {
 
 using httplib::Request;
@@ -336,8 +347,7 @@ void write_exception(Response& res, std::exception_ptr error) {
     write_problem(res, 409, "conflict", e.what());
   } catch (const SqliteError& e) {
     std::cerr << "database error: " << e.what() << '\n';
-    const int primary = e.code() & 0xff;
-    if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED) {
+    if (e.busy()) {
       res.set_header("Retry-After", "1");
       write_problem(res, 503, "busy", "the database is busy; retry shortly");
     } else {
@@ -367,7 +377,7 @@ bool constant_time_equal(const std::string& a, const std::string& b) {
 
 // --- routes ------------------------------------------------------------------------------
 
-Api::Api(Store& store, WorkerPool* pool, ApiOptions options)
+Api::Api(store::Store& store, WorkerPool* pool, ApiOptions options)
     : store_(store), pool_(pool), options_(std::move(options)) {
   const std::string id = R"((\d{1,18}))";
   routes_ = {
@@ -504,7 +514,7 @@ void Api::list(const Request& req, Response& res) {
   only_params(req, {"state", "cursor", "limit"});
   std::optional<SweepState> state;
   if (const auto text = single_param(req, "state")) {
-    state = sweep_state_from_string(*text);
+    state = store::sweep_state_from_string(*text);
     if (!state) {
       throw BadRequest("state", "state must be pending, running, done, failed or cancelled");
     }
@@ -528,7 +538,7 @@ void Api::points(const Request& req, Response& res) {
   only_params(req, {"state", "cursor", "limit"});
   std::optional<PointState> state;
   if (const auto text = single_param(req, "state")) {
-    state = point_state_from_string(*text);
+    state = store::point_state_from_string(*text);
     if (!state) {
       throw BadRequest("state", "state must be queued, running, done, failed or cancelled");
     }

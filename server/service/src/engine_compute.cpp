@@ -60,7 +60,7 @@ struct SweepTexts {
 
 /// The claim's scene: from the sweep's spec when it gives the claim's text exactly (equal
 /// canonical texts are equal scenes), else parsed from the text, which is what is stored.
-Scene scene_of(const Claim& point, SweepTexts& sweep, const SpecSource& spec_of,
+Scene scene_of(const store::Claim& point, SweepTexts& sweep, const SpecSource& spec_of,
                const Limits& limits) {
   if (spec_of && point.sweep_id != sweep.sweep_id) {
     sweep.sweep_id = point.sweep_id;
@@ -91,7 +91,7 @@ ComputeFactory engine_compute_factory(const Limits& limits, TestFaults faults, T
     options.timing = timing;
     auto evaluator = std::make_shared<Evaluator>(options);
     auto sweep = std::make_shared<SweepTexts>();
-    return [evaluator, sweep, limits, faults, spec_of](const Claim& point) {
+    return [evaluator, sweep, limits, faults, spec_of](const store::Claim& point) {
       const Scene scene = scene_of(point, *sweep, spec_of, limits);
       if (faults.any()) {
         std::this_thread::sleep_for(faults.delay);

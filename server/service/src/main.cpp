@@ -22,8 +22,8 @@
 #include "report/timing.hpp"
 #include "service/api.hpp"
 #include "service/engine_compute.hpp"
-#include "service/store.hpp"
 #include "service/worker_pool.hpp"
+#include "store/store.hpp"
 
 namespace {
 
@@ -64,7 +64,7 @@ TestFaults test_faults_from_environment() {
 
 int serve(const Options& o) {
   // 1. The database: migrations, then recovery, before any worker exists.
-  Store store(o.db);
+  sphbim::store::Store store(o.db);
   if (const auto requeued = store.recover(); requeued > 0) {
     std::cerr << "sphbim-server: recovered " << requeued << " interrupted point(s)\n";
   }

@@ -5,6 +5,9 @@
 
 namespace sphbim::service {
 
+using store::NewPoint;
+using store::NewSweep;
+
 NewPoint canonical_point(const io::SweepPoint& point, const Limits& limits) {
   const Scene scene = io::scene_of_point(point, limits);
   std::string text = io::scene_to_json(scene).dump();

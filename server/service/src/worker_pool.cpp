@@ -6,6 +6,9 @@
 
 namespace sphbim::service {
 
+using store::Claim;
+using store::Completion;
+
 namespace {
 
 /// Reasons are stored and shown to users; keep them short.
@@ -54,7 +57,7 @@ std::optional<std::string> find_non_finite(const Json& value) {
   return find_non_finite_at(value, "");
 }
 
-WorkerPool::WorkerPool(Store& store, ComputeFactory factory, WorkerPoolOptions options)
+WorkerPool::WorkerPool(store::Store& store, ComputeFactory factory, WorkerPoolOptions options)
     : store_(store), factory_(std::move(factory)), options_(std::move(options)) {}
 
 WorkerPool::~WorkerPool() {

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "service/http.hpp"
-#include "service/store.hpp"
 #include "service/submission.hpp"
 #include "service/worker_pool.hpp"
+#include "store/store.hpp"
 
 namespace sphbim::service {
 
@@ -49,7 +49,7 @@ class BadRequest : public std::invalid_argument {
 class Api {
  public:
   /// `pool` may be null (a server without workers); it is notified of new work.
-  Api(Store& store, WorkerPool* pool, ApiOptions options);
+  Api(store::Store& store, WorkerPool* pool, ApiOptions options);
 
   /// Registers the routes, the auth check, the error and exception handlers, the body limit
   /// and the bounded HTTP thread pool.
@@ -72,9 +72,9 @@ class Api {
   void report(const httplib::Request& req, httplib::Response& res);
 
   bool authorized(const httplib::Request& req) const;
-  SweepStatus status_or_throw(std::int64_t id);
+  store::SweepStatus status_or_throw(std::int64_t id);
 
-  Store& store_;
+  store::Store& store_;
   WorkerPool* pool_;
   ApiOptions options_;
   std::vector<Route> routes_;

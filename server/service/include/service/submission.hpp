@@ -11,7 +11,7 @@
 
 #include "io/json_input.hpp"
 #include "io/sweep_spec.hpp"
-#include "service/store.hpp"
+#include "store/store.hpp"
 
 namespace sphbim::service {
 
@@ -30,7 +30,7 @@ struct PointSample {
 };
 
 struct DecodedSubmission {
-  NewSweep sweep;  ///< ready for Store::create_sweep (idempotency key not set)
+  store::NewSweep sweep;  ///< ready for Store::create_sweep (idempotency key not set)
   std::vector<PointSample> sample;
 };
 
@@ -39,11 +39,11 @@ DecodedSubmission decode_submission(std::string_view body, const SubmissionLimit
                                     std::size_t sample_size = 10);
 
 /// The canonical scene text and hash of one expanded point (throws InputError for a bad one).
-NewPoint canonical_point(const io::SweepPoint& point, const Limits& limits);
+store::NewPoint canonical_point(const io::SweepPoint& point, const Limits& limits);
 
 /// canonical_point of every point of the spec, in order; the texts of sweeps over number
 /// keys are cut from the canonical base instead of parsing each point (io::PointTexts),
 /// with the same text, hash and refusals.
-std::vector<NewPoint> canonical_points(const io::SweepSpec& spec, const Limits& limits);
+std::vector<store::NewPoint> canonical_points(const io::SweepSpec& spec, const Limits& limits);
 
 }  // namespace sphbim::service

@@ -13,9 +13,11 @@
 #include "sphbim/result.hpp"
 #include "sphbim/scene.hpp"
 
-namespace sphbim::service {
-
+namespace sphbim::store {
 class Store;
+}
+
+namespace sphbim::service {
 
 /// Streams results into the file: the sweep and all its points are stored (queued) at
 /// construction; each add() marks its point done (or failed); results are committed in
@@ -42,7 +44,7 @@ class SweepDatabaseWriter {
  private:
   void flush_if_full();
 
-  std::unique_ptr<Store> store_;
+  std::unique_ptr<store::Store> store_;
   std::int64_t sweep_id_ = 0;
   struct Pending;
   std::unique_ptr<Pending> pending_;

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "service/store.hpp"
+#include "store/store.hpp"
 
 namespace sphbim::service {
 
@@ -24,7 +24,7 @@ using Json = nlohmann::json;
 /// Computes one point: its claim in (sweep, index, hash and canonical scene text), its result
 /// JSON out; throws on failure. Called by one thread only: each worker gets its own from the
 /// factory (and so its own sphbim::Evaluator in production).
-using ComputeFn = std::function<Json(const Claim& point)>;
+using ComputeFn = std::function<Json(const store::Claim& point)>;
 using ComputeFactory = std::function<ComputeFn()>;
 
 /// The path of the first non-finite number in `value` ("probes/0/errors/E_dx"), if any.
@@ -52,7 +52,7 @@ struct WorkerPoolOptions {
 
 class WorkerPool {
  public:
-  WorkerPool(Store& store, ComputeFactory factory, WorkerPoolOptions options = {});
+  WorkerPool(store::Store& store, ComputeFactory factory, WorkerPoolOptions options = {});
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
@@ -73,11 +73,12 @@ class WorkerPool {
   void run(int worker);
   /// Computes the claims in order; stops early when asked to stop. Returns the completions
   /// of the points computed.
-  std::vector<Completion> compute_batch(const ComputeFn& compute, const std::vector<Claim>& claims);
+  std::vector<store::Completion> compute_batch(const ComputeFn& compute,
+                                             const std::vector<store::Claim>& claims);
   bool stopping();
-  void complete(const std::vector<Completion>& completions);
+  void complete(const std::vector<store::Completion>& completions);
 
-  Store& store_;
+  store::Store& store_;
   ComputeFactory factory_;
   WorkerPoolOptions options_;
   std::vector<std::thread> threads_;

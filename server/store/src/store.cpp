@@ -1,4 +1,4 @@
-#include "service/store.hpp"
+#include "store/store.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,9 +11,9 @@
 #include <unordered_set>
 #include <utility>
 
-#include "service/schema.hpp"
+#include "store/schema.hpp"
 
-namespace sphbim::service {
+namespace sphbim::store {
 
 namespace {
 
@@ -917,4 +917,4 @@ std::optional<std::string> Store::spec(std::int64_t sweep_id) {
   });
 }
 
-}  // namespace sphbim::service
+}  // namespace sphbim::store

@@ -12,12 +12,17 @@
 #include <string_view>
 #include <unordered_map>
 
-namespace sphbim::service {
+namespace sphbim::store {
 
 class SqliteError : public std::runtime_error {
  public:
   SqliteError(int code, const std::string& message) : std::runtime_error(message), code_(code) {}
   int code() const { return code_; }
+  /// SQLITE_BUSY or SQLITE_LOCKED: another connection holds the lock; retrying may succeed.
+  bool busy() const {
+    const int primary = code_ & 0xff;
+    return primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
+  }
 
  private:
   int code_;
@@ -131,4 +136,4 @@ class ReadTransaction {
   Connection& connection_;
 };
 
-}  // namespace sphbim::service
+}  // namespace sphbim::store

@@ -1,10 +1,10 @@
-#include "service/schema.hpp"
+#include "store/schema.hpp"
 
 #include <string>
 
-#include "service/store.hpp"
+#include "store/store.hpp"
 
-namespace sphbim::service {
+namespace sphbim::store {
 
 namespace {
 
@@ -203,4 +203,4 @@ int migrate(Connection& db) {
   }
 }
 
-}  // namespace sphbim::service
+}  // namespace sphbim::store

@@ -1,6 +1,6 @@
-#include "service/sqlite.hpp"
+#include "store/sqlite.hpp"
 
-namespace sphbim::service {
+namespace sphbim::store {
 
 namespace {
 
@@ -198,4 +198,4 @@ ReadTransaction::~ReadTransaction() {
   }
 }
 
-}  // namespace sphbim::service
+}  // namespace sphbim::store

@@ -18,9 +18,9 @@
 #include <unordered_set>
 #include <vector>
 
-#include "service/sqlite.hpp"
+#include "store/sqlite.hpp"
 
-namespace sphbim::service {
+namespace sphbim::store {
 
 enum class PointState { queued, running, done, failed, cancelled };
 const char* to_string(PointState state);
@@ -281,4 +281,4 @@ class Store {
 /// Unix time in seconds with sub-second resolution.
 double unix_now();
 
-}  // namespace sphbim::service
+}  // namespace sphbim::store

@@ -6,9 +6,9 @@
 #include <string_view>
 #include <vector>
 
-#include "service/sqlite.hpp"
+#include "store/sqlite.hpp"
 
-namespace sphbim::service {
+namespace sphbim::store {
 
 const std::vector<std::string_view>& schema_migrations();
 
@@ -16,4 +16,4 @@ const std::vector<std::string_view>& schema_migrations();
 /// by a newer schema than this build knows.
 int migrate(Connection& db);
 
-}  // namespace sphbim::service
+}  // namespace sphbim::store

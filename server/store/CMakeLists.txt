@@ -1,0 +1,13 @@
+# sphbim::store — the sweep database: the one SQLite RAII wrapper, the schema and its
+# migrations, and every SQL statement (the service's queue store). Includes read
+# "store/store.hpp".
+pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+
+add_library(sphbim_store
+  src/sqlite.cpp
+  src/schema.cpp
+  src/store.cpp)
+add_library(sphbim::store ALIAS sphbim_store)
+target_link_libraries(sphbim_store
+  PUBLIC sphbim_server_headers PkgConfig::SQLITE Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json sphbim::warnings)
