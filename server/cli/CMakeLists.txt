@@ -4,7 +4,9 @@ add_library(sphbim_cli_core STATIC
   src/sweep_runner.cpp
   src/sweep_writers.cpp)
 add_library(sphbim::cli_core ALIAS sphbim_cli_core)
-target_link_libraries(sphbim_cli_core PUBLIC sphbim_server_headers sphbim::io CLI11::CLI11 PRIVATE sphbim::warnings)
+target_link_libraries(sphbim_cli_core PUBLIC sphbim_server_headers sphbim::io CLI11::CLI11
+  # `sphbim sweep --out FILE.db` writes the service's SQLite schema through the store.
+  PRIVATE sphbim::store sphbim::warnings)
 
 add_executable(sphbim
   src/main.cpp
@@ -13,9 +15,3 @@ add_executable(sphbim
   src/sweep_command.cpp
   src/stability_command.cpp)
 target_link_libraries(sphbim PRIVATE sphbim::cli_core sphbim::report sphbim::warnings)
-
-# `sphbim sweep --out FILE.db` writes the service's SQLite schema.
-if(SPHBIM_BUILD_SERVICE)
-  target_link_libraries(sphbim_cli_core PUBLIC sphbim::service)
-  target_compile_definitions(sphbim_cli_core PUBLIC SPHBIM_WITH_DATABASE)
-endif()

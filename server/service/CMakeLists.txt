@@ -4,8 +4,9 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 option(SPHBIM_FUZZ "Build the libFuzzer target of the request parser (clang only)" OFF)
 
-# The queue: worker threads claiming points from the store. No engine, no JSON codec, no
-# HTTP, so the queue tests (and the ThreadSanitizer build) need nothing else.
+# The queue: worker threads claiming points from the store. No HTTP and no computation of
+# its own (the compute function is given), so the queue tests (and the ThreadSanitizer
+# build) need the store and nothing else.
 add_library(sphbim_service_queue src/worker_pool.cpp)
 add_library(sphbim::service_queue ALIAS sphbim_service_queue)
 target_link_libraries(sphbim_service_queue
@@ -17,8 +18,7 @@ add_library(sphbim_service
   src/submission.cpp
   src/engine_compute.cpp
   src/api.cpp
-  src/openapi.cpp
-  src/sweep_database.cpp)
+  src/openapi.cpp)
 add_library(sphbim::service ALIAS sphbim_service)
 target_link_libraries(sphbim_service
   PUBLIC sphbim::service_queue sphbim::store sphbim::io sphbim::engine PkgConfig::HTTPLIB

@@ -13,17 +13,18 @@ target_include_directories(test_report_paper PRIVATE ${PROJECT_SOURCE_DIR}/tests
 target_link_libraries(test_report_paper PRIVATE sphbim::report GTest::gtest_main sphbim::warnings)
 gtest_discover_tests(test_report_paper PROPERTIES LABELS timing)
 
+# The `sphbim report` binary on a sweep's .json, .csv and .db (written through the store).
+add_executable(test_report_command report_command_test.cpp)
+target_include_directories(test_report_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_link_libraries(test_report_command
+  PRIVATE sphbim::io sphbim::store GTest::gtest_main sphbim::warnings)
+target_compile_definitions(test_report_command
+  PRIVATE SPHBIM_BINARY="$<TARGET_FILE:sphbim>")
+add_dependencies(test_report_command sphbim)
+gtest_discover_tests(test_report_command)
+
 if(SPHBIM_BUILD_SERVICE)
   pkg_check_modules(SPHBIM_REPORT_TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-  add_executable(test_report_command report_command_test.cpp)
-  target_include_directories(test_report_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
-  target_link_libraries(test_report_command
-    PRIVATE sphbim::io sphbim::service GTest::gtest_main sphbim::warnings)
-  target_compile_definitions(test_report_command
-    PRIVATE SPHBIM_BINARY="$<TARGET_FILE:sphbim>")
-  add_dependencies(test_report_command sphbim)
-  gtest_discover_tests(test_report_command)
-
   # The page of the real sphbim-server, in headless Chromium.
   find_program(CHROMIUM_BINARY NAMES chromium chromium-browser)
   if(NOT CHROMIUM_BINARY)

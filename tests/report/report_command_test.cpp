@@ -10,7 +10,7 @@
 
 #include "io/result_table.hpp"
 #include "io/sweep_spec.hpp"
-#include "service/sweep_database.hpp"
+#include "store/sweep_database.hpp"
 #include "test_support.hpp"
 #include "timed_sweep.hpp"
 
@@ -65,7 +65,7 @@ class ReportCommand : public ::testing::Test {
     }
     csv_ = dir_.write("sweep.csv", csv);
     db_ = dir_.path() / "sweep.db";
-    service::write_sweep_database(db_.string(), spec, io::expand_points(parsed), results);
+    store::write_sweep_database(db_.string(), spec, io::expand_points(parsed), results);
   }
 
   test::TempDir dir_;

@@ -12,6 +12,7 @@
 namespace sphbim::service {
 namespace {
 
+using store::canonical_points;
 using store::Claim;
 using store::NewPoint;
 

@@ -1,7 +1,7 @@
 // The CLI's database output: write_sweep_database produces a file of the service schema,
 // and the real server serves it, computing the points left uncomputed.
 
-#include "service/sweep_database.hpp"
+#include "store/sweep_database.hpp"
 
 #include "io/scene_json.hpp"
 #include "server_harness.hpp"
@@ -12,7 +12,9 @@ namespace sphbim::service::testing {
 namespace {
 
 using store::Store;
+using store::SweepDatabaseWriter;
 using store::SweepState;
+using store::write_sweep_database;
 
 TEST(SweepDatabase, TheServerServesAFileWrittenInProcess) {
   ServerHarness h("cli.db");

@@ -9,9 +9,7 @@
 
 #include "io/result_table.hpp"
 #include "io/scene_json.hpp"
-#ifdef SPHBIM_WITH_DATABASE
-#include "service/sweep_database.hpp"
-#endif
+#include "store/sweep_database.hpp"
 
 namespace sphbim::cli {
 namespace {
@@ -102,7 +100,6 @@ class JsonWriter final : public SweepWriter {
   bool first_ = true;
 };
 
-#ifdef SPHBIM_WITH_DATABASE
 /// The service's SQLite schema. Written in place, not renamed: SQLite's transactions already
 /// keep the file whole, an interrupted sweep leaves its remaining points queued for
 /// `sphbim-server --db FILE` to finish, and an existing database gets one more sweep.
@@ -116,9 +113,8 @@ class DatabaseWriter final : public SweepWriter {
   void commit() override { writer_.finish(); }
 
  private:
-  service::SweepDatabaseWriter writer_;
+  store::SweepDatabaseWriter writer_;
 };
-#endif
 
 template <class W>
 std::unique_ptr<SweepWriter> make(const fs::path& target, const SweepOutputContext& context) {
@@ -134,9 +130,7 @@ struct Format {
 constexpr std::array kFormats = {
     Format{".csv", &make<CsvWriter>},
     Format{".json", &make<JsonWriter>},
-#ifdef SPHBIM_WITH_DATABASE
     Format{".db", &make<DatabaseWriter>},
-#endif
 };
 
 }  // namespace

@@ -5,33 +5,7 @@
 
 namespace sphbim::service {
 
-using store::NewPoint;
 using store::NewSweep;
-
-NewPoint canonical_point(const io::SweepPoint& point, const Limits& limits) {
-  const Scene scene = io::scene_of_point(point, limits);
-  std::string text = io::scene_to_json(scene).dump();
-  std::string hash = io::point_hash_of_text(text);
-  return {point.index, std::move(hash), point.parameters.dump(), std::move(text)};
-}
-
-std::vector<NewPoint> canonical_points(const io::SweepSpec& spec, const Limits& limits) {
-  const std::int64_t count = io::point_count(spec);
-  std::vector<NewPoint> points(static_cast<std::size_t>(count));
-  // Texts cut from the canonical base where they can be (see io::PointTexts); a bad point
-  // goes through the full parse, which names what is wrong with it.
-  const auto texts = io::PointTexts::make(spec, limits);
-  for (std::int64_t i = 0; i < count; ++i) {
-    NewPoint& p = points[static_cast<std::size_t>(i)];
-    if (texts && texts->write(i, p.scene, p.parameters)) {
-      p.index = i;
-      p.hash = io::point_hash_of_text(p.scene);
-    } else {
-      p = canonical_point(io::point_at(spec, i), limits);
-    }
-  }
-  return points;
-}
 
 DecodedSubmission decode_submission(std::string_view body, const SubmissionLimits& limits,
                                     std::size_t sample_size) {
@@ -58,7 +32,7 @@ DecodedSubmission decode_submission(std::string_view body, const SubmissionLimit
   sweep.engine_version = engine_version();
   sweep.force = force;
   for (const io::SweepAxis& axis : spec.axes) sweep.axis_keys.push_back(axis.key);
-  sweep.points = canonical_points(spec, limits.scene);
+  sweep.points = store::canonical_points(spec, limits.scene);
   for (std::int64_t i = 0; i < count && decoded.sample.size() < sample_size; ++i) {
     decoded.sample.push_back({i, sweep.points[static_cast<std::size_t>(i)].hash,
                               io::point_at(spec, i).parameters});

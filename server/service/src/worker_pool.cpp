@@ -1,8 +1,9 @@
 #include "service/worker_pool.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <iostream>
+
+#include "store/points.hpp"
 
 namespace sphbim::service {
 
@@ -17,45 +18,12 @@ constexpr std::size_t kMaxReasonLength = 1000;
 constexpr std::chrono::milliseconds kErrorBackoff{500};
 constexpr int kCompletionAttempts = 5;
 
-/// True if every number in `value` is finite: the common case, checked without building paths.
-bool all_finite(const Json& value) {
-  if (value.is_number_float()) return std::isfinite(value.get<double>());
-  if (value.is_structured()) {
-    for (const Json& item : value) {
-      if (!all_finite(item)) return false;
-    }
-  }
-  return true;
-}
-
-std::optional<std::string> find_non_finite_at(const Json& value, const std::string& path) {
-  if (value.is_number_float()) {
-    if (!std::isfinite(value.get<double>())) return path.empty() ? std::string("/") : path;
-    return std::nullopt;
-  }
-  if (value.is_object()) {
-    for (const auto& [key, item] : value.items()) {
-      if (auto found = find_non_finite_at(item, path + "/" + key)) return found;
-    }
-  } else if (value.is_array()) {
-    for (std::size_t i = 0; i < value.size(); ++i) {
-      if (auto found = find_non_finite_at(value[i], path + "/" + std::to_string(i))) return found;
-    }
-  }
-  return std::nullopt;
-}
-
 std::string shorten(std::string reason) {
   if (reason.size() > kMaxReasonLength) reason.resize(kMaxReasonLength);
   return reason;
 }
 
 }  // namespace
-
-std::optional<std::string> find_non_finite(const Json& value) {
-  if (all_finite(value)) return std::nullopt;
-  return find_non_finite_at(value, "");
-}
 
 WorkerPool::WorkerPool(store::Store& store, ComputeFactory factory, WorkerPoolOptions options)
     : store_(store), factory_(std::move(factory)), options_(std::move(options)) {}
@@ -184,7 +152,7 @@ std::vector<Completion> WorkerPool::compute_batch(const ComputeFn& compute,
     const auto started = std::chrono::steady_clock::now();
     try {
       const Json output = compute(claim);
-      if (auto where = find_non_finite(output)) {
+      if (auto where = store::find_non_finite(output)) {
         c.reason = "non-finite value in the result at " + *where;
       } else {
         c.result = output.dump();

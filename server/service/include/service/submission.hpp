@@ -11,6 +11,7 @@
 
 #include "io/json_input.hpp"
 #include "io/sweep_spec.hpp"
+#include "store/points.hpp"
 #include "store/store.hpp"
 
 namespace sphbim::service {
@@ -37,13 +38,5 @@ struct DecodedSubmission {
 /// Decodes and checks a body. `sample_size` points are also returned for the dry run.
 DecodedSubmission decode_submission(std::string_view body, const SubmissionLimits& limits,
                                     std::size_t sample_size = 10);
-
-/// The canonical scene text and hash of one expanded point (throws InputError for a bad one).
-store::NewPoint canonical_point(const io::SweepPoint& point, const Limits& limits);
-
-/// canonical_point of every point of the spec, in order; the texts of sweeps over number
-/// keys are cut from the canonical base instead of parsing each point (io::PointTexts),
-/// with the same text, hash and refusals.
-std::vector<store::NewPoint> canonical_points(const io::SweepSpec& spec, const Limits& limits);
 
 }  // namespace sphbim::service

@@ -27,9 +27,6 @@ using Json = nlohmann::json;
 using ComputeFn = std::function<Json(const store::Claim& point)>;
 using ComputeFactory = std::function<ComputeFn()>;
 
-/// The path of the first non-finite number in `value` ("probes/0/errors/E_dx"), if any.
-std::optional<std::string> find_non_finite(const Json& value);
-
 struct WorkerPoolOptions {
   int workers = 2;
   /// How long an idle worker waits before looking at the queue again when nobody notifies

@@ -14,10 +14,8 @@
 #include "sphbim/scene.hpp"
 
 namespace sphbim::store {
-class Store;
-}
 
-namespace sphbim::service {
+class Store;
 
 /// Streams results into the file: the sweep and all its points are stored (queued) at
 /// construction; each add() marks its point done (or failed); results are committed in
@@ -44,7 +42,7 @@ class SweepDatabaseWriter {
  private:
   void flush_if_full();
 
-  std::unique_ptr<store::Store> store_;
+  std::unique_ptr<Store> store_;
   std::int64_t sweep_id_ = 0;
   struct Pending;
   std::unique_ptr<Pending> pending_;
@@ -58,4 +56,4 @@ std::int64_t write_sweep_database(const std::string& path, const io::Json& spec_
                                   const std::vector<io::SweepPoint>& points,
                                   const std::vector<io::Json>& results);
 
-}  // namespace sphbim::service
+}  // namespace sphbim::store

@@ -1,17 +1,13 @@
-#include "service/sweep_database.hpp"
+#include "store/sweep_database.hpp"
 
 #include <stdexcept>
 
 #include "io/scene_json.hpp"
-#include "service/submission.hpp"
-#include "service/worker_pool.hpp"
 #include "sphbim/evaluator.hpp"
+#include "store/points.hpp"
 #include "store/store.hpp"
 
-namespace sphbim::service {
-
-using store::DirectOutcome;
-using store::NewSweep;
+namespace sphbim::store {
 
 namespace {
 
@@ -56,7 +52,7 @@ struct SweepDatabaseWriter::Pending {
 
 SweepDatabaseWriter::SweepDatabaseWriter(const std::string& path, const io::Json& spec_json,
                                          const io::SweepSpec& spec, const Limits& limits)
-    : store_(std::make_unique<store::Store>(path)), pending_(std::make_unique<Pending>()) {
+    : store_(std::make_unique<Store>(path)), pending_(std::make_unique<Pending>()) {
   std::vector<std::string> axis_keys;
   for (const io::SweepAxis& axis : spec.axes) axis_keys.push_back(axis.key);
   sweep_id_ = store_->create_sweep(new_sweep(spec_json, io::expand_points(spec), axis_keys, limits))
@@ -110,7 +106,7 @@ std::int64_t write_sweep_database(const std::string& path, const io::Json& spec_
   if (results.size() != points.size()) {
     throw std::invalid_argument("write_sweep_database: one result per point expected");
   }
-  store::Store store(path);
+  Store store(path);
   const std::int64_t id =
       store.create_sweep(new_sweep(spec_json, points, axis_keys_of(spec_json, points), {}))
           .sweep_id;
@@ -138,4 +134,4 @@ std::int64_t write_sweep_database(const std::string& path, const io::Json& spec_
   return id;
 }
 
-}  // namespace sphbim::service
+}  // namespace sphbim::store
