@@ -3,7 +3,6 @@
 # observed orders, figure data; the JSON report, the static HTML file and the `report`
 # subcommand. sphbim::report_routes adds GET /, the page's files and GET /v1/sweeps/{id}/report
 # to the service. Includes read "report/report.hpp".
-pkg_check_modules(SPHBIM_REPORT_SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 
 # --- the page's files: web/ plus Plotly.js from npm, staged in the build tree ------------
 # `npm ci` installs the version pinned by web/package-lock.json; the minified Plotly is never
@@ -63,7 +62,7 @@ add_library(sphbim_report
 add_library(sphbim::report ALIAS sphbim_report)
 target_link_libraries(sphbim_report
   PUBLIC sphbim_server_headers sphbim::engine sphbim::io nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE PkgConfig::SPHBIM_REPORT_SQLITE sphbim::warnings)
+  PRIVATE sphbim::store sphbim::warnings)  # .db files are read through the store
 target_compile_definitions(sphbim_report PRIVATE SPHBIM_DEFAULT_WEB_ROOT="${SPHBIM_WEB_ROOT}")
 add_dependencies(sphbim_report sphbim_web)
 

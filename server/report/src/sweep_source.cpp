@@ -1,13 +1,12 @@
 #include "report/sweep_source.hpp"
 
-#include <sqlite3.h>
-
 #include <charconv>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
 
 #include "io/result_table.hpp"
+#include "store/store.hpp"
 
 namespace sphbim::report {
 namespace {
@@ -147,77 +146,31 @@ Json axis_parameters(const CsvLayout& layout, const SweepRows& sweep,
   return parameters;
 }
 
-// --- SQLite (read-only) ----------------------------------------------------------------------
-// The report reads the service's schema with a read-only connection of its own: it needs only
-// two SELECTs, and must not depend on the service library (the CLI reads .db files too).
+// --- a sweep database, through the store ------------------------------------------------------
 
-class ReadOnlyDb {
- public:
-  explicit ReadOnlyDb(const std::filesystem::path& path) {
-    if (!std::filesystem::exists(path)) {
-      throw io::InputError(path.string(), "no such database file");
-    }
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      const std::string message = sqlite3_errmsg(db_);
-      sqlite3_close(db_);
-      throw io::InputError(path.string(), "cannot open the database: " + message);
-    }
-    sqlite3_busy_timeout(db_, 10000);
-  }
-  ~ReadOnlyDb() { sqlite3_close(db_); }
-  ReadOnlyDb(const ReadOnlyDb&) = delete;
-  ReadOnlyDb& operator=(const ReadOnlyDb&) = delete;
-  sqlite3* handle() const { return db_; }
-
- private:
-  sqlite3* db_ = nullptr;
-};
-
-class Query {
- public:
-  Query(const ReadOnlyDb& db, const char* sql) : db_(db.handle()) {
-    if (sqlite3_prepare_v2(db_, sql, -1, &stmt_, nullptr) != SQLITE_OK) fail();
-  }
-  ~Query() { sqlite3_finalize(stmt_); }
-  Query(const Query&) = delete;
-  Query& operator=(const Query&) = delete;
-
-  void bind(int index, std::int64_t value) { sqlite3_bind_int64(stmt_, index, value); }
-  bool step() {
-    const int rc = sqlite3_step(stmt_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc != SQLITE_DONE) fail();
-    return false;
-  }
-  std::int64_t integer(int column) const { return sqlite3_column_int64(stmt_, column); }
-  std::string text(int column) const {
-    const auto* p = sqlite3_column_text(stmt_, column);
-    return p == nullptr ? std::string() : std::string(reinterpret_cast<const char*>(p));
-  }
-
- private:
-  [[noreturn]] void fail() const {
-    throw io::InputError("database",
-                         std::string("not a sphbim sweep database (") + sqlite3_errmsg(db_) + ")");
-  }
-  sqlite3* db_;
-  sqlite3_stmt* stmt_ = nullptr;
-};
-
-void read_sweep_header(const ReadOnlyDb& db, std::optional<std::int64_t> sweep_id, SweepRows& sweep,
-                       std::int64_t& id) {
-  Query q(db, sweep_id ? "SELECT id, spec, engine_version, total FROM sweeps WHERE id = ?1"
-                       : "SELECT id, spec, engine_version, total FROM sweeps ORDER BY id DESC "
-                         "LIMIT 1");
-  if (sweep_id) q.bind(1, *sweep_id);
-  if (!q.step()) {
+/// The rows of one sweep of a database. `read(on_sweep, on_point)` is a read of the store's:
+/// on_sweep with the sweep's row, then on_point per done point; false if there is no such sweep.
+template <class Read>
+SweepRows sweep_from_store_reads(const std::string& file_name,
+                                 std::optional<std::int64_t> sweep_id, Read&& read) {
+  SweepRows sweep;
+  const auto on_sweep = [&](const store::SweepRecord& s) {
+    take_spec(sweep, Json::parse(s.spec, nullptr, false));
+    sweep.engine_version = s.engine_version;
+    sweep.total_points = s.total;
+    sweep.source = file_name + ", sweep " + std::to_string(s.id);
+  };
+  const auto on_point = [&](const store::DonePoint& p) {
+    // The stored result has no scene (io::stored_result_to_json): it is the point's row in
+    // `scenes`.
+    add_result(sweep, p.index, Json::parse(p.parameters, nullptr, false),
+               Json::parse(p.result, nullptr, false), Json::parse(p.scene, nullptr, false));
+  };
+  if (!read(on_sweep, on_point)) {
     throw SweepNotFound(sweep_id ? "no sweep " + std::to_string(*sweep_id)
                                  : std::string("the database holds no sweep"));
   }
-  id = q.integer(0);
-  take_spec(sweep, Json::parse(q.text(1), nullptr, false));
-  sweep.engine_version = q.text(2);
-  sweep.total_points = q.integer(3);
+  return sweep;
 }
 
 }  // namespace
@@ -288,26 +241,28 @@ SweepRows sweep_from_csv(const std::string& text, const std::string& source) {
 
 SweepRows sweep_from_database(const std::filesystem::path& db_path,
                               std::optional<std::int64_t> sweep_id) {
-  const ReadOnlyDb db(db_path);
-  SweepRows sweep;
-  // One read transaction: the header and the points are one snapshot of a running sweep.
-  sqlite3_exec(db.handle(), "BEGIN", nullptr, nullptr, nullptr);
-  std::int64_t id = 0;
-  read_sweep_header(db, sweep_id, sweep, id);
-  sweep.source = db_path.filename().string() + ", sweep " + std::to_string(id);
-  Query q(db,
-          "SELECT p.idx, p.parameters, r.result, s.scene FROM points p"
-          " JOIN results r ON r.hash = p.hash JOIN scenes s ON s.hash = p.hash"
-          " WHERE p.sweep_id = ?1 AND p.state = 'done' ORDER BY p.idx");
-  q.bind(1, id);
-  while (q.step()) {
-    // The stored result has no scene (io::stored_result_to_json): it is the point's row in
-    // `scenes`.
-    add_result(sweep, q.integer(0), Json::parse(q.text(1), nullptr, false),
-               Json::parse(q.text(2), nullptr, false), Json::parse(q.text(3), nullptr, false));
+  if (!std::filesystem::exists(db_path)) {
+    throw io::InputError(db_path.string(), "no such database file");
   }
-  sqlite3_exec(db.handle(), "COMMIT", nullptr, nullptr, nullptr);
-  return sweep;
+  try {
+    return sweep_from_store_reads(
+        db_path.filename().string(), sweep_id, [&](const auto& on_sweep, const auto& on_point) {
+          return store::read_done_points(db_path.string(), sweep_id, on_sweep, on_point);
+        });
+  } catch (const store::SqliteError& e) {
+    if (e.cannot_open()) {
+      throw io::InputError(db_path.string(), "cannot open the database: " + e.detail());
+    }
+    throw io::InputError("database", "not a sphbim sweep database (" + e.detail() + ")");
+  }
+}
+
+SweepRows sweep_from_store(store::Store& store, std::int64_t sweep_id) {
+  const std::string file_name = std::filesystem::path(store.path()).filename().string();
+  return sweep_from_store_reads(file_name, sweep_id,
+                                [&](const auto& on_sweep, const auto& on_point) {
+                                  return store.read_done_points(sweep_id, on_sweep, on_point);
+                                });
 }
 
 SweepRows load_sweep(const std::filesystem::path& file, std::optional<std::int64_t> sweep_id) {

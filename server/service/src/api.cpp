@@ -682,10 +682,10 @@ void Api::report(const Request& req, Response& res) {
   if (req.has_param("fig2_point")) {
     options.fig2_point = integer_param(req, "fig2_point", 0, 0, INT64_MAX);
   }
-  // 2. The report of the done points so far, read with a connection of the report's own.
+  // 2. The report of the done points so far, read on one of the store's reader connections.
   Json body;
   try {
-    body = report::build_report(report::sweep_from_database(store_.path(), id), options);
+    body = report::build_report(report::sweep_from_store(store_, id), options);
   } catch (const report::SweepNotFound& e) {
     throw NotFound(e.what());
   } catch (const io::InputError& e) {

@@ -9,10 +9,8 @@ namespace {
 constexpr std::size_t kMaxPreparedStatements = 64;
 
 [[noreturn]] void throw_error(sqlite3* db, int code, std::string_view what) {
-  std::string message(what);
-  message += ": ";
-  message += db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(code);
-  throw SqliteError(code, message);
+  const std::string detail = db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(code);
+  throw SqliteError(code, std::string(what) + ": " + detail, detail);
 }
 
 void check(sqlite3* db, int code, std::string_view what) {
@@ -31,7 +29,7 @@ Connection::Connection(const std::string& path, OpenMode mode, int busy_timeout_
     const std::string message = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(code);
     sqlite3_close(db_);
     db_ = nullptr;
-    throw SqliteError(code, "cannot open " + path + ": " + message);
+    throw SqliteError(code, "cannot open " + path + ": " + message, message);
   }
   sqlite3_extended_result_codes(db_, 1);
   check(db_, sqlite3_busy_timeout(db_, busy_timeout_ms), "busy_timeout");

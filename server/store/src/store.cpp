@@ -72,6 +72,30 @@ struct IndexSets {
   }
 };
 
+/// The reads of read_done_points, inside the caller's read transaction.
+bool read_done_points_on(Connection& db, std::optional<std::int64_t> sweep_id,
+                         const SweepRecordFn& on_sweep, const DonePointFn& on_point) {
+  SweepRecord sweep;
+  {
+    Statement row(db, sweep_id ? "SELECT id, spec, engine_version, total FROM sweeps WHERE id = ?1"
+                               : "SELECT id, spec, engine_version, total FROM sweeps"
+                                 " ORDER BY id DESC LIMIT 1");
+    if (sweep_id) row.bind(1, *sweep_id);
+    if (!row.step()) return false;
+    sweep = {row.int64(0), row.text(1), row.text(2), row.int64(3)};
+  }
+  on_sweep(sweep);
+  Statement points(db,
+                   "SELECT p.idx, p.parameters, r.result, s.scene FROM points p"
+                   " JOIN results r ON r.hash = p.hash JOIN scenes s ON s.hash = p.hash"
+                   " WHERE p.sweep_id = ?1 AND p.state = 'done' ORDER BY p.idx");
+  points.bind(1, sweep.id);
+  while (points.step()) {
+    on_point({points.int64(0), points.text(1), points.text(2), points.text(3)});
+  }
+  return true;
+}
+
 void require_sweep(Connection& db, std::int64_t sweep_id) {
   Statement exists(db, "SELECT 1 FROM sweeps WHERE id = ?1");
   if (!exists.bind(1, sweep_id).step()) {
@@ -915,6 +939,19 @@ std::optional<std::string> Store::spec(std::int64_t sweep_id) {
     if (!spec.bind(1, sweep_id).step()) return std::nullopt;
     return spec.text(0);
   });
+}
+
+bool Store::read_done_points(std::int64_t sweep_id, const SweepRecordFn& on_sweep,
+                             const DonePointFn& on_point) {
+  return with_reader(
+      [&](Connection& db) { return read_done_points_on(db, sweep_id, on_sweep, on_point); });
+}
+
+bool read_done_points(const std::string& path, std::optional<std::int64_t> sweep_id,
+                      const SweepRecordFn& on_sweep, const DonePointFn& on_point) {
+  Connection db(path, OpenMode::read_only, StoreOptions{}.busy_timeout_ms);
+  ReadTransaction tx(db);  // the sweep's row and its points: one snapshot of a running sweep
+  return read_done_points_on(db, sweep_id, on_sweep, on_point);
 }
 
 }  // namespace sphbim::store

@@ -3,7 +3,8 @@
 //   .json  `sphbim sweep --out`: {"spec", "engine_version", "points": [{"index", "parameters",
 //          "hash", "result"}]}
 //   .csv   `sphbim sweep --out`: the axis keys, then io::result_columns(), one row per probe
-//   .db    the service's SQLite schema (server/service/schema.cpp), or `sphbim sweep --out .db`
+//   .db    the service's SQLite schema (server/store/src/schema.cpp), or `sphbim sweep --out .db`,
+//          read through the store (store::read_done_points)
 // Bad input (a missing file, malformed content, an unknown sweep) throws io::InputError
 // naming the file or the key.
 
@@ -13,6 +14,10 @@
 #include <string>
 
 #include "report/sweep_rows.hpp"
+
+namespace sphbim::store {
+class Store;
+}
 
 namespace sphbim::report {
 
@@ -33,6 +38,10 @@ SweepRows sweep_from_csv(const std::string& text, const std::string& source);
 /// server may keep writing). Without an id: the newest sweep. Throws SweepNotFound.
 SweepRows sweep_from_database(const std::filesystem::path& db,
                               std::optional<std::int64_t> sweep_id = std::nullopt);
+
+/// The done points of sweep `sweep_id` of the service's open store, read on one of its reader
+/// connections. Throws SweepNotFound.
+SweepRows sweep_from_store(store::Store& store, std::int64_t sweep_id);
 
 /// By extension: .json, .csv or .db (also .sqlite, .sqlite3).
 SweepRows load_sweep(const std::filesystem::path& file,

@@ -16,8 +16,16 @@ namespace sphbim::store {
 
 class SqliteError : public std::runtime_error {
  public:
-  SqliteError(int code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  /// `message` says what failed; `detail` is SQLite's own text (the message when not given).
+  SqliteError(int code, const std::string& message, std::string detail = {})
+      : std::runtime_error(message),
+        code_(code),
+        detail_(detail.empty() ? message : std::move(detail)) {}
   int code() const { return code_; }
+  /// SQLite's own words ("no such table: sweeps"), without what was being done.
+  const std::string& detail() const { return detail_; }
+  /// The file could not be opened at all (a directory, no permission, missing).
+  bool cannot_open() const { return (code_ & 0xff) == SQLITE_CANTOPEN; }
   /// SQLITE_BUSY or SQLITE_LOCKED: another connection holds the lock; retrying may succeed.
   bool busy() const {
     const int primary = code_ & 0xff;
@@ -26,6 +34,7 @@ class SqliteError : public std::runtime_error {
 
  private:
   int code_;
+  std::string detail_;
 };
 
 enum class OpenMode { read_write_create, read_only };

@@ -9,6 +9,7 @@
 
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -144,6 +145,26 @@ struct ParameterFilter {
   std::optional<double> number;  ///< set when the value is a number
 };
 
+/// A sweep's row as the report reads it (read_done_points).
+struct SweepRecord {
+  std::int64_t id = 0;
+  std::string spec;  ///< the spec JSON text it was submitted with
+  std::string engine_version;
+  std::int64_t total = 0;  ///< points, done or not
+};
+
+/// A done point as the report reads it, all JSON text: the result is stored without its scene
+/// (io::stored_result_to_json), the scene is the point's row in `scenes`.
+struct DonePoint {
+  std::int64_t index = 0;
+  std::string parameters;
+  std::string result;
+  std::string scene;
+};
+
+using SweepRecordFn = std::function<void(const SweepRecord&)>;
+using DonePointFn = std::function<void(const DonePoint&)>;
+
 template <class Row>
 struct Page {
   std::vector<Row> rows;
@@ -231,6 +252,10 @@ class Store {
   std::optional<std::string> scene(const std::string& hash);
   /// The spec a sweep was submitted with (JSON text), if the sweep exists.
   std::optional<std::string> spec(std::int64_t sweep_id);
+  /// Sweep `sweep_id`'s row to `on_sweep`, then each of its done points to `on_point` in index
+  /// order, from one snapshot. False, calling neither, if there is no such sweep.
+  bool read_done_points(std::int64_t sweep_id, const SweepRecordFn& on_sweep,
+                        const DonePointFn& on_point);
 
  private:
   /// Per-sweep changes of the state counts on the sweeps' rows, made by one write transaction
@@ -277,6 +302,12 @@ class Store {
   std::vector<std::unique_ptr<Connection>> idle_readers_;
   std::int64_t next_token_ = 0;
 };
+
+/// Store::read_done_points on a database file of this schema, opened read-only without a
+/// Store (no migrations, no writer; a running server may keep writing): sweep `sweep_id`, or
+/// the newest one without an id. Throws SqliteError for a file that is not such a database.
+bool read_done_points(const std::string& path, std::optional<std::int64_t> sweep_id,
+                      const SweepRecordFn& on_sweep, const DonePointFn& on_point);
 
 /// Unix time in seconds with sub-second resolution.
 double unix_now();
