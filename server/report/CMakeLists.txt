@@ -1,8 +1,8 @@
 # sphbim::report — what each discretization costs, and the paper's figures, from a sweep's
 # results: cost model, Pareto fronts, cheapest point for a target error, Table I matches,
 # observed orders, figure data; the JSON report, the static HTML file and the `report`
-# subcommand. sphbim::report_routes adds GET /, the page's files and GET /v1/sweeps/{id}/report
-# to the service. Includes read "report/report.hpp".
+# subcommand. The service serves the page (service/report_routes.hpp) and the report
+# (GET /v1/sweeps/{id}/report). Includes read "report/report.hpp".
 
 # --- the page's files: web/ plus Plotly.js from npm, staged in the build tree ------------
 # `npm ci` installs the version pinned by web/package-lock.json; the minified Plotly is never
@@ -65,13 +65,3 @@ target_link_libraries(sphbim_report
   PRIVATE sphbim::store sphbim::warnings)  # .db files are read through the store
 target_compile_definitions(sphbim_report PRIVATE SPHBIM_DEFAULT_WEB_ROOT="${SPHBIM_WEB_ROOT}")
 add_dependencies(sphbim_report sphbim_web)
-
-# --- the page's routes on the service (GET / and /web/*) ----------------------------------
-if(SPHBIM_BUILD_SERVICE)
-  pkg_check_modules(SPHBIM_REPORT_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-  add_library(sphbim_report_routes src/report_routes.cpp)
-  add_library(sphbim::report_routes ALIAS sphbim_report_routes)
-  target_link_libraries(sphbim_report_routes
-    PUBLIC sphbim::report PkgConfig::SPHBIM_REPORT_HTTPLIB Eigen3::Eigen
-    PRIVATE sphbim::warnings)
-endif()

@@ -13,20 +13,23 @@ target_link_libraries(sphbim_service_queue
   PUBLIC sphbim::store nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE sphbim::warnings)
 
-# The adapter: request decoding, the engine as the compute function, the HTTP routes.
+# The adapter: request decoding, the engine as the compute function, the HTTP routes (the
+# API's and the report page's).
 add_library(sphbim_service
   src/submission.cpp
   src/engine_compute.cpp
   src/api.cpp
-  src/openapi.cpp)
+  src/openapi.cpp
+  src/report_routes.cpp)
 add_library(sphbim::service ALIAS sphbim_service)
 target_link_libraries(sphbim_service
-  PUBLIC sphbim::service_queue sphbim::store sphbim::io sphbim::engine PkgConfig::HTTPLIB
-  PRIVATE sphbim::report_routes sphbim::warnings)
+  PUBLIC sphbim::service_queue sphbim::report sphbim::store sphbim::io sphbim::engine
+         PkgConfig::HTTPLIB Eigen3::Eigen
+  PRIVATE sphbim::warnings)
 
 add_executable(sphbim-server src/main.cpp)
 target_link_libraries(sphbim-server
-  PRIVATE sphbim::service sphbim::report_routes CLI11::CLI11 sphbim::warnings)
+  PRIVATE sphbim::service CLI11::CLI11 sphbim::warnings)
 
 # Runs the real server as a child process on a free port: for the tests and the load client.
 add_library(sphbim_service_tools src/tools/server_process.cpp)

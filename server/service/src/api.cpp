@@ -15,8 +15,8 @@
 #include "io/scene_json.hpp"
 #include "io/sweep_spec.hpp"
 #include "report/report.hpp"
-#include "report/report_routes.hpp"
 #include "report/sweep_source.hpp"
+#include "service/report_routes.hpp"
 #include "sphbim/evaluator.hpp"
 
 namespace sphbim::service {
@@ -447,7 +447,7 @@ void Api::install(httplib::Server& server) {
 
 bool Api::authorized(const Request& req) const {
   // The page's files hold no data; the page sends the token itself (#token=... in its URL).
-  const bool open_path = req.path == "/healthz" || report::is_page_path(req.path);
+  const bool open_path = req.path == "/healthz" || is_page_path(req.path);
   if (!options_.token || (req.method == "GET" && open_path)) return true;
   if (req.get_header_value_count("Authorization") != 1) return false;
   const std::string header = req.get_header_value("Authorization");

@@ -18,10 +18,11 @@
 #include <iostream>
 #include <thread>
 
-#include "report/report_routes.hpp"
 #include "report/timing.hpp"
+#include "report/web_assets.hpp"
 #include "service/api.hpp"
 #include "service/engine_compute.hpp"
+#include "service/report_routes.hpp"
 #include "service/worker_pool.hpp"
 #include "store/store.hpp"
 
@@ -85,7 +86,7 @@ int serve(const Options& o) {
   Api api(store, &pool, api_options);
   httplib::Server server;
   api.install(server);
-  sphbim::report::add_page_routes(server, o.web_root);
+  add_page_routes(server, o.web_root);
   // 3. Bind, announce, start the workers, serve until a signal stops the server.
   const int port = o.port == 0 ? server.bind_to_any_port(o.bind) : o.port;
   if (o.port != 0 && !server.bind_to_port(o.bind, o.port)) {

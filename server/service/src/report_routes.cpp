@@ -1,4 +1,4 @@
-#include "report/report_routes.hpp"
+#include "service/report_routes.hpp"
 
 #include <iostream>
 #include <memory>
@@ -6,22 +6,22 @@
 
 #include "io/json_input.hpp"
 
-namespace sphbim::report {
+namespace sphbim::service {
 namespace {
 
 /// A page file held in memory, or why it is missing.
 struct LoadedAsset {
-  WebAsset asset;
+  report::WebAsset asset;
   std::string body;
   bool missing = false;
 };
 
 std::vector<LoadedAsset> load_assets(const std::filesystem::path& root) {
   std::vector<LoadedAsset> loaded;
-  for (const WebAsset& asset : web_assets()) {
+  for (const report::WebAsset& asset : report::web_assets()) {
     LoadedAsset a{asset, {}, false};
     try {
-      a.body = read_web_file(root, asset.file);
+      a.body = report::read_web_file(root, asset.file);
     } catch (const io::InputError& e) {
       std::cerr << "sphbim-server: the page cannot be served: " << e.what() << '\n';
       a.missing = true;
@@ -41,7 +41,7 @@ std::string url_pattern(const std::string& url) {
 }  // namespace
 
 bool is_page_path(const std::string& path) {
-  for (const WebAsset& a : web_assets()) {
+  for (const report::WebAsset& a : report::web_assets()) {
     if (path == a.url) return true;
   }
   return false;
@@ -66,4 +66,4 @@ void add_page_routes(httplib::Server& server, const std::filesystem::path& web_r
   }
 }
 
-}  // namespace sphbim::report
+}  // namespace sphbim::service
