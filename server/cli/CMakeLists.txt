@@ -13,5 +13,6 @@ add_executable(sphbim
   src/table1_command.cpp
   src/eval_command.cpp
   src/sweep_command.cpp
+  src/report_command.cpp
   src/stability_command.cpp)
 target_link_libraries(sphbim PRIVATE sphbim::cli_core sphbim::report sphbim::warnings)

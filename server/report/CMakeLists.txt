@@ -1,8 +1,8 @@
 # sphbim::report — what each discretization costs, and the paper's figures, from a sweep's
 # results: cost model, Pareto fronts, cheapest point for a target error, Table I matches,
-# observed orders, figure data; the JSON report, the static HTML file and the `report`
-# subcommand. The service serves the page (service/report_routes.hpp) and the report
-# (GET /v1/sweeps/{id}/report). Includes read "report/report.hpp".
+# observed orders, figure data; the JSON report and the static HTML file. No HTTP, no command
+# line: the `report` subcommand is the CLI's (cli/src/report_command.cpp), the page's routes
+# and GET /v1/sweeps/{id}/report the service's. Includes read "report/report.hpp".
 
 # --- the page's files: web/ plus Plotly.js from npm, staged in the build tree ------------
 # `npm ci` installs the version pinned by web/package-lock.json; the minified Plotly is never
@@ -57,11 +57,10 @@ add_library(sphbim_report
   src/report.cpp
   src/web_assets.cpp
   src/html.cpp
-  src/summary.cpp
-  src/report_command.cpp)
+  src/summary.cpp)
 add_library(sphbim::report ALIAS sphbim_report)
 target_link_libraries(sphbim_report
-  PUBLIC sphbim_server_headers sphbim::engine sphbim::io nlohmann_json::nlohmann_json CLI11::CLI11
+  PUBLIC sphbim_server_headers sphbim::engine sphbim::io nlohmann_json::nlohmann_json
   PRIVATE sphbim::store sphbim::warnings)  # .db files are read through the store
 target_compile_definitions(sphbim_report PRIVATE SPHBIM_DEFAULT_WEB_ROOT="${SPHBIM_WEB_ROOT}")
 add_dependencies(sphbim_report sphbim_web)

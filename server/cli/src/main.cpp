@@ -3,7 +3,6 @@
 #include <array>
 
 #include "cli/commands.hpp"
-#include "report/report_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace sphbim::cli;
@@ -12,7 +11,7 @@ int main(int argc, char** argv) {
 
   // 1. Every subcommand registers its options; add new ones (bench) to this list.
   const std::array commands = {add_table1_command(app), add_eval_command(app),
-                               add_sweep_command(app), sphbim::report::add_report_command(app),
+                               add_sweep_command(app), add_report_command(app),
                                add_stability_command(app)};
 
   // 2. A usage error is bad input too: status 2, after CLI11's message (help is status 0).

@@ -6,9 +6,10 @@
 
 namespace sphbim::cli {
 
-Command add_table1_command(CLI::App& app);  ///< table1_command.cpp
-Command add_eval_command(CLI::App& app);    ///< eval_command.cpp
-Command add_sweep_command(CLI::App& app);   ///< sweep_command.cpp
+Command add_table1_command(CLI::App& app);     ///< table1_command.cpp
+Command add_eval_command(CLI::App& app);       ///< eval_command.cpp
+Command add_sweep_command(CLI::App& app);      ///< sweep_command.cpp
+Command add_report_command(CLI::App& app);     ///< report_command.cpp
 Command add_stability_command(CLI::App& app);  ///< stability_command.cpp
 
 }  // namespace sphbim::cli

@@ -1,4 +1,7 @@
-#include "report/report_command.hpp"
+// `sphbim report SWEEP.(json|csv|db) [--target E] [--json] [--html FILE]`: the report of a
+// sweep's results. Without --json, a summary on standard output; with --json, the report
+// document; with --html, also a static self-contained page. Bad input throws io::InputError,
+// which run_guarded maps to exit status 2.
 
 #include <chrono>
 #include <cstdio>
@@ -6,12 +9,13 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/commands.hpp"
 #include "report/html.hpp"
 #include "report/report.hpp"
 #include "report/sweep_source.hpp"
 #include "report/web_assets.hpp"
 
-namespace sphbim::report {
+namespace sphbim::cli {
 namespace {
 
 struct ReportCommandOptions {
@@ -21,7 +25,7 @@ struct ReportCommandOptions {
   std::optional<std::int64_t> fig2_point;
   bool json = false;
   std::string html_path;
-  std::string web_root = default_web_root().string();
+  std::string web_root = report::default_web_root().string();
 };
 
 /// Writes beside the target and renames over it: a failure never leaves half a page.
@@ -39,20 +43,22 @@ int run_report(const ReportCommandOptions& o) {
   using Clock = std::chrono::steady_clock;
   // 1. Read the sweep (a missing sweep in a database is bad input too).
   const auto start = Clock::now();
-  SweepRows sweep;
+  report::SweepRows sweep;
   try {
-    sweep = load_sweep(o.sweep_path, o.sweep_id);
-  } catch (const SweepNotFound& e) {
+    sweep = report::load_sweep(o.sweep_path, o.sweep_id);
+  } catch (const report::SweepNotFound& e) {
     throw io::InputError("--sweep", e.what());
   }
   const auto loaded = Clock::now();
   // 2. Build the report; read the page's files first, so a missing one fails before output.
-  if (!o.html_path.empty()) read_web_file(o.web_root, "figures.js");
-  const Json report = build_report(sweep, {o.target, o.fig2_point});
+  if (!o.html_path.empty()) report::read_web_file(o.web_root, "figures.js");
+  const io::Json report = report::build_report(sweep, {o.target, o.fig2_point});
   const auto built = Clock::now();
   // 3. Write what was asked.
-  std::cout << (o.json ? report.dump() + "\n" : report_summary(report)) << std::flush;
-  if (!o.html_path.empty()) write_atomically(o.html_path, render_static_html(report, o.web_root));
+  std::cout << (o.json ? report.dump() + "\n" : report::report_summary(report)) << std::flush;
+  if (!o.html_path.empty()) {
+    write_atomically(o.html_path, report::render_static_html(report, o.web_root));
+  }
   const auto ms = [](auto a, auto b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
   };
@@ -60,12 +66,12 @@ int run_report(const ReportCommandOptions& o) {
                "sphbim: report: %zu points, %zu rows: read in %.0f ms, reported in %.0f ms%s%s\n",
                sweep.points.size(), sweep.rows.size(), ms(start, loaded), ms(loaded, built),
                o.html_path.empty() ? "" : "; wrote ", o.html_path.c_str());
-  return cli::kExitOk;
+  return kExitOk;
 }
 
 }  // namespace
 
-cli::Command add_report_command(CLI::App& app) {
+Command add_report_command(CLI::App& app) {
   auto o = std::make_shared<ReportCommandOptions>();
   CLI::App* sub = app.add_subcommand(
       "report", "What each discretization of a sweep costs, and the paper's figures");
@@ -86,4 +92,4 @@ cli::Command add_report_command(CLI::App& app) {
   return {sub, [o] { return run_report(*o); }};
 }
 
-}  // namespace sphbim::report
+}  // namespace sphbim::cli
