@@ -1,11 +1,13 @@
-# The edge: JSON codec (io), the command line (cli) and the HTTP sweep service (service).
-# Each layer keeps its public headers in <layer>/include/<layer>/ and its sources in <layer>/src/.
-# For now every server target sees every layer's headers (as it saw server/ before); the
-# layers' own include roots replace this once the cycles between them are gone.
-add_library(sphbim_server_headers INTERFACE)
-target_include_directories(sphbim_server_headers INTERFACE
-  io/include store/include report/include cli/include service/include)
-
+# The edge, in layers: engine <- io <- store <- report <- {cli, service}.
+#   io       JSON <-> engine structs: scene and sweep codecs, result tables
+#   store    the sweep database: SQLite wrapper, schema, every SQL statement
+#   report   cost model, Pareto fronts, figures, from a sweep's rows
+#   cli      the `sphbim` command line
+#   service  the worker pool, the HTTP API and `sphbim-server`
+# A layer is one folder, <layer>/include/<layer>/ (public headers, included as
+# "<layer>/name.hpp") and <layer>/src/. Each target exposes only its own include root and links
+# exactly the layers it includes, so an include against the layers does not compile;
+# scripts/check-layers checks the edges of the build graph and the include lines.
 add_subdirectory(io)
 add_subdirectory(store)
 add_subdirectory(report)

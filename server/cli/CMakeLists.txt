@@ -1,10 +1,13 @@
-# The `sphbim` command line: one file per subcommand, registered in main.cpp.
+# The `sphbim` command line: one file per subcommand, registered in main.cpp. Depends on the
+# report, the store, io and the engine; never on the service.
 add_library(sphbim_cli_core STATIC
   src/cli_support.cpp
   src/sweep_runner.cpp
   src/sweep_writers.cpp)
 add_library(sphbim::cli_core ALIAS sphbim_cli_core)
-target_link_libraries(sphbim_cli_core PUBLIC sphbim_server_headers sphbim::io CLI11::CLI11
+target_include_directories(sphbim_cli_core PUBLIC include)
+target_link_libraries(sphbim_cli_core
+  PUBLIC sphbim::io sphbim::engine CLI11::CLI11
   # `sphbim sweep --out FILE.db` writes the service's SQLite schema through the store.
   PRIVATE sphbim::store sphbim::warnings)
 
@@ -15,4 +18,5 @@ add_executable(sphbim
   src/sweep_command.cpp
   src/report_command.cpp
   src/stability_command.cpp)
-target_link_libraries(sphbim PRIVATE sphbim::cli_core sphbim::report sphbim::warnings)
+target_link_libraries(sphbim
+  PRIVATE sphbim::cli_core sphbim::report sphbim::io sphbim::engine sphbim::warnings)

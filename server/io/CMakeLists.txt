@@ -1,5 +1,5 @@
 # sphbim::io — the JSON edge shared by the command line and the HTTP service: scene and sweep
-# codecs, result tables. Includes read "io/scene_json.hpp".
+# codecs, result tables. Depends on the engine only. Includes read "io/scene_json.hpp".
 find_package(OpenSSL REQUIRED)  # SHA-256 of the point hash
 
 add_library(sphbim_io
@@ -9,6 +9,7 @@ add_library(sphbim_io
   src/sweep_spec.cpp
   src/result_table.cpp)
 add_library(sphbim::io ALIAS sphbim_io)
+target_include_directories(sphbim_io PUBLIC include)
 target_link_libraries(sphbim_io
-  PUBLIC sphbim_server_headers sphbim::engine nlohmann_json::nlohmann_json
+  PUBLIC sphbim::engine nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto sphbim::warnings)

@@ -59,8 +59,10 @@ add_library(sphbim_report
   src/html.cpp
   src/summary.cpp)
 add_library(sphbim::report ALIAS sphbim_report)
+target_include_directories(sphbim_report PUBLIC include)
 target_link_libraries(sphbim_report
-  PUBLIC sphbim_server_headers sphbim::engine sphbim::io nlohmann_json::nlohmann_json
-  PRIVATE sphbim::store sphbim::warnings)  # .db files are read through the store
+  PUBLIC sphbim::io sphbim::engine nlohmann_json::nlohmann_json
+  # .db files are read through the store; the cost model's least squares use Eigen.
+  PRIVATE sphbim::store Eigen3::Eigen sphbim::warnings)
 target_compile_definitions(sphbim_report PRIVATE SPHBIM_DEFAULT_WEB_ROOT="${SPHBIM_WEB_ROOT}")
 add_dependencies(sphbim_report sphbim_web)

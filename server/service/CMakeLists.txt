@@ -1,4 +1,5 @@
-# sphbim::service — the sweep service: worker pool, HTTP API, sphbim-server, on sphbim::store.
+# sphbim::service — the sweep service: worker pool, HTTP API, sphbim-server. Depends on the
+# report, the store, io and the engine; never on the command line.
 # Debian's cpp-httplib is a compiled library: its pkg-config -D flags must match ours.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
@@ -9,6 +10,7 @@ option(SPHBIM_FUZZ "Build the libFuzzer target of the request parser (clang only
 # build) need the store and nothing else.
 add_library(sphbim_service_queue src/worker_pool.cpp)
 add_library(sphbim::service_queue ALIAS sphbim_service_queue)
+target_include_directories(sphbim_service_queue PUBLIC include)
 target_link_libraries(sphbim_service_queue
   PUBLIC sphbim::store nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE sphbim::warnings)
@@ -22,6 +24,7 @@ add_library(sphbim_service
   src/openapi.cpp
   src/report_routes.cpp)
 add_library(sphbim::service ALIAS sphbim_service)
+target_include_directories(sphbim_service PUBLIC include)
 target_link_libraries(sphbim_service
   PUBLIC sphbim::service_queue sphbim::report sphbim::store sphbim::io sphbim::engine
          PkgConfig::HTTPLIB Eigen3::Eigen
@@ -29,7 +32,7 @@ target_link_libraries(sphbim_service
 
 add_executable(sphbim-server src/main.cpp)
 target_link_libraries(sphbim-server
-  PRIVATE sphbim::service CLI11::CLI11 sphbim::warnings)
+  PRIVATE sphbim::service sphbim::report sphbim::store CLI11::CLI11 sphbim::warnings)
 
 # Runs the real server as a child process on a free port: for the tests and the load client.
 add_library(sphbim_service_tools src/tools/server_process.cpp)

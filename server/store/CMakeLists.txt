@@ -1,6 +1,7 @@
 # sphbim::store — the sweep database: the one SQLite RAII wrapper, the schema and its
 # migrations, and every SQL statement: the service's queue store and the .db writer of
-# `sphbim sweep --out FILE.db`. Includes read "store/store.hpp".
+# `sphbim sweep --out FILE.db`, and the reads the report makes of a .db file. Depends on
+# io and the engine. Includes read "store/store.hpp".
 pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 
 add_library(sphbim_store
@@ -10,6 +11,7 @@ add_library(sphbim_store
   src/points.cpp
   src/sweep_database.cpp)
 add_library(sphbim::store ALIAS sphbim_store)
+target_include_directories(sphbim_store PUBLIC include)
 target_link_libraries(sphbim_store
-  PUBLIC sphbim_server_headers sphbim::io sphbim::engine PkgConfig::SQLITE Threads::Threads
+  PUBLIC sphbim::io sphbim::engine PkgConfig::SQLITE Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json sphbim::warnings)

@@ -1,7 +1,7 @@
 # The report: analysis on synthetic sweeps with known answers, the paper's Fig. 3/Fig. 4 on the
 # default scene, the command, and the page in headless Chromium against a real server.
 add_executable(timed_sweep timed_sweep_main.cpp)
-target_link_libraries(timed_sweep PRIVATE sphbim::io sphbim::warnings)
+target_link_libraries(timed_sweep PRIVATE sphbim::io sphbim::report sphbim::warnings)
 
 add_executable(test_report_analysis analysis_test.cpp)
 target_include_directories(test_report_analysis PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
@@ -17,7 +17,7 @@ gtest_discover_tests(test_report_paper PROPERTIES LABELS timing)
 add_executable(test_report_command report_command_test.cpp)
 target_include_directories(test_report_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_link_libraries(test_report_command
-  PRIVATE sphbim::io sphbim::store GTest::gtest_main sphbim::warnings)
+  PRIVATE sphbim::io sphbim::store sphbim::report GTest::gtest_main sphbim::warnings)
 target_compile_definitions(test_report_command
   PRIVATE SPHBIM_BINARY="$<TARGET_FILE:sphbim>")
 add_dependencies(test_report_command sphbim)
