@@ -1,7 +1,7 @@
 # sphbim::report — what each discretization costs, and the paper's figures, from a sweep's
 # results: cost model, Pareto fronts, cheapest point for a target error, Table I matches,
 # observed orders, figure data; the JSON report and the static HTML file. No HTTP, no command
-# line: the `report` subcommand is the CLI's (cli/src/report_command.cpp), the page's routes
+# line: the `report` subcommand is the CLI's (its report_command.cpp), the page's routes
 # and GET /v1/sweeps/{id}/report the service's. Includes read "report/report.hpp".
 
 # --- the page's files: web/ plus Plotly.js from npm, staged in the build tree ------------
