@@ -4,18 +4,18 @@ add_executable(timed_sweep timed_sweep_main.cpp)
 target_link_libraries(timed_sweep PRIVATE sphbim::io sphbim::report sphbim::warnings)
 
 add_executable(test_report_analysis analysis_test.cpp)
-target_include_directories(test_report_analysis PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_include_directories(test_report_analysis PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_link_libraries(test_report_analysis PRIVATE sphbim::report GTest::gtest_main sphbim::warnings)
 gtest_discover_tests(test_report_analysis)
 
 add_executable(test_report_paper paper_figures_test.cpp)
-target_include_directories(test_report_paper PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_include_directories(test_report_paper PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_link_libraries(test_report_paper PRIVATE sphbim::report GTest::gtest_main sphbim::warnings)
 gtest_discover_tests(test_report_paper PROPERTIES LABELS timing)
 
 # The `sphbim report` binary on a sweep's .json, .csv and .db (written through the store).
 add_executable(test_report_command report_command_test.cpp)
-target_include_directories(test_report_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_include_directories(test_report_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_link_libraries(test_report_command
   PRIVATE sphbim::io sphbim::store sphbim::report GTest::gtest_main sphbim::warnings)
 target_compile_definitions(test_report_command
@@ -32,7 +32,7 @@ if(SPHBIM_BUILD_SERVICE)
     message(STATUS "chromium not found: the page test will be skipped (apt-get install chromium)")
   endif()
   add_executable(test_report_page page_test.cpp)
-  target_include_directories(test_report_page PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+  target_include_directories(test_report_page PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
   target_link_libraries(test_report_page
     PRIVATE sphbim::service_tools sphbim::io PkgConfig::SPHBIM_REPORT_TEST_HTTPLIB Eigen3::Eigen
             nlohmann_json::nlohmann_json GTest::gtest_main sphbim::warnings)

@@ -1,9 +1,7 @@
-# Store and queue against a real SQLite file; reliability against the real sphbim-server.
+# The queue against a real SQLite file; the API and reliability against the real sphbim-server.
 
-# Store and queue only: this target also builds (and must pass) under ThreadSanitizer.
-add_executable(service_queue_test
-  store_test.cpp
-  queue_test.cpp)
+# The worker pool only: this target also builds (and must pass) under ThreadSanitizer.
+add_executable(service_queue_test queue_test.cpp)
 target_link_libraries(service_queue_test
   PRIVATE sphbim::service_queue GTest::gtest_main sphbim::warnings)
 gtest_discover_tests(service_queue_test DISCOVERY_MODE PRE_TEST)
@@ -14,7 +12,7 @@ if(TARGET sphbim-server)
     engine_compute_test.cpp
     reliability_test.cpp
     hostile_input_test.cpp
-    sweep_database_test.cpp)
+    cli_database_test.cpp)
   target_link_libraries(service_api_test
     PRIVATE sphbim::service sphbim::service_tools GTest::gtest_main sphbim::warnings)
   target_compile_definitions(service_api_test

@@ -5,7 +5,7 @@
 
 #include <map>
 
-#include "point_counts.hpp"
+#include "../common/point_counts.hpp"
 #include "server_harness.hpp"
 #include "store/store.hpp"
 

@@ -13,10 +13,12 @@
 
 #include "service/http.hpp"
 #include "service/tools/server_process.hpp"
+#include "../common/grid_spec.hpp"
 #include "../common/temp_dir.hpp"
 
 namespace sphbim::service::testing {
 
+using test_support::grid_spec;
 using test_support::TempDir;
 
 using Json = nlohmann::json;
@@ -32,15 +34,6 @@ bool eventually(F condition, std::chrono::steady_clock::duration deadline = kDea
     std::this_thread::sleep_for(10ms);
   }
   return condition();
-}
-
-/// A product grid over R/dx and R/dl of n x n points of the real engine.
-inline Json grid_spec(int n, double start = 2.0, double stop = 5.0) {
-  return {{"axes",
-           {{{"key", "particles.R_over_dx"},
-             {"linspace", {{"start", start}, {"stop", stop}, {"count", n}}}},
-            {{"key", "faces.R_over_dl"},
-             {"linspace", {{"start", start}, {"stop", stop}, {"count", n}}}}}}};
 }
 
 class ServerHarness {

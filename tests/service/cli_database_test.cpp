@@ -1,19 +1,14 @@
-// The CLI's database output: write_sweep_database produces a file of the service schema,
-// and the real server serves it, computing the points left uncomputed.
-
-#include "store/sweep_database.hpp"
+// The CLI's database output served: write_sweep_database produces a file of the service
+// schema, and the real server serves it, computing the points left uncomputed.
 
 #include "io/scene_json.hpp"
 #include "server_harness.hpp"
 #include "sphbim/evaluator.hpp"
-#include "store/store.hpp"
+#include "store/sweep_database.hpp"
 
 namespace sphbim::service::testing {
 namespace {
 
-using store::Store;
-using store::SweepDatabaseWriter;
-using store::SweepState;
 using store::write_sweep_database;
 
 TEST(SweepDatabase, TheServerServesAFileWrittenInProcess) {
@@ -40,28 +35,6 @@ TEST(SweepDatabase, TheServerServesAFileWrittenInProcess) {
   EXPECT_EQ(h.points(id, "&state=failed")[0].at("reason"), "out of memory");
   EXPECT_EQ(h.results(id).at("items").size(), 3u);
   EXPECT_EQ(status.at("axis_keys"), Json({"particles.R_over_dx", "faces.R_over_dl"}));
-}
-
-TEST(SweepDatabase, TheStreamingWriterRecordsEachPoint) {
-  TempDir dir;
-  const Json spec = grid_spec(3, 3, 4);
-  const io::SweepSpec parsed = io::sweep_from_json(spec);
-  std::int64_t id = 0;
-  {
-    SweepDatabaseWriter writer(dir.file("w.db"), spec, parsed);
-    id = writer.sweep_id();
-    Evaluator evaluator;
-    for (const auto& p : io::expand_points(parsed)) {
-      const Scene scene = io::scene_from_json(p.scene);
-      writer.add(p, scene, evaluator.evaluate(scene));
-    }
-    writer.finish();
-  }
-  Store store(dir.file("w.db"));
-  const auto status = store.sweep(id);
-  ASSERT_TRUE(status);
-  EXPECT_EQ(status->counts.done, 9);
-  EXPECT_EQ(status->state, SweepState::done);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "point_counts.hpp"
+#include "../common/point_counts.hpp"
 #include "store/schema.hpp"
 #include "../common/temp_dir.hpp"
 
