@@ -151,8 +151,8 @@ Json axis_parameters(const CsvLayout& layout, const SweepRows& sweep,
 /// The rows of one sweep of a database. `read(on_sweep, on_point)` is a read of the store's:
 /// on_sweep with the sweep's row, then on_point per done point; false if there is no such sweep.
 template <class Read>
-SweepRows sweep_from_store_reads(const std::string& file_name,
-                                 std::optional<std::int64_t> sweep_id, Read&& read) {
+SweepRows sweep_from_store_reads(const std::string& file_name, std::optional<std::int64_t> sweep_id,
+                                 Read&& read) {
   SweepRows sweep;
   const auto on_sweep = [&](const store::SweepRecord& s) {
     take_spec(sweep, Json::parse(s.spec, nullptr, false));

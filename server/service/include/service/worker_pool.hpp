@@ -71,7 +71,7 @@ class WorkerPool {
   /// Computes the claims in order; stops early when asked to stop. Returns the completions
   /// of the points computed.
   std::vector<store::Completion> compute_batch(const ComputeFn& compute,
-                                             const std::vector<store::Claim>& claims);
+                                               const std::vector<store::Claim>& claims);
   bool stopping();
   void complete(const std::vector<store::Completion>& completions);
 
