@@ -1,11 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
 project(sphbim VERSION 0.1.0 LANGUAGES CXX)
 
-# Targets are the architecture:
+# Targets are the architecture, in layers (server/CMakeLists.txt, scripts/check-layers):
 #   sphbim::engine   pure numerics (Eigen only), engine/
 #   sphbim::io       JSON scene/sweep codec shared by the CLI and the service, server/io/
-#   sphbim::service  SQLite store, job queue and HTTP API, server/service/
-#   sphbim, sphbim-server   the executables
+#   sphbim::store    the sweep database: SQLite, schema, queue store, .db writer, server/store/
+#   sphbim::report   what each discretization costs, the paper's figures, server/report/
+#   sphbim::service  worker pool and HTTP API, server/service/
+#   sphbim, sphbim-server   the executables (server/cli/, server/service/)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
