@@ -1,22 +1,23 @@
-# The `sphbim` command line: one file per subcommand, registered in main.cpp.
+# The `sphbim` command line: one file per subcommand, registered in main.cpp. Depends on the
+# report, the store, io and the engine; never on the service.
 add_library(sphbim_cli_core STATIC
-  cli_support.cpp
-  sweep_runner.cpp
-  sweep_writers.cpp)
+  src/cli_support.cpp
+  src/sweep_runner.cpp
+  src/sweep_writers.cpp)
 add_library(sphbim::cli_core ALIAS sphbim_cli_core)
-target_include_directories(sphbim_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(sphbim_cli_core PUBLIC sphbim::io CLI11::CLI11 PRIVATE sphbim::warnings)
+target_include_directories(sphbim_cli_core PUBLIC include)
+target_link_libraries(sphbim_cli_core
+  PUBLIC sphbim::io sphbim::engine CLI11::CLI11
+  # `sphbim sweep --out FILE.db` writes the service's SQLite schema through the store.
+  PRIVATE sphbim::store sphbim::warnings)
 
 add_executable(sphbim
-  main.cpp
-  table1_command.cpp
-  eval_command.cpp
-  sweep_command.cpp
-  stability_command.cpp)
-target_link_libraries(sphbim PRIVATE sphbim::cli_core sphbim::report sphbim::verification sphbim::warnings)
-
-# `sphbim sweep --out FILE.db` writes the service's SQLite schema.
-if(SPHBIM_BUILD_SERVICE)
-  target_link_libraries(sphbim_cli_core PUBLIC sphbim::service)
-  target_compile_definitions(sphbim_cli_core PUBLIC SPHBIM_WITH_DATABASE)
-endif()
+  src/main.cpp
+  src/table1_command.cpp
+  src/eval_command.cpp
+  src/sweep_command.cpp
+  src/report_command.cpp
+  src/stability_command.cpp)
+target_link_libraries(sphbim
+  PRIVATE sphbim::cli_core sphbim::report sphbim::io sphbim::engine sphbim::verification
+          sphbim::warnings)

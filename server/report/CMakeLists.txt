@@ -1,9 +1,8 @@
 # sphbim::report — what each discretization costs, and the paper's figures, from a sweep's
 # results: cost model, Pareto fronts, cheapest point for a target error, Table I matches,
-# observed orders, figure data; the JSON report, the static HTML file and the `report`
-# subcommand. sphbim::report_routes adds GET /, the page's files and GET /v1/sweeps/{id}/report
-# to the service. Includes read "report/report.hpp".
-pkg_check_modules(SPHBIM_REPORT_SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+# observed orders, figure data; the JSON report and the static HTML file. No HTTP, no command
+# line: the `report` subcommand is the CLI's (its report_command.cpp), the page's routes
+# and GET /v1/sweeps/{id}/report the service's. Includes read "report/report.hpp".
 
 # --- the page's files: web/ plus Plotly.js from npm, staged in the build tree ------------
 # `npm ci` installs the version pinned by web/package-lock.json; the minified Plotly is never
@@ -50,30 +49,20 @@ add_custom_target(sphbim_web ALL DEPENDS ${staged_files})
 
 # --- the report library ---------------------------------------------------------------
 add_library(sphbim_report
-  sweep_rows.cpp
-  sweep_source.cpp
-  cost_model.cpp
-  pareto.cpp
-  convergence.cpp
-  report.cpp
-  web_assets.cpp
-  html.cpp
-  summary.cpp
-  report_command.cpp)
+  src/sweep_rows.cpp
+  src/sweep_source.cpp
+  src/cost_model.cpp
+  src/pareto.cpp
+  src/convergence.cpp
+  src/report.cpp
+  src/web_assets.cpp
+  src/html.cpp
+  src/summary.cpp)
 add_library(sphbim::report ALIAS sphbim_report)
-target_include_directories(sphbim_report PUBLIC ${PROJECT_SOURCE_DIR}/server)
+target_include_directories(sphbim_report PUBLIC include)
 target_link_libraries(sphbim_report
-  PUBLIC sphbim::engine sphbim::io nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE PkgConfig::SPHBIM_REPORT_SQLITE sphbim::warnings)
+  PUBLIC sphbim::io sphbim::engine nlohmann_json::nlohmann_json
+  # .db files are read through the store; the cost model's least squares use Eigen.
+  PRIVATE sphbim::store Eigen3::Eigen sphbim::warnings)
 target_compile_definitions(sphbim_report PRIVATE SPHBIM_DEFAULT_WEB_ROOT="${SPHBIM_WEB_ROOT}")
 add_dependencies(sphbim_report sphbim_web)
-
-# --- the page's routes on the service (GET / and /web/*) ----------------------------------
-if(SPHBIM_BUILD_SERVICE)
-  pkg_check_modules(SPHBIM_REPORT_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-  add_library(sphbim_report_routes report_routes.cpp)
-  add_library(sphbim::report_routes ALIAS sphbim_report_routes)
-  target_link_libraries(sphbim_report_routes
-    PUBLIC sphbim::report PkgConfig::SPHBIM_REPORT_HTTPLIB Eigen3::Eigen
-    PRIVATE sphbim::warnings)
-endif()
