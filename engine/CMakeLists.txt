@@ -34,6 +34,7 @@ add_library(sphbim_engine
   src/polygon_wall.cpp
   src/evaluator.cpp
   src/table1.cpp
+  src/convergence.cpp
   # the pipeline's parts
   src/pipeline/statistics.cpp
   src/geometry/lattice.cpp

@@ -7,6 +7,7 @@ add_library(sphbim_verification
   src/exact_sum.cpp
   src/orders.cpp
   src/references_1d.cpp
+  src/results.cpp
   src/scenes.cpp
   src/stability.cpp)
 add_library(sphbim::verification ALIAS sphbim_verification)

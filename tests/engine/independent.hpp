@@ -3,7 +3,7 @@
 // the engine: the verification target's Gauss-Legendre rule (Newton on P_k in long double) and
 // kernel formulas (typed from formulas.md), which the stability catalogue uses too, and here
 // their own integration regions and their own lattice and face sums. Only the field types
-// (plain header structs) are shared with the engine; test_field.cpp checks them.
+// (plain header structs) are shared with the engine; field_test.cpp checks them.
 
 #include <algorithm>
 #include <cmath>

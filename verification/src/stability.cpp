@@ -12,6 +12,7 @@
 #include "sphbim/verification/exact_sum.hpp"
 #include "sphbim/verification/orders.hpp"
 #include "sphbim/verification/references_1d.hpp"
+#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/scenes.hpp"
 #include "sphbim/wall.hpp"
 
@@ -59,16 +60,11 @@ SmoothCheck smoothed_check(const ProbeResult& p, Scalar expected, Scalar rel_tol
   return {std::abs(got - expected), rel_tol * std::abs(expected) + estimates};
 }
 
-/// The error's single value, NaN where it has none (not asked for, or undefined).
-Scalar value_of(const std::optional<ErrorValue>& e) {
-  return e && e->value ? *e->value : std::nan("");
-}
-
 /// |F + B - smoothed| / (|F| + |B|): integration by parts, the smoothed gradient
 /// exact_gradient - E_smooth being int W grad phi / gamma, integrated apart from F and B.
 Scalar by_parts_gap(const ProbeResult& p) {
   const Scalar F = p.fluid.exact.value(), B = p.boundary.exact.value();
-  const Scalar smoothed = p.exact_gradient - value_of(p.E_smooth);
+  const Scalar smoothed = p.exact_gradient - error_value(p.E_smooth);
   return std::abs(F + B - smoothed) / (std::abs(F) + std::abs(B));
 }
 
@@ -102,7 +98,7 @@ std::vector<ProbeResult> refined_at_wall(Scene s, const std::vector<Scalar>& rat
 std::vector<Scalar> errors_of(const std::vector<ProbeResult>& results,
                               std::optional<ErrorValue> ProbeResult::*error) {
   std::vector<Scalar> e;
-  for (const ProbeResult& p : results) e.push_back(value_of(p.*error));
+  for (const ProbeResult& p : results) e.push_back(error_value(p.*error));
   return e;
 }
 
@@ -126,11 +122,11 @@ StabilityOutcome exp_layer(Scalar lambda, Scalar d, int dimension) {
   const Scalar b_diff = rel(p.boundary.exact.value() * p.gamma, B);
   // E_smooth from its own reference, against the same 1D reference.
   const Scalar smooth = p.exact_gradient - T / p.gamma;
-  const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
+  const Scalar s_diff = rel(error_value(p.E_smooth), smooth);
   return {c.difference <= c.bound && b_diff <= 1e-12 && s_diff <= 1e-10,
           "(F+B)gamma rel diff " + sci(c.difference / std::abs(T), 1) + " (bound " +
               sci(c.bound / std::abs(T), 1) + "), B " + sci(b_diff, 1) + ", E_smooth " +
-              general(value_of(p.E_smooth), 6) + " rel diff " + sci(s_diff, 1)};
+              general(error_value(p.E_smooth), 6) + " rel diff " + sci(s_diff, 1)};
 }
 
 StabilityOutcome sine_x(Scalar kR, Scalar d) {
@@ -142,11 +138,11 @@ StabilityOutcome sine_x(Scalar kR, Scalar d) {
   const Scalar T = smoothed_gradient_1d(c2(2), dphi, d, uniform_breaks(1.0 / kR, d + 1.0));
   const SmoothCheck c = smoothed_check(p, T, 1e-10);
   const Scalar smooth = p.exact_gradient - T / p.gamma;
-  const Scalar s_diff = rel(value_of(p.E_smooth), smooth);
+  const Scalar s_diff = rel(error_value(p.E_smooth), smooth);
   return {c.difference <= c.bound && s_diff <= 1e-12,
           "(F+B)gamma = " + sci(T, 6) + ", rel diff " + sci(c.difference / std::abs(T), 1) +
               " (bound " + sci(c.bound / std::abs(T), 1) + "); E_smooth " +
-              general(value_of(p.E_smooth), 10) + " rel diff " + sci(s_diff, 1)};
+              general(error_value(p.E_smooth), 10) + " rel diff " + sci(s_diff, 1)};
 }
 
 StabilityOutcome cosine_y(Scalar kR) {
@@ -161,7 +157,7 @@ StabilityOutcome cosine_y(Scalar kR) {
   // d phi/dx = 0: the smoothed gradient is exactly 0, so F = -B.
   const Scalar f_diff = std::abs(p.fluid.exact.value() + p.boundary.exact.value());
   const Scalar f_bound = 1e-10 * std::abs(B) + p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value();
-  const Scalar smooth = std::abs(value_of(p.E_smooth));
+  const Scalar smooth = std::abs(error_value(p.E_smooth));
   return {b_diff <= b_bound && f_diff <= f_bound && smooth <= 1e-15,
           "B gamma = " + sci(B, 6) + ", rel diff " + sci(b_diff / std::abs(B), 1) + " (bound " +
               sci(b_bound / std::abs(B), 1) + "); |F + B| / |B| " +
@@ -267,7 +263,7 @@ StabilityOutcome one_particle_per_support(int dimension) {
   return {p.cost.particles == 1 && diff <= 1e-14,
           std::to_string(p.cost.particles) + " particle, fluid sum " +
               general(p.fluid.discrete.value(), 15) + ", rel diff " + sci(diff, 1) + ", E_dx " +
-              general(value_of(p.E_dx), 4)};
+              general(error_value(p.E_dx), 4)};
 }
 
 StabilityOutcome fine_lattice_order() {
@@ -288,7 +284,7 @@ StabilityOutcome order_in_band(Scene s, const std::vector<Scalar>& ratios,
                                void (*refine)(Scene&, Scalar), std::optional<ErrorValue> ProbeResult::*error,
                                Scalar low, Scalar high) {
   const auto e = errors_of(refined_at_wall(std::move(s), ratios, refine), error);
-  const Orders o = observed_orders(ratios, e);
+  const ObservedOrders o = observed_orders(ratios, e);
   bool ok = low <= o.fitted && o.fitted <= high;  // false for a NaN
   for (const Scalar local : o.local) ok = ok && low <= local && local <= high;
   return {ok, "errors " + list(e, 3) + ": order " + to_string(o)};
@@ -301,7 +297,7 @@ StabilityOutcome long_faces(int dimension, Scalar offset, Scalar expected_E_dl,
   s.faces.offset = offset;
   s.outputs = OutputSet{true, false, true, false, false};
   const ProbeResult p = probe_at(s, 0.0);
-  const Scalar E = value_of(p.E_dl);
+  const Scalar E = error_value(p.E_dl);
   return {p.cost.faces == expected_faces && rel(E, expected_E_dl) <= 1e-13,
           std::to_string(p.cost.faces) + " face point(s) in the support, E_dl " + general(E, 15)};
 }
@@ -311,7 +307,7 @@ StabilityOutcome fine_faces() {
   s.faces.R_over_dl = 1e5;
   s.outputs = OutputSet{false, false, true, false, false};
   const ProbeResult p = probe_at(s, 0.0);
-  const Scalar E = value_of(p.E_dl);
+  const Scalar E = error_value(p.E_dl);
   return {std::isfinite(E) && E <= 1e-12, "E_dl " + sci(E, 2) + " with " +
                                               std::to_string(p.cost.faces) +
                                               " faces (1/2 (dl/R)^4 = 5e-21 is below round-off)"};
@@ -370,7 +366,7 @@ StabilityOutcome edge_of_support(int dimension) {
   const Scalar L = std::sqrt((R - d) * (R + d));
   const Scalar asymptote =
       dimension == 2 ? dl / (L * 256.0 / 315.0) - 1.0 : dl * dl / (kPi * L * L / 5.0) - 1.0;
-  const Scalar E = value_of(p.E_dl);
+  const Scalar E = error_value(p.E_dl);
   const Scalar fluid = rel(p.fluid.exact.value(), q.fluid.exact.value());
   const Scalar gamma_gap = std::max(std::abs(1.0 - p.gamma), std::abs(1.0 - q.gamma));
   return {rel(E, asymptote) <= 1e-6 && p.boundary.exact.value() < 0.0 && fluid <= 1e-12 && !q.E_dl->value &&
@@ -411,10 +407,10 @@ StabilityOutcome scaled(int dimension, Scalar R, Scalar abs_floor = 1e-14) {
   };
   for (const Scalar d : {0.0, 0.5}) {
     const ProbeResult a = probe_at(base, d), b = probe_at(s, d);
-    relative = std::max({relative, excess(value_of(b.E_dx), value_of(a.E_dx)),
-                         excess(value_of(b.E_dl), value_of(a.E_dl))});
-    discr = std::max(discr, rel(value_of(b.E_discr) * R, value_of(a.E_discr)));  // a gradient
-    smooth = std::max(smooth, std::abs(value_of(b.E_smooth)) * R);  // relative to |grad phi|
+    relative = std::max({relative, excess(error_value(b.E_dx), error_value(a.E_dx)),
+                         excess(error_value(b.E_dl), error_value(a.E_dl))});
+    discr = std::max(discr, rel(error_value(b.E_discr) * R, error_value(a.E_discr)));  // a gradient
+    smooth = std::max(smooth, std::abs(error_value(b.E_smooth)) * R);  // relative to |grad phi|
   }
   return {relative <= 1.0 && discr <= 1e-9 && smooth <= 1e-13,
           "E_dx, E_dl differ from R = 1 by " + fixed(relative, 2) +
@@ -614,7 +610,7 @@ StabilityOutcome corner_long_faces() {
   Scene s = wall_scene(quadrant(), {Vec2(0.25, 0.25)});
   s.faces.R_over_dl = 0.1;  // each arm (kArm R) is one face, its centre kArm R / 2 from the corner
   const ProbeResult p = evaluate(s).probes.at(0);
-  const Scalar E = value_of(p.E_dl);
+  const Scalar E = error_value(p.E_dl);
   return {p.cost.faces == 0 && E == 1.0,
           std::to_string(p.cost.faces) + " face points in the support, E_dl " + general(E, 15)};
 }

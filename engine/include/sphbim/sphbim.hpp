@@ -1,5 +1,6 @@
 #pragma once
 // The engine's public interface in one include.
+#include "sphbim/convergence.hpp"
 #include "sphbim/evaluator.hpp"
 #include "sphbim/field.hpp"
 #include "sphbim/polygon_wall.hpp"

@@ -1,58 +1,42 @@
 #include "report/convergence.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "sphbim/convergence.hpp"
 #include "sphbim/table1.hpp"
 #include "sphbim/types.hpp"
 
 namespace sphbim::report {
-namespace {
-
-/// Slope and intercept of the least-squares line through (u, v).
-std::pair<double, double> line_fit(const std::vector<double>& u, const std::vector<double>& v) {
-  const double n = static_cast<double>(u.size());
-  double su = 0, sv = 0;
-  for (std::size_t i = 0; i < u.size(); ++i) su += u[i], sv += v[i];
-  const double mu = su / n, mv = sv / n;
-  double suu = 0, suv = 0;  // centred sums: no cancellation for large logs
-  for (std::size_t i = 0; i < u.size(); ++i) {
-    suu += (u[i] - mu) * (u[i] - mu);
-    suv += (u[i] - mu) * (v[i] - mv);
-  }
-  const double slope = suv / suu;
-  return {slope, mv - slope * mu};
-}
-
-}  // namespace
 
 double OrderFit::predict(double x) const {
   return std::pow(10.0, log10_C - order * std::log10(x));
 }
 
 OrderFit fit_order(const std::vector<double>& x, const std::vector<double>& E, double min_x) {
-  std::vector<double> u, v;
+  std::vector<double> xs, es;
   const auto collect = [&](double from) {
-    u.clear();
-    v.clear();
+    xs.clear();
+    es.clear();
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (x[i] >= from && E[i] > 0 && std::isfinite(E[i]) && x[i] > 0) {
-        u.push_back(std::log10(x[i]));
-        v.push_back(std::log10(E[i]));
+        xs.push_back(x[i]);
+        es.push_back(E[i]);
       }
     }
   };
   collect(min_x);
-  if (u.size() < 3) collect(0.0);
+  if (xs.size() < 3) collect(0.0);
   OrderFit fit;
-  fit.used = u.size();
-  if (u.size() < 2) return fit;
-  const auto [slope, intercept] = line_fit(u, v);
-  if (!std::isfinite(slope)) return fit;  // every x equal
+  fit.used = xs.size();
+  if (xs.size() < 2) return fit;
+  const ObservedOrders orders = observed_orders(xs, es);
+  if (!std::isfinite(orders.fitted)) return fit;  // every x equal
   fit.ok = true;
-  fit.order = -slope;
-  fit.log10_C = intercept;
-  fit.min_x = std::pow(10.0, *std::min_element(u.begin(), u.end()));
-  fit.max_x = std::pow(10.0, *std::max_element(u.begin(), u.end()));
+  fit.order = orders.fitted;
+  fit.log10_C = orders.log_C / std::log(10.0);
+  fit.min_x = *std::min_element(xs.begin(), xs.end());
+  fit.max_x = *std::max_element(xs.begin(), xs.end());
   return fit;
 }
 

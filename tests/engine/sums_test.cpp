@@ -12,10 +12,13 @@
 #include "evaluate_or_report.hpp"
 #include "independent.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/results.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
+
+using verification::error_value;
 
 struct SumCase {
   std::string name;
@@ -201,9 +204,8 @@ TEST(FaceQuadrature, MorePointsPerFaceReduceTheBoundaryError) {
     scene.faces.points_per_face = points;
     scene.probes = NormalProbes{{0.2}};
     const ProbeResult p = evaluate(scene).probes.at(0);
-    ASSERT_TRUE(p.E_dl && p.E_dl->value);
-    EXPECT_LT(*p.E_dl->value, previous) << "points = " << points;
-    previous = *p.E_dl->value;
+    EXPECT_LT(error_value(p.E_dl), previous) << "points = " << points;
+    previous = error_value(p.E_dl);
   }
 }
 

@@ -15,6 +15,7 @@
 #include "numerics/quadrature.hpp"
 #include "numerics/sums.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/exact_sum.hpp"
 #include "sphbim/verification/references_1d.hpp"
 #include "sphbim/verification/scenes.hpp"
@@ -22,6 +23,8 @@
 
 namespace sphbim::test {
 namespace {
+
+using verification::error_value;
 
 using verification::ExactSum;
 using verification::graded_breaks;
@@ -55,8 +58,7 @@ TEST_P(ExponentialLayer, ReferencesMatchA1DClosedFormWithinTheirEstimates) {
   // phi = 1 on the wall: the boundary term is -S(d), the kernel's integral along the wall.
   EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, -plane_integral(kC2, d), (Tolerance{0, 1e-12}));
   // E_smooth from its own reference.
-  ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
-  EXPECT_WITHIN(*p.E_smooth->value, p.exact_gradient - T / p.gamma, (Tolerance{1e-13, 1e-10}));
+  EXPECT_WITHIN(error_value(p.E_smooth), p.exact_gradient - T / p.gamma, (Tolerance{1e-13, 1e-10}));
 }
 
 INSTANTIATE_TEST_SUITE_P(LambdaDownTo1e3, ExponentialLayer,
@@ -82,8 +84,7 @@ TEST_P(Oscillation, SineAcrossTheWallMatchesA1DClosedForm) {
   // are O(1): the promise is 1e-10 of T or the reported estimate, which covers the true error.
   EXPECT_LE(std::abs(got - T), std::max(1e-10 * std::abs(T), estimate)) << "T = " << T;
   EXPECT_LE(std::abs(got - T), estimate + 1e-14);
-  ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
-  EXPECT_WITHIN(*p.E_smooth->value, p.exact_gradient - T / p.gamma, (Tolerance{1e-12, 1e-12}));
+  EXPECT_WITHIN(error_value(p.E_smooth), p.exact_gradient - T / p.gamma, (Tolerance{1e-12, 1e-12}));
 }
 
 TEST_P(Oscillation, CosineAlongTheWallHasFEqualMinusBAndB1DClosedForm) {
@@ -96,8 +97,7 @@ TEST_P(Oscillation, CosineAlongTheWallHasFEqualMinusBAndB1DClosedForm) {
   EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, B, (Tolerance{1e-15, 1e-10}));
   EXPECT_LE(std::abs(p.fluid.exact.value() + p.boundary.exact.value()),
             p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value());
-  ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
-  EXPECT_EQ(*p.E_smooth->value, 0.0) << "d phi/dx = 0: the smoothed gradient is exactly zero";
+  EXPECT_EQ(error_value(p.E_smooth), 0.0) << "d phi/dx = 0: the smoothed gradient is exactly zero";
 }
 
 INSTANTIATE_TEST_SUITE_P(KRUpTo100, Oscillation,
@@ -189,8 +189,7 @@ TEST(RoundOff, BoundaryReferenceStaysRelativeAsItsValueVanishesAtTheEdgeOfTheSup
       EXPECT_WITHIN(p.boundary.exact.value() * p.gamma, expected, (Tolerance{0, 1e-11}));
       EXPECT_LE(p.boundary.exact_error_estimate.value(),
                 1e-12 * std::abs(p.boundary.exact.value()));
-      ASSERT_TRUE(p.E_dl && p.E_dl->value);
-      EXPECT_TRUE(std::isfinite(*p.E_dl->value));
+      EXPECT_TRUE(std::isfinite(error_value(p.E_dl)));
     }
   }
 }

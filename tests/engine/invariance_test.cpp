@@ -10,10 +10,13 @@
 #include <vector>
 
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/results.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
+
+using verification::error_value;
 
 /// A field that is the same function of x/s as `field` is of x: every wave vector and linear
 /// coefficient divided by s, the Hessian by s^2.
@@ -34,16 +37,6 @@ Field rescaled(const Field& field, double s) {
       field);
 }
 
-/// The value of an error for one realization, or its mean for several.
-double central(const ErrorValue& e) {
-  EXPECT_TRUE(e.value.has_value() || e.stats.has_value());
-  return e.value ? *e.value : (e.stats ? e.stats->mean : std::nan(""));
-}
-
-double central(const std::optional<ErrorValue>& e) {
-  EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
-  return e ? central(*e) : std::nan("");
-}
 
 Field quadratic_field() {
   QuadraticField q;
@@ -88,11 +81,11 @@ Tolerance gradient_tolerance(const ProbeResult& p) {
 /// q is p's scene with every length multiplied by `scale`: relative errors are unchanged, and
 /// absolute ones (gradients) scale as 1/scale.
 void expect_same_errors(const ProbeResult& p, const ProbeResult& q, double scale) {
-  EXPECT_WITHIN(central(q.E_dx), central(p.E_dx), tol::kInvariance);
-  EXPECT_WITHIN(central(q.E_dl), central(p.E_dl), tol::kInvariance);
+  EXPECT_WITHIN(error_value(q.E_dx), error_value(p.E_dx), tol::kInvariance);
+  EXPECT_WITHIN(error_value(q.E_dl), error_value(p.E_dl), tol::kInvariance);
   const Tolerance t = gradient_tolerance(p);
-  EXPECT_WITHIN(scale * central(q.E_discr), central(p.E_discr), t);
-  EXPECT_WITHIN(scale * central(q.E_smooth), central(p.E_smooth), t);
+  EXPECT_WITHIN(scale * error_value(q.E_discr), error_value(p.E_discr), t);
+  EXPECT_WITHIN(scale * error_value(q.E_smooth), error_value(p.E_smooth), t);
 }
 
 class InvarianceTest : public ::testing::TestWithParam<InvarianceCase> {};

@@ -155,7 +155,7 @@ TEST(VerificationOrders, RecoverAPowerLaw) {
   const std::vector<double> n = {8, 16, 32, 64};
   std::vector<double> e;
   for (const double r : n) e.push_back(-3.0 * std::pow(r, -2.5));  // the sign is the error's
-  const v::Orders o = v::observed_orders(n, e);
+  const ObservedOrders o = observed_orders(n, e);
   EXPECT_WITHIN(o.fitted, 2.5, tol::kRoundOff);
   ASSERT_EQ(o.local.size(), 3u);
   for (const double local : o.local) EXPECT_WITHIN(local, 2.5, tol::kRoundOff);

@@ -11,10 +11,14 @@
 #include "evaluate_or_report.hpp"
 #include "independent.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/orders.hpp"
+#include "sphbim/verification/results.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
+
+using verification::error_value;
 
 const std::vector<Scalar> kProbes = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
 const KernelType kKernels[] = {KernelType::wendland_c2, KernelType::wendland_c4,
@@ -59,8 +63,7 @@ TEST_P(AffineConsistencyTest, FluidPlusBoundaryIsTheGradientAtEveryProbe) {
         EXPECT_WITHIN(p.fluid.exact.value() + p.boundary.exact.value(), p.exact_gradient, t);
         // An affine field's smoothed gradient is the gradient times gamma in closed form: its
         // smoothing error is exactly zero.
-        ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
-        EXPECT_EQ(*p.E_smooth->value, 0.0);
+        EXPECT_EQ(error_value(p.E_smooth), 0.0);
       }
     }
   }
@@ -118,8 +121,7 @@ TEST_P(ReferenceTest, TermsMatchAnIndependentQuadrature) {
         EXPECT_WITHIN(p.boundary.exact.value(), ref.boundary, t);
         // The divergence theorem: the two terms add up to (1/gamma) int_Omega W grad phi.
         EXPECT_WITHIN(ref.fluid + ref.boundary, ref.total, t) << "(the test's own quadrature)";
-        ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
-        EXPECT_WITHIN(*p.E_smooth->value, ref.exact_gradient - ref.total, t);
+        EXPECT_WITHIN(error_value(p.E_smooth), ref.exact_gradient - ref.total, t);
         // The reported error estimates are tiny: 1e-12 of the size of the terms involved.
         EXPECT_LE(p.fluid.exact_error_estimate.value(), 1e-12 * scale);
         EXPECT_LE(p.boundary.exact_error_estimate.value(), 1e-12 * scale);
@@ -155,9 +157,8 @@ TEST(SmoothingError, IsNonZeroAndFiniteForNonAffineFields) {
     scene.quantity = Gradient{field};
     scene.probes = NormalProbes{{0.0, 0.5}};
     for (const ProbeResult& p : evaluate(scene).probes) {
-      ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
-      EXPECT_TRUE(std::isfinite(*p.E_smooth->value));
-      EXPECT_GT(std::abs(*p.E_smooth->value), 1e-6)
+      EXPECT_TRUE(std::isfinite(error_value(p.E_smooth)));
+      EXPECT_GT(std::abs(error_value(p.E_smooth)), 1e-6)
           << field_type_name(field) << ", d/R = " << p.d_over_R;
     }
   }
@@ -174,8 +175,7 @@ TEST(SmoothingError, QuadraticFieldHasTheFirstMomentError) {
     scene.probes = NormalProbes{{0.0, 0.1, 0.5, 0.9, 1.0}};
     for (const ProbeResult& p : evaluate(scene).probes) {
       const double expected = -H_xx * R * first_moment(p.d_over_R) / p.gamma;
-      ASSERT_TRUE(p.E_smooth && p.E_smooth->value);
-      EXPECT_WITHIN(*p.E_smooth->value, expected, (Tolerance{1e-13, 1e-11}))
+      EXPECT_WITHIN(error_value(p.E_smooth), expected, (Tolerance{1e-13, 1e-11}))
           << "R = " << R << ", d/R = " << p.d_over_R;
     }
   }
@@ -188,19 +188,14 @@ double smoothing_error(const Field& field, double R, double d_over_R) {
   scene.probes = NormalProbes{{d_over_R}};
   scene.outputs = OutputSet{false, false, false, false, true};
   const ProbeResult p = evaluate(scene).probes.at(0);
-  EXPECT_TRUE(p.E_smooth && p.E_smooth->value);
-  return p.E_smooth ? p.E_smooth->value.value_or(0.0) : 0.0;
+  return error_value(p.E_smooth);
 }
 
-/// The least-squares slope of log|e| against log R: the order of e = O(R^p).
+/// The order p of e = O(R^p): R halves as 1/R refines.
 double observed_order(const std::vector<double>& R, const std::vector<double>& e) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(R.size());
-  for (std::size_t i = 0; i < R.size(); ++i) {
-    const double x = std::log(R[i]), y = std::log(std::abs(e[i]));
-    sx += x, sy += y, sxx += x * x, sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  std::vector<double> refinements;
+  for (const double r : R) refinements.push_back(1.0 / r);
+  return observed_orders(refinements, e).fitted;
 }
 
 TEST(SmoothingError, DecreasesWithRAtFirstOrderAtTheWall) {

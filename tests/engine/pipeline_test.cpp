@@ -7,10 +7,13 @@
 #include <cmath>
 
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/results.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
+
+using verification::error_value;
 
 Scene corner_scene() {
   Scene s;
@@ -131,8 +134,8 @@ TEST(Pipeline, ScalesFrom1eMinus150To1e150InUnitsOfR) {
     const SceneResult b = evaluate(s);
     for (std::size_t p = 0; p < a.probes.size(); ++p) {
       SCOPED_TRACE("R " + std::to_string(R) + ", probe " + std::to_string(p));
-      EXPECT_WITHIN(*b.probes[p].E_dx->value, *a.probes[p].E_dx->value, tol::kInvariance);
-      EXPECT_WITHIN(*b.probes[p].E_dl->value, *a.probes[p].E_dl->value, tol::kInvariance);
+      EXPECT_WITHIN(error_value(b.probes[p].E_dx), error_value(a.probes[p].E_dx), tol::kInvariance);
+      EXPECT_WITHIN(error_value(b.probes[p].E_dl), error_value(a.probes[p].E_dl), tol::kInvariance);
       EXPECT_WITHIN(*b.probes[p].fluid.exact * R, *a.probes[p].fluid.exact, tol::kInvariance);
     }
   }

@@ -11,10 +11,13 @@
 
 #include "independent.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/results.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
+
+using verification::error_value;
 
 Scene disordered_scene(double sigma, std::uint64_t seed, int realizations) {
   Scene scene;
@@ -104,10 +107,8 @@ TEST(Disorder, ZeroSigmaEvaluatesOneRealization) {
   const ProbeResult many = evaluate(disordered_scene(0.0, 3, 50)).probes.at(0);
   const ProbeResult one = evaluate(disordered_scene(0.0, 3, 1)).probes.at(0);
   EXPECT_EQ(many.cost.realizations, 1);
-  ASSERT_TRUE(many.E_discr && many.E_discr->value);
   EXPECT_FALSE(many.E_discr->stats.has_value());
-  ASSERT_TRUE(one.E_discr && one.E_discr->value);
-  EXPECT_WITHIN(*many.E_discr->value, *one.E_discr->value, tol::kRoundOff);
+  EXPECT_WITHIN(error_value(many.E_discr), error_value(one.E_discr), tol::kRoundOff);
   EXPECT_WITHIN(many.fluid.discrete.value(), one.fluid.discrete.value(), tol::kRoundOff);
 }
 

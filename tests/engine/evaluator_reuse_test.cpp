@@ -10,10 +10,13 @@
 
 #include "independent.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/results.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
+
+using verification::error_value;
 
 OutputSet only(bool E_dx, bool E_dl, bool E_discr, bool E_smooth) {
   return OutputSet{false, E_dx, E_dl, E_discr, E_smooth};
@@ -109,12 +112,11 @@ TEST(EvaluatorReuse, SweepComputesNdxPlusNdlTermsPerProbe) {
         EXPECT_WITHIN(a.boundary.discrete.value(), b.boundary.discrete.value(), tol::kRoundOff);
         EXPECT_WITHIN(a.fluid.exact.value(), b.fluid.exact.value(), tol::kRoundOff);
         EXPECT_WITHIN(a.boundary.exact.value(), b.boundary.exact.value(), tol::kRoundOff);
-        ASSERT_TRUE(a.E_discr && b.E_discr && a.E_discr->value && b.E_discr->value);
-        EXPECT_WITHIN(*a.E_discr->value, *b.E_discr->value, tol::kRoundOff);
+        EXPECT_WITHIN(error_value(a.E_discr), error_value(b.E_discr), tol::kRoundOff);
         ASSERT_TRUE(a.E_dx && b.E_dx && a.E_dl && b.E_dl);
         ASSERT_TRUE(a.E_dx->value && b.E_dx->value && a.E_dl->value && b.E_dl->value);
-        EXPECT_WITHIN(*a.E_dx->value, *b.E_dx->value, tol::kRoundOff);
-        EXPECT_WITHIN(*a.E_dl->value, *b.E_dl->value, tol::kRoundOff);
+        EXPECT_WITHIN(error_value(a.E_dx), error_value(b.E_dx), tol::kRoundOff);
+        EXPECT_WITHIN(error_value(a.E_dl), error_value(b.E_dl), tol::kRoundOff);
         EXPECT_EQ(a.cost.particles, b.cost.particles);
         EXPECT_EQ(a.cost.faces, b.cost.faces);
         // The first scene of a lattice computes its fluid term, later ones reuse it.

@@ -13,6 +13,7 @@
 #include "independent.hpp"
 #include "numerics/disorder.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/orders.hpp"
 #include "sphbim/verification/scenes.hpp"
 #include "tolerance.hpp"
@@ -20,8 +21,10 @@
 namespace sphbim::test {
 namespace {
 
-using verification::observed_orders;
-using verification::Orders;
+using verification::to_string;
+
+using verification::error_value;
+
 
 constexpr double kPiTest = 3.141592653589793238462643383279502884;
 
@@ -33,21 +36,12 @@ Scene scene_3d(double R_over_dx = 4, double R_over_dl = 4) {
   return s;
 }
 
-double single(const ErrorValue& e) {
-  EXPECT_TRUE(e.value.has_value()) << "expected one realization's value";
-  return e.value.value_or(std::nan(""));
-}
-
-double single(const std::optional<ErrorValue>& e) {
-  EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
-  return e ? single(*e) : std::nan("");
-}
 
 // --- gamma ------------------------------------------------------------------------------------
 
 /// 1 - gamma in 3D as the kernel's integral over the slabs beyond the wall: int_delta^1 A(t) dt,
 /// A(t) = 2 pi alpha int_0^sqrt(1 - t^2) w(sqrt(t^2 + rho^2)) rho drho, nested Gauss-Legendre on
-/// w itself (test_wall.cpp's reference integrates tail moments in the gap instead).
+/// w itself (wall_test.cpp's reference integrates tail moments in the gap instead).
 double slab_tail_3d(const RefKernel& k, double delta) {
   const auto plane = [&](double t) {
     const double L = std::sqrt((1 - t) * (1 + t));
@@ -171,7 +165,7 @@ TEST(Plane3dReferences, FluidPlusBoundaryIsTheGradientForAffineFields) {
         EXPECT_WITHIN(p.fluid.exact.value() + p.boundary.exact.value(), 0.8, tol::kReference)
             << to_string(type) << " " << to_string(op) << ", d/R " << p.d_over_R;
         // An affine field is smoothed exactly: no round-off in its E_smooth.
-        EXPECT_EQ(single(p.E_smooth), 0.0);
+        EXPECT_EQ(error_value(p.E_smooth), 0.0);
       }
     }
   }
@@ -185,7 +179,7 @@ TEST(Plane3dReferences, FluidPlusBoundaryIsTheSmoothedGradientAwayFromTheWall) {
     s.probes = NormalProbes{{0.0, 0.35, 0.8}};
     s.outputs = OutputSet{true, false, false, false, true};
     for (const ProbeResult& p : evaluate(s).probes) {
-      const double smoothed = p.exact_gradient - single(p.E_smooth);
+      const double smoothed = p.exact_gradient - error_value(p.E_smooth);
       const double scale = std::abs(p.fluid.exact.value()) + std::abs(p.boundary.exact.value());
       EXPECT_WITHIN(p.fluid.exact.value() + p.boundary.exact.value(), smoothed,
                     (Tolerance{1e-12 * scale, 0}))
@@ -276,9 +270,9 @@ TEST(Plane3dConvergence, ParticleErrorIsSecondOrderAtTheWall) {
   for (const double r : n) {
     Scene s = scene_3d(r);
     s.outputs = OutputSet{false, true, false, false, false};
-    e.push_back(single(evaluate(s).probes.at(0).E_dx));
+    e.push_back(error_value(evaluate(s).probes.at(0).E_dx));
   }
-  const Orders o = observed_orders(n, e);
+  const ObservedOrders o = observed_orders(n, e);
   RecordProperty("E_dx_orders", to_string(o));
   EXPECT_NEAR(o.fitted, 2.0, kOrderTolerance) << to_string(o);
   for (const double local : o.local) EXPECT_NEAR(local, 2.0, kOrderTolerance) << to_string(o);
@@ -295,9 +289,9 @@ TEST(Plane3dConvergence, FaceErrorIsFifthOrderAtTheWall) {
   for (const double r : n) {
     Scene s = scene_3d(4, r);
     s.outputs = OutputSet{false, false, true, false, false};
-    e.push_back(single(evaluate(s).probes.at(0).E_dl));
+    e.push_back(error_value(evaluate(s).probes.at(0).E_dl));
   }
-  const Orders o = observed_orders(n, e);
+  const ObservedOrders o = observed_orders(n, e);
   RecordProperty("E_dl_orders", to_string(o));
   EXPECT_NEAR(o.fitted, kFaceOrder3d, kOrderTolerance) << to_string(o);
   for (const double local : o.local)

@@ -18,15 +18,18 @@
 #include "geometry/polygon_geometry.hpp"
 #include "numerics/disorder.hpp"
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/orders.hpp"
 #include "sphbim/verification/scenes.hpp"
 
 namespace sphbim::test {
 namespace {
 
+using verification::to_string;
+
+using verification::error_value;
+
 using verification::cylinder;
-using verification::observed_orders;
-using verification::Orders;
 using verification::point_probes;
 using verification::polygon_scene;
 using verification::quadrant;
@@ -34,16 +37,6 @@ using verification::step;
 using verification::wedge;
 
 constexpr double kPiTest = 3.141592653589793238462643383279502884;
-
-double value_of(const ErrorValue& e) {
-  EXPECT_TRUE(e.value.has_value());
-  return e.value.value_or(std::nan(""));
-}
-
-double value_of(const std::optional<ErrorValue>& e) {
-  EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
-  return e ? value_of(*e) : std::nan("");
-}
 
 Gradient& gradient(Scene& s) {
   return std::get<Gradient>(s.quantity);
@@ -113,7 +106,7 @@ TEST(GeneralWall, ThePlaneThroughTheGeneralPathEqualsThePlanarPath) {
       EXPECT_LE(std::abs(*b.boundary.discrete - *a.boundary.discrete), 1e-13 * scale) << what;
       EXPECT_LE(std::abs(*b.fluid.exact - *a.fluid.exact), 1e-10 * scale) << what;
       EXPECT_LE(std::abs(*b.boundary.exact - *a.boundary.exact), 1e-10 * scale) << what;
-      EXPECT_LE(std::abs(value_of(b.E_smooth) - value_of(a.E_smooth)), 1e-10 * scale) << what;
+      EXPECT_LE(std::abs(error_value(b.E_smooth) - error_value(a.E_smooth)), 1e-10 * scale) << what;
       for (const ProbeResult* p : {&a, &b}) {
         ASSERT_TRUE(p->vectors.has_value() && p->vectors->fluid.discrete.has_value());
         EXPECT_EQ(p->vectors->fluid.discrete->x(), *p->fluid.discrete) << what;
@@ -205,7 +198,7 @@ TEST(GeneralWall, FluidPlusBoundaryEqualsTheSmoothedGradientAtCorners) {
       for (const Vec3& direction : {Vec3(1, 0, 0), Vec3(0, 1, 0)}) {
         gradient(s).direction = direction;
         for (const ProbeResult& p : evaluate(s).probes) {
-          const double smoothed = p.exact_gradient - value_of(p.E_smooth);
+          const double smoothed = p.exact_gradient - error_value(p.E_smooth);
           const double F = p.fluid.exact.value(), B = p.boundary.exact.value();
           const double scale = std::abs(F) + std::abs(B);
           EXPECT_LE(std::abs(F + B - smoothed), 1e-10 * scale)
@@ -234,7 +227,7 @@ TEST(GeneralWall, AConstantFieldCancelsAndAnAffineFieldIsSmoothedExactlyAtCorner
       for (const ProbeResult& p : evaluate(c.scene).probes) {
         // The smoothed gradient of an affine field is grad phi gamma in closed form, so E_smooth
         // is exactly zero; the terms' sum is grad phi only if gamma is int W over the fluid.
-        EXPECT_EQ(value_of(p.E_smooth), 0.0) << c.name;
+        EXPECT_EQ(error_value(p.E_smooth), 0.0) << c.name;
         EXPECT_LE(std::abs(p.fluid.exact.value() + p.boundary.exact.value() - p.exact_gradient),
                   1e-11)
             << c.name;  // |grad phi| ~ 1.5
@@ -344,7 +337,7 @@ TEST(GeneralWall, TermsAreContinuousIntoTheTipOfAWedgeAndOntoTheWall) {
     const double scale = std::abs(F0) + std::abs(B0);
     EXPECT_LE(std::abs(p[1].fluid.exact.value() - F0), 1e-10 * scale) << near.transpose();
     EXPECT_LE(std::abs(p[1].boundary.exact.value() - B0), 1e-10 * scale);
-    EXPECT_LE(std::abs(value_of(p[1].E_smooth) - value_of(p[0].E_smooth)), 1e-10 * scale);
+    EXPECT_LE(std::abs(error_value(p[1].E_smooth) - error_value(p[0].E_smooth)), 1e-10 * scale);
     EXPECT_NEAR(p[1].gamma, p[0].gamma, 1e-12);
   }
 }
@@ -357,7 +350,7 @@ TEST(GeneralWall, StiffFieldsAtACornerKeepTheIntegrationByPartsIdentity) {
     Scene s = polygon_scene(quadrant(), {Vec2(0.25, 0.25)});
     gradient(s).field = field;
     const ProbeResult p = evaluate(s).probes.at(0);
-    const double smoothed = p.exact_gradient - value_of(p.E_smooth);
+    const double smoothed = p.exact_gradient - error_value(p.E_smooth);
     const double F = p.fluid.exact.value(), B = p.boundary.exact.value();
     const double scale = std::abs(F) + std::abs(B);
     EXPECT_LE(std::abs(F + B - smoothed), 1e-10 * scale) << field_type_name(field);
@@ -379,9 +372,9 @@ TEST(GeneralWall, ErrorsAreScaleInvariantFrom1eMinus8To1e8) {
       const ProbeResult p = evaluate(s).probes.at(0);
       EXPECT_NEAR(p.gamma, unit.gamma, 1e-13) << c.name << " L " << L;
       EXPECT_EQ(p.cost.particles, unit.cost.particles) << c.name << " L " << L;
-      EXPECT_NEAR(value_of(p.E_dx), value_of(unit.E_dx), 1e-9) << c.name << " L " << L;
-      EXPECT_NEAR(value_of(p.E_dl), value_of(unit.E_dl), 1e-9) << c.name << " L " << L;
-      EXPECT_NEAR(value_of(p.E_discr) * L, value_of(unit.E_discr), 1e-9) << c.name;
+      EXPECT_NEAR(error_value(p.E_dx), error_value(unit.E_dx), 1e-9) << c.name << " L " << L;
+      EXPECT_NEAR(error_value(p.E_dl), error_value(unit.E_dl), 1e-9) << c.name << " L " << L;
+      EXPECT_NEAR(error_value(p.E_discr) * L, error_value(unit.E_discr), 1e-9) << c.name;
     }
   }
 }
@@ -395,7 +388,7 @@ TEST(GeneralWall, OtherKernelsGetGammaByQuadratureAndStillCancelAConstant) {
         EXPECT_GT(p.gamma, 0.0);
         // An affine field's smoothed gradient is grad phi gamma in closed form (E_smooth = 0):
         // gamma and int W agree when the terms add up to grad phi.
-        EXPECT_EQ(value_of(p.E_smooth), 0.0) << c.name;
+        EXPECT_EQ(error_value(p.E_smooth), 0.0) << c.name;
         EXPECT_LE(std::abs(p.fluid.exact.value() + p.boundary.exact.value() - p.exact_gradient),
                   1e-11)
             << c.name;
@@ -529,7 +522,7 @@ TEST(GeneralWall, TheDivergenceIsTheSumOfTheComponentsGradients) {
       EXPECT_NEAR(dF.discrete.value(), aF.discrete.value() + bF.discrete.value(), 1e-14);
       EXPECT_NEAR(dB.exact.value(), aB.exact.value() + bB.exact.value(), 1e-14);
       EXPECT_NEAR(dB.discrete.value(), aB.discrete.value() + bB.discrete.value(), 1e-14);
-      EXPECT_NEAR(value_of(d[p].E_smooth), value_of(a[p].E_smooth) + value_of(b[p].E_smooth),
+      EXPECT_NEAR(error_value(d[p].E_smooth), error_value(a[p].E_smooth) + error_value(b[p].E_smooth),
                   1e-13);
     }
   }
@@ -555,21 +548,21 @@ TEST(GeneralWall, TheDivergenceOfARigidShiftOnThePlaneIsTheGradientOfItsNormalCo
       EXPECT_NEAR(b[p].fluid.discrete.value(), a[p].fluid.discrete.value(), 1e-13);
       EXPECT_NEAR(b[p].boundary.discrete.value(), a[p].boundary.discrete.value(), 1e-13);
       EXPECT_NEAR(b[p].fluid.exact.value(), a[p].fluid.exact.value(), 1e-10);
-      EXPECT_NEAR(value_of(b[p].E_dx), value_of(a[p].E_dx), 1e-9);
+      EXPECT_NEAR(error_value(b[p].E_dx), error_value(a[p].E_dx), 1e-9);
     }
   }
 }
 
 // ---- convergence at corners ------------------------------------------------------------------
 
-Orders order_of(const Scene& base, const std::vector<double>& refinements, bool fluid) {
+ObservedOrders order_of(const Scene& base, const std::vector<double>& refinements, bool fluid) {
   std::vector<double> errors;
   for (const double r : refinements) {
     Scene s = base;
     s.particles.R_over_dx = r;
     s.faces.R_over_dl = r;
     const ProbeResult p = evaluate(s).probes.at(0);
-    errors.push_back(value_of(fluid ? p.E_dx : p.E_dl));
+    errors.push_back(error_value(fluid ? p.E_dx : p.E_dl));
   }
   return observed_orders(refinements, errors);
 }
@@ -582,7 +575,7 @@ TEST(GeneralWall, AtCornersTheFacesConvergeAtSecondOrderNotTheFourthOfThePlane) 
   for (const auto& wall : {quadrant(), step()}) {
     Scene s = polygon_scene(wall, {Vec2(0.25, wall == step() ? -0.25 : 0.25)});
     gradient(s).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
-    const Orders o = order_of(s, n, false);
+    const ObservedOrders o = order_of(s, n, false);
     std::printf("[ E_dl at a corner ] %s\n", to_string(o).c_str());
     EXPECT_GT(o.fitted, 1.9) << to_string(o);
     EXPECT_LT(o.fitted, 2.1) << to_string(o);
@@ -610,7 +603,7 @@ TEST(GeneralWall, AtCornersTheParticlesConvergeAtSecondOrderWithRowsBetweenTheWa
     Scene s = polygon_scene(c.wall, {c.probe});
     gradient(s).field = QuadraticField{1.0, Vec3Param(1, 0.5, 0), Mat3Param::Identity()};
     s.particles.offset = c.offset;
-    const Orders o = order_of(s, {8, 16, 32, 64}, true);
+    const ObservedOrders o = order_of(s, {8, 16, 32, 64}, true);
     std::printf("[ E_dx at a %s ] %s\n", c.name, to_string(o).c_str());
     EXPECT_GT(o.fitted, c.low) << c.name << ": " << to_string(o);
     EXPECT_LT(o.fitted, c.high) << c.name << ": " << to_string(o);

@@ -10,24 +10,16 @@
 #include <vector>
 
 #include "sphbim/sphbim.hpp"
+#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/orders.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
 
-using verification::observed_orders;
-using verification::Orders;
+using verification::error_value;
 
-double single(const ErrorValue& e) {
-  EXPECT_TRUE(e.value.has_value()) << "expected one realization's value";
-  return e.value.value_or(std::nan(""));
-}
 
-double single(const std::optional<ErrorValue>& e) {
-  EXPECT_TRUE(e.has_value()) << "expected an error the outputs asked for";
-  return e ? single(*e) : std::nan("");
-}
 
 ProbeResult wall_probe(double R_over_dx, double R_over_dl, double face_offset = 0) {
   Scene scene;
@@ -62,10 +54,10 @@ TEST_P(ErrorDefinitionTest, ErrorsFollowFromTheTerms) {
     const double Be = *p.boundary.exact, Bd = *p.boundary.discrete;
     const double scale = std::abs(Fe) + std::abs(Be) + std::abs(p.exact_gradient);
     const Tolerance t{8 * kEps * scale, 8 * kEps};
-    EXPECT_WITHIN(single(p.E_dx), std::abs((Fe - Fd) / Fe), tol::kRoundOff);
-    EXPECT_WITHIN(single(p.E_dl), std::abs((Be - Bd) / Be), tol::kRoundOff);
-    EXPECT_WITHIN(single(p.E_discr), (Fe + Be) - (Fd + Bd), t);
-    EXPECT_WITHIN(single(p.E_smooth), p.exact_gradient - (Fe + Be), t);
+    EXPECT_WITHIN(error_value(p.E_dx), std::abs((Fe - Fd) / Fe), tol::kRoundOff);
+    EXPECT_WITHIN(error_value(p.E_dl), std::abs((Be - Bd) / Be), tol::kRoundOff);
+    EXPECT_WITHIN(error_value(p.E_discr), (Fe + Be) - (Fd + Bd), t);
+    EXPECT_WITHIN(error_value(p.E_smooth), p.exact_gradient - (Fe + Be), t);
   }
 }
 
@@ -101,9 +93,9 @@ TEST(Convergence, ParticleErrorIsSecondOrderAtTheWall) {
     Scene scene;
     scene.particles.R_over_dx = r;
     scene.outputs = OutputSet{false, true, false, false, false};  // E_dx only
-    e.push_back(single(evaluate(scene).probes.at(0).E_dx));
+    e.push_back(error_value(evaluate(scene).probes.at(0).E_dx));
   }
-  const Orders o = observed_orders(n, e);
+  const ObservedOrders o = observed_orders(n, e);
   EXPECT_NEAR(o.fitted, 2.0, kOrderTolerance);
   for (const double local : o.local) EXPECT_NEAR(local, 2.0, kOrderTolerance);
 }
@@ -111,8 +103,8 @@ TEST(Convergence, ParticleErrorIsSecondOrderAtTheWall) {
 TEST(Convergence, FaceErrorIsFourthOrderAtTheWall) {
   const std::vector<double> n = {2, 4, 8, 16};
   std::vector<double> e;
-  for (const double r : n) e.push_back(single(wall_probe(4, r).E_dl));
-  const Orders o = observed_orders(n, e);
+  for (const double r : n) e.push_back(error_value(wall_probe(4, r).E_dl));
+  const ObservedOrders o = observed_orders(n, e);
   EXPECT_NEAR(o.fitted, 4.0, kOrderTolerance);
   for (const double local : o.local) EXPECT_NEAR(local, 4.0, kOrderTolerance);
 }
@@ -124,7 +116,7 @@ TEST(Convergence, FaceErrorIsHalfDlToTheFourthAtAFaceCentre) {
   for (int r = 2; r <= 10; ++r) {
     const double h = 1.0 / r;
     const double expected = 0.5 * std::pow(h, 4);
-    EXPECT_WITHIN(single(wall_probe(4, r).E_dl), expected,
+    EXPECT_WITHIN(error_value(wall_probe(4, r).E_dl), expected,
                   (Tolerance{kRelativeDifferenceFloor, 1e-12}))
         << "R/dl = " << r;
   }
@@ -140,7 +132,7 @@ TEST(Convergence, FaceErrorIsMinusSevenSixteenthsAtAFaceVertex) {
     EXPECT_WITHIN(signed_error, -7.0 / 16.0 * std::pow(h, 4),
                   (Tolerance{kRelativeDifferenceFloor, 1e-12}))
         << "R/dl = " << r;
-    EXPECT_WITHIN(single(p.E_dl), 7.0 / 16.0 * std::pow(h, 4),
+    EXPECT_WITHIN(error_value(p.E_dl), 7.0 / 16.0 * std::pow(h, 4),
                   (Tolerance{kRelativeDifferenceFloor, 1e-12}))
         << "R/dl = " << r;
   }
@@ -150,7 +142,7 @@ TEST(Convergence, DiscretisationErrorVanishesWhenBothAreRefined) {
   // Refining both together, E_discr -> 0 at least at the particles' second order.
   const std::vector<double> n = {4, 8, 16, 32};
   std::vector<double> e;
-  for (const double r : n) e.push_back(std::abs(single(wall_probe(r, r).E_discr)));
+  for (const double r : n) e.push_back(std::abs(error_value(wall_probe(r, r).E_discr)));
   for (const double local : observed_orders(n, e).local) EXPECT_GT(local, 2 - kOrderTolerance);
   EXPECT_LT(e.back(), 2.5e-3);
 }
