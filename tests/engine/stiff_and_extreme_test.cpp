@@ -1,4 +1,4 @@
-// Stiff fields, round-off of long sums, vanishing denominators and extreme ratios (issue 5):
+// Stiff fields, round-off of long sums, vanishing denominators and extreme ratios:
 // the continuous references against the tests' own 1D integrals of closed forms, their error
 // estimates against the true error, the compensated lattice sum against an exact sum, and a
 // grid of extreme scenes that must each give finite numbers or a named refusal, never a NaN.

@@ -589,7 +589,7 @@ StabilityOutcome vertex_of_polygon_of_diameter_R() {
   const PolygonWall wall = PolygonWall::closed(cylinder(0.5, 64), FluidSide::outside);
   const Vec2 x(0.5, 0);
   const Scalar closed = polygon_wall_factor(wall, WendlandC2(1.0, 2), x).gamma;
-  // The polar quadrature of the general path, independent of the closed form.
+  // The polar quadrature, independent of the closed form.
   const Scalar quadrature =
       polygon_wall_factor_by_quadrature(wall, make_kernel(KernelType::wendland_c2, 1.0, 2), x)
           .gamma;

@@ -42,8 +42,8 @@ struct Options {
   int http_threads = 8;
   double grace_seconds = 30;
   std::string web_root = sphbim::report::default_web_root().string();
-  // 0 (one run per sum) until tests/service no longer race the first claim after a restart
-  // (see the report's README section); sweeps meant for the report pass 2e-4.
+  // 0: one run per sum, so that the service's tests see the first claim after a restart in
+  // time (the report's README section); sweeps meant for the cost report pass 2e-4.
   double time_min_seconds = 0;
 };
 

@@ -140,7 +140,7 @@ END;
 )sql";
 
 // Migration 3: the counts of migration 2 are kept by the store (Store::CountChanges: one
-// UPDATE of the sweep's row per write transaction, in that transaction), no longer by
+// UPDATE of the sweep's row per write transaction, in that transaction) rather than by
 // triggers, which cost 7-10 us per changed point per statement. The counts themselves, and
 // the trigger that keeps a point in its sweep, stay.
 constexpr std::string_view kMigration3 = R"sql(

@@ -181,9 +181,9 @@ Store::Store(std::string path, StoreOptions options) : path_(std::move(path)), o
   // memcpy; it only ever holds one statement's pages.
   writer_->exec("PRAGMA temp_store = MEMORY");
   migrate(*writer_);
-  // Commits no longer checkpoint themselves (sqlite3_wal_hook replaces the autocheckpoint):
-  // a checkpoint of a 10^4-point submission copies megabytes, and the commit that crossed the
-  // threshold did it holding the writer lock, before its 202 or while both workers waited.
+  // Commits do not checkpoint themselves (sqlite3_wal_hook replaces the autocheckpoint): a
+  // checkpoint of a 10^4-point submission copies megabytes, and the commit that crossed the
+  // threshold would do it holding the writer lock, before its 202 or while both workers wait.
   checkpointer_ =
       std::make_unique<Connection>(path_, OpenMode::read_write_create, options_.busy_timeout_ms);
   sqlite3_wal_hook(writer_->handle(), &Store::on_wal_commit, this);

@@ -24,8 +24,8 @@ struct ReportOptions {
   /// The point of Fig. 2 (a sweep index); by default the one nearest the paper's Fig. 1,
   /// R/dx = 3 and R/dl = 1.5, that has several probes.
   std::optional<std::int64_t> fig2_point;
-  /// Observed orders are fitted over R/dx >= this and R/dl >= that (issue 2's ranges), or over
-  /// all values when fewer than 3 lie there.
+  /// Observed orders are fitted over R/dx >= this and R/dl >= that (where the errors are in
+  /// their asymptotic range), or over all values when fewer than 3 lie there.
   double order_min_R_over_dx = 8;
   double order_min_R_over_dl = 2;
 };

@@ -34,7 +34,7 @@ struct WorkerPoolOptions {
   std::chrono::milliseconds idle_poll{250};
   /// After start() a worker waits this long (or until notify()) before its first claim, so
   /// that the state recovery left behind can be read before the queue moves: the claims
-  /// commit in microseconds now (Durability::relaxed), and a restarted server would otherwise
+  /// commit in microseconds (Durability::relaxed), and a restarted server would otherwise
   /// show points running again before its first status request is answered.
   std::chrono::milliseconds start_delay{250};
   std::string name_prefix = "worker";
