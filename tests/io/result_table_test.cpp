@@ -58,11 +58,17 @@ TEST(FlattenResult, NumbersStatisticsAndNulls) {
 }
 
 TEST(ResultColumns, WithPositionAddsTheCoordinatesAfterDOverR) {
-  std::vector<std::string> expected = result_columns();
-  expected.insert(expected.begin() + 1, {"position_x", "position_y"});
-  EXPECT_EQ(result_columns_with_position(), expected);
-  const auto& plain = result_columns();
-  EXPECT_EQ(std::find(plain.begin(), plain.end(), "position_x"), plain.end());
+  // Every probe has a position, so every table has its coordinates, right after d_over_R.
+  const std::vector<std::string> expected = {
+      "d_over_R",         "position_x",      "position_y",        "gamma",        "fluid_exact",
+      "fluid_discrete",   "boundary_exact",  "boundary_discrete", "E_dx",         "E_dl",
+      "E_discr",          "E_smooth",        "E_dx_std",          "E_dx_rms",     "E_dx_min",
+      "E_dx_max",         "E_dx_stderr",     "E_dl_std",          "E_dl_rms",     "E_dl_min",
+      "E_dl_max",         "E_dl_stderr",     "E_discr_std",       "E_discr_rms",  "E_discr_min",
+      "E_discr_max",      "E_discr_stderr",  "E_smooth_std",      "E_smooth_rms", "E_smooth_min",
+      "E_smooth_max",     "E_smooth_stderr", "particles",         "faces",        "fluid_seconds",
+      "boundary_seconds", "realizations"};
+  EXPECT_EQ(result_columns(), expected);
 }
 
 TEST(FlattenResult, ProbesWithAPositionFillItsColumns) {
@@ -73,18 +79,34 @@ TEST(FlattenResult, ProbesWithAPositionFillItsColumns) {
   EXPECT_EQ(row["position_x"], 0.5);
   EXPECT_EQ(row["position_y"], -0.25);
   EXPECT_EQ(row["d_over_R"], 0.5);
-  for (const auto& column : result_columns_with_position()) {
-    EXPECT_TRUE(row.contains(column)) << column;
-  }
+  for (const auto& column : result_columns()) EXPECT_TRUE(row.contains(column)) << column;
   EXPECT_EQ(csv_row({"d_over_R", "position_x", "position_y"}, row), "0.5,0.5,-0.25\n");
 }
 
+TEST(FlattenResult, ThreeDimensionalProbesFillXAndY) {
+  // A 3D probe lies on the plane's normal line (z = 0): x and y are its position.
+  const Json result = Json::parse(R"({"probes": [
+    {"d_over_R": 0.5, "position": [0.25, 0, 0], "gamma": 1, "errors": {}, "cost": {},
+     "vectors": {"exact_gradient": [1, 0, 0]}}]})");
+  const Json row = flatten_result(Json::object(), result)[0];
+  EXPECT_EQ(row["position_x"], 0.25);
+  EXPECT_EQ(row["position_y"], 0);
+  EXPECT_EQ(row.size(), result_columns().size());
+}
+
 TEST(FlattenResult, ProbesWithoutAPositionKeepTheirRow) {
+  // A probe without a position (a result that left it out) keeps every column, the
+  // coordinates empty.
   for (const Json& row : flatten_result(Json::object(), kResult)) {
-    EXPECT_FALSE(row.contains("position_x"));
-    EXPECT_FALSE(row.contains("position_y"));
+    ASSERT_TRUE(row.contains("position_x"));
+    ASSERT_TRUE(row.contains("position_y"));
+    EXPECT_TRUE(row["position_x"].is_null());
+    EXPECT_TRUE(row["position_y"].is_null());
     EXPECT_EQ(row.size(), result_columns().size());
   }
+  EXPECT_EQ(csv_row({"d_over_R", "position_x", "position_y", "realizations"},
+                    flatten_result(Json::object(), kResult)[0]),
+            "0,,,100\n");
 }
 
 TEST(Csv, HeaderAndRowsFollowTheColumns) {

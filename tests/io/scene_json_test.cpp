@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "sphbim/evaluator.hpp"
 #include "test_support.hpp"
@@ -101,13 +104,14 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(SceneJson, FieldDefaultsWhenOnlyTheTypeIsGiven) {
   const Scene s = scene_from_json(Json::parse(R"({"field": {"type": "sine"}})"));
-  ASSERT_TRUE(std::holds_alternative<SineField>(s.field));
-  EXPECT_EQ(std::get<SineField>(s.field).A, SineField{}.A);
+  const Field& field = std::get<Gradient>(s.quantity).field;
+  ASSERT_TRUE(std::holds_alternative<SineField>(field));
+  EXPECT_EQ(std::get<SineField>(field).A, SineField{}.A);
 }
 
 TEST(SceneJson, TwoDimensionalVectorsHaveZeroZ) {
   const Scene s = scene_from_json(Json::parse(R"({"field": {"g": [2, 3]}})"));
-  const auto& g = std::get<AffineField>(s.field).g;
+  const auto& g = std::get<AffineField>(std::get<Gradient>(s.quantity).field).g;
   EXPECT_EQ(g.z(), 0.0);
   EXPECT_EQ(g.y(), 3.0);
 }
@@ -216,6 +220,22 @@ TEST(SceneJsonValidate, ZeroOrNegativeSpacingIsRefused) {
   EXPECT_EQ(e.key(), "faces.R_over_dl") << e.what();
   e = error_of([] { scene_from_json(Json::parse(R"({"kernel": {"R": 0}})")); });
   EXPECT_EQ(e.key(), "kernel.R") << e.what();
+}
+
+TEST(SceneJsonValidate, KernelRadiusAndTermsStayRepresentable) {
+  // Every length is computed in units of R and every term is |phi| / R: R and 1/R must be
+  // doubles, and so must the terms.
+  for (const char* text : {R"({"kernel": {"R": 1e-301}})", R"({"kernel": {"R": 1e301}})",
+                           R"({"kernel": {"R": 1e-200}, "field": {"c": 1e101, "g": [0, 0]}})"}) {
+    const auto e = error_of([&] { scene_from_json(Json::parse(text)); });
+    EXPECT_EQ(e.key(), "kernel.R") << text << ": " << e.what();
+    EXPECT_NE(std::string(e.what()).find("1e300"), std::string::npos) << e.what();
+  }
+  for (const char* text : {R"({"kernel": {"R": 1e-300}, "field": {"c": 0.5, "g": [0, 0]}})",
+                           R"({"kernel": {"R": 1e300}, "field": {"c": 1, "g": [0, 0]}})",
+                           R"({"kernel": {"R": 1e-150}, "field": {"c": 1e100, "g": [0, 0]}})"}) {
+    EXPECT_NO_THROW(scene_from_json(Json::parse(text))) << text;
+  }
 }
 
 TEST(SceneJsonValidate, ProbeOutsideTheSupportIsRefused) {
@@ -353,7 +373,9 @@ INSTANTIATE_TEST_SUITE_P(
                  R"("quantity": "divergence",
                     "field": {"type": "vector", "x": {"type": "affine", "c": 1, "g": [1, 0]},
                               "y": {"type": "affine", "c": 0, "g": [0, 1]}})"},
-        TextCase{R"("quantity": "gradient")", R"("probes": {"d_over_R": [0]})"}));
+        TextCase{R"("quantity": "gradient")", R"("probes": {"d_over_R": [0]})"},
+        TextCase{R"("dimension": 3, "probes": {"d_over_R": [0.5], "direction": [0, 0.6, -0.8]})",
+                 R"("probes": {"d_over_R": [0.5], "direction": [0, 0.6, -0.8]})"}));
 
 TEST(SceneJsonGeneral, DefaultsOfTheNewKeysAreLeftOutOfTheText) {
   const Json j = canonical(scene_text(R"("quantity": "gradient",
@@ -365,29 +387,51 @@ TEST(SceneJsonGeneral, ValuesReachTheScene) {
   const Scene s = scene_from_json(
       scene_text(std::string(kSquareOutside) +
                  R"(, "probes": {"points": [[3, 1], [-0.5, 0.25]], "direction": [0, 1]})"));
-  EXPECT_EQ(s.wall, WallType::polygon);
-  ASSERT_EQ(s.polygon.vertices.size(), 4u);
-  EXPECT_EQ(s.polygon.vertices[1], Vec2(0.0, 2.0));
-  EXPECT_TRUE(s.polygon.closed);
-  EXPECT_EQ(s.polygon.fluid, FluidSide::outside);
-  ASSERT_EQ(s.probe_points.size(), 2u);
-  EXPECT_EQ(s.probe_points[1], Vec2(-0.5, 0.25));
-  EXPECT_EQ(s.direction, Vec2(0.0, 1.0));
-  EXPECT_EQ(s.quantity, Quantity::gradient);
+  const auto* polygon = std::get_if<PolygonSpec>(&s.wall);
+  ASSERT_NE(polygon, nullptr);
+  ASSERT_EQ(polygon->vertices.size(), 4u);
+  EXPECT_EQ(polygon->vertices[1], Vec2(0.0, 2.0));
+  EXPECT_TRUE(polygon->closed);
+  EXPECT_EQ(polygon->fluid, FluidSide::outside);
+  const auto* probes = std::get_if<PointProbes>(&s.probes);
+  ASSERT_NE(probes, nullptr);
+  ASSERT_EQ(probes->points.size(), 2u);
+  EXPECT_EQ(probes->points[1], Vec3(-0.5, 0.25, 0.0));
+  const auto* gradient = std::get_if<Gradient>(&s.quantity);
+  ASSERT_NE(gradient, nullptr);
+  EXPECT_EQ(gradient->direction, Vec3(0.0, 1.0, 0.0));
 
   const Scene d = scene_from_json(scene_text(
       R"("quantity": "divergence", "field": {"type": "vector", "y": {"type": "exponential"}})"));
-  EXPECT_EQ(d.quantity, Quantity::divergence);
-  EXPECT_TRUE(std::holds_alternative<AffineField>(d.vector_field.x));
-  EXPECT_TRUE(std::holds_alternative<ExponentialField>(d.vector_field.y));
+  const auto* divergence = std::get_if<Divergence>(&d.quantity);
+  ASSERT_NE(divergence, nullptr);
+  EXPECT_TRUE(std::holds_alternative<AffineField>(divergence->field.x));
+  EXPECT_TRUE(std::holds_alternative<ExponentialField>(divergence->field.y));
+}
+
+/// The scene's point probes (none when its probes lie on the plane's normal line).
+std::vector<Vec3> probe_points_of(const Scene& s) {
+  const auto* probes = std::get_if<PointProbes>(&s.probes);
+  return probes == nullptr ? std::vector<Vec3>{} : probes->points;
+}
+
+TEST(SceneJsonGeneral, DirectionHasThreeComponentsIn3d) {
+  const Scene s = scene_from_json(
+      scene_text(R"("dimension": 3, "probes": {"d_over_R": [0.5], "direction": [0, 0, -1]})"));
+  EXPECT_EQ(std::get<Gradient>(s.quantity).direction, Vec3(0.0, 0.0, -1.0));
+  EXPECT_EQ(scene_to_json(s)["probes"]["direction"], Json::parse("[0, 0, -1]"));
+  // The default (the plane's normal e_x) stays out of the 3D text too.
+  const Json j = canonical(scene_text(R"("dimension": 3, "probes": {"direction": [1, 0, 0]})"));
+  EXPECT_EQ(j.dump(), k3dSceneText);
 }
 
 TEST(SceneJsonGeneral, SegmentExpandsIntoEvenlySpacedPointsWithBothEnds) {
   const Scene s = scene_from_json(
       scene_text(R"("probes": {"segment": {"from": [0.25, -1], "to": [0.25, 1], "count": 5}})"));
-  const std::vector<Vec2> expected = {Vec2(0.25, -1.0), Vec2(0.25, -0.5), Vec2(0.25, 0.0),
-                                      Vec2(0.25, 0.5), Vec2(0.25, 1.0)};
-  EXPECT_EQ(s.probe_points, expected);  // dyadic values: every point is exact
+  const std::vector<Vec3> expected = {Vec3(0.25, -1.0, 0.0), Vec3(0.25, -0.5, 0.0),
+                                      Vec3(0.25, 0.0, 0.0), Vec3(0.25, 0.5, 0.0),
+                                      Vec3(0.25, 1.0, 0.0)};
+  EXPECT_EQ(probe_points_of(s), expected);  // dyadic values: every point is exact
   const Json j = scene_to_json(s);
   EXPECT_FALSE(j["probes"].contains("segment"));  // canonical: written as its points
   EXPECT_EQ(j["probes"]["points"],
@@ -398,21 +442,23 @@ TEST(SceneJsonGeneral, SegmentExpandsIntoEvenlySpacedPointsWithBothEnds) {
 TEST(SceneJsonGeneral, SegmentEndsAreExactAndInnerPointsEven) {
   const Scene s = scene_from_json(
       scene_text(R"("probes": {"segment": {"from": [0.1, 0.3], "to": [0.7, -0.2], "count": 7}})"));
-  ASSERT_EQ(s.probe_points.size(), 7u);
+  const std::vector<Vec3> points = probe_points_of(s);
+  ASSERT_EQ(points.size(), 7u);
   // The ends are the given numbers themselves, not from + (to - from) rounded.
-  EXPECT_EQ(s.probe_points.front(), Vec2(0.1, 0.3));
-  EXPECT_EQ(s.probe_points.back(), Vec2(0.7, -0.2));
+  EXPECT_EQ(points.front(), Vec3(0.1, 0.3, 0.0));
+  EXPECT_EQ(points.back(), Vec3(0.7, -0.2, 0.0));
   for (std::size_t i = 0; i < 7; ++i) {
     const double t = static_cast<double>(i) / 6.0;
-    EXPECT_TRUE(test::near(s.probe_points[i].x(), 0.1 + t * 0.6, test::kFewUlps, test::kFewUlps));
-    EXPECT_TRUE(test::near(s.probe_points[i].y(), 0.3 - t * 0.5, test::kFewUlps, test::kFewUlps));
+    EXPECT_TRUE(test::near(points[i].x(), 0.1 + t * 0.6, test::kFewUlps, test::kFewUlps));
+    EXPECT_TRUE(test::near(points[i].y(), 0.3 - t * 0.5, test::kFewUlps, test::kFewUlps));
+    EXPECT_EQ(points[i].z(), 0.0);
   }
 }
 
 TEST(SceneJsonGeneral, SegmentOfOnePointIsItsStart) {
   const Scene s = scene_from_json(
       scene_text(R"("probes": {"segment": {"from": [0.5, 2], "to": [9, 9], "count": 1}})"));
-  EXPECT_EQ(s.probe_points, std::vector<Vec2>{Vec2(0.5, 2.0)});
+  EXPECT_EQ(probe_points_of(s), std::vector<Vec3>{Vec3(0.5, 2.0, 0.0)});
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -510,8 +556,16 @@ INSTANTIATE_TEST_SUITE_P(
         RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1], "count": 2}},
                         "dimension": 3})",
                     "probes.segment", "2D only"},
+        // The direction has the scene's dimension: three components in 3D.
         RefusalCase{R"({"dimension": 3, "probes": {"direction": [1, 0]}})", "probes.direction",
-                    "2D only"}));
+                    "expected 3 numbers"},
+        RefusalCase{R"({"probes": {"direction": [0, 0, 1]}})", "probes.direction",
+                    "expected 2 numbers"},
+        // The divergence is a scalar: it has no direction to project on.
+        RefusalCase{R"({"quantity": "divergence", "probes": {"direction": [0, 1]}})",
+                    "probes.direction", "applies to the gradient only"},
+        RefusalCase{R"({"probes": {"direction": [1, 0]}, "quantity": "divergence"})",
+                    "probes.direction", "applies to the gradient only"}));
 
 // The value checks of the general path are the engine's, under the JSON keys.
 INSTANTIATE_TEST_SUITE_P(
@@ -548,7 +602,9 @@ INSTANTIATE_TEST_SUITE_P(
                     "field.y.k", "oscillations"},
         RefusalCase{R"({"quantity": "divergence",
                         "field": {"type": "vector", "x": {"type": "exponential", "k": [900, 0]}}})",
-                    "field.x", "overflow"}));
+                    "field.x", "overflow"},
+        RefusalCase{R"({"dimension": 3, "probes": {"direction": [0, 0.6, 0.6]}})",
+                    "probes.direction", "unit"}));
 
 TEST(SceneJsonGeneral, SelfIntersectingWallIsRefusedUnderWall) {
   // A bow tie: the first and the last segment cross.
@@ -588,9 +644,9 @@ SceneResult sample_result() {
   p.d_over_R = 0.25;
   p.gamma = 0.8;
   p.exact_gradient = 1.0;
-  p.fluid = {0.9, 0.91, true, true, 1e-15};
-  p.boundary = {0.1, 0.0, true, false, 0.0};
-  p.E_dx.value = 1e-3;
+  p.fluid = {0.9, 0.91, 1e-15};
+  p.boundary = {0.1, std::nullopt, 0.0};
+  p.E_dx = ErrorValue{1e-3, std::nullopt};
   ErrorStats stats;
   stats.mean = 0.5;
   stats.std = 0.1;
@@ -600,14 +656,26 @@ SceneResult sample_result() {
   stats.standard_error = 0.01;
   stats.count = 100;
   stats.undefined = 2;
-  p.E_dl.stats = stats;
-  // E_discr: neither value nor stats (undefined); E_smooth: zero.
-  p.E_smooth.value = 0.0;
+  p.E_dl = ErrorValue{std::nullopt, stats};
+  // E_discr: asked for, but neither value nor stats (undefined); E_smooth: zero.
+  p.E_discr = ErrorValue{};
+  p.E_smooth = ErrorValue{0.0, std::nullopt};
   p.cost.particles = 50;
   p.cost.faces = 4;
   p.cost.realizations = 100;
   p.cost.fluid_reused = true;
   return {{p}};
+}
+
+/// `result` with only the errors `outputs` asks for, as the engine returns it.
+SceneResult with_errors_of(SceneResult result, const OutputSet& outputs) {
+  for (ProbeResult& p : result.probes) {
+    if (!outputs.E_dx) p.E_dx.reset();
+    if (!outputs.E_dl) p.E_dl.reset();
+    if (!outputs.E_discr) p.E_discr.reset();
+    if (!outputs.E_smooth) p.E_smooth.reset();
+  }
+  return result;
 }
 
 TEST(ResultJson, CarriesVersionSceneAndEveryRequestedPart) {
@@ -627,6 +695,7 @@ TEST(ResultJson, CarriesVersionSceneAndEveryRequestedPart) {
   EXPECT_EQ(p["errors"]["E_dl"],
             Json::parse(R"({"mean": 0.5, "std": 0.1, "rms": 0.51, "min": 0.2, "max": 0.8,
                             "stderr": 0.01, "count": 100, "undefined": 2})"));
+  ASSERT_TRUE(p["errors"].contains("E_discr"));
   EXPECT_TRUE(p["errors"]["E_discr"].is_null());
   EXPECT_EQ(p["errors"]["E_smooth"], 0.0);
   EXPECT_EQ(p["cost"]["particles"], 50);
@@ -637,7 +706,7 @@ TEST(ResultJson, CarriesVersionSceneAndEveryRequestedPart) {
 
 TEST(ResultJson, OnlyTheRequestedOutputsAppear) {
   const Scene scene = scene_from_json(Json::parse(R"({"outputs": ["E_dl"]})"));
-  const Json p = result_to_json(scene, sample_result())["probes"][0];
+  const Json p = result_to_json(scene, with_errors_of(sample_result(), scene.outputs))["probes"][0];
   EXPECT_FALSE(p.contains("fluid"));
   EXPECT_FALSE(p.contains("boundary"));
   EXPECT_EQ(p["errors"].size(), 1u);
@@ -645,38 +714,43 @@ TEST(ResultJson, OnlyTheRequestedOutputsAppear) {
   EXPECT_TRUE(p.contains("cost"));
 }
 
-// The result of a plane scene, as the codec wrote it before positions and vectors existed.
+// The result of a plane scene, byte for byte: every key of a probe in its fixed order, the
+// position and, for a gradient, the vectors included.
 constexpr const char* kPlaneResultText =
-    R"({"engine_version":"0.1.0","probes":[{"boundary":{"discrete":null,"exact":null,)"
+    R"({"engine_version":"0.2.0","probes":[{"boundary":{"discrete":null,"exact":null,)"
     R"("exact_error_estimate":null},"cost":{"boundary_reused":false,"boundary_seconds":0.0,)"
     R"("faces":0,"fluid_reused":false,"fluid_seconds":0.0,"particles":0,"realizations":1},)"
     R"("d_over_R":0.25,"errors":{"E_discr":null,"E_dl":null,"E_dx":null,"E_smooth":null},)"
     R"("exact_gradient":0.0,"fluid":{"discrete":0.91,"exact":0.9,"exact_error_estimate":1e-15},)"
-    R"("gamma":0.5}]})";
+    R"("gamma":0.5,"position":[0.25,0.0],"vectors":{"boundary":{"discrete":null,"exact":null},)"
+    R"("exact_gradient":[0.0,0.0],"fluid":{"discrete":[0.91,0.0],"exact":[0.9,0.0]}}}]})";
 
 TEST(ResultJson, PlaneScenesKeepTheirProbeText) {
   ProbeResult p;
   p.d_over_R = 0.25;
-  p.position = Vec2(0.25, 0.0);  // set by the engine, not reported for the plane's probes
+  p.position = Vec3(0.25, 0.0, 0.0);
   p.gamma = 0.5;
-  p.fluid = {0.9, 0.91, true, true, 1e-15};
+  p.fluid = {0.9, 0.91, 1e-15};
+  GradientVectors v;
+  v.fluid = {Vec3(0.9, 0.0, 0.0), Vec3(0.91, 0.0, 0.0)};
+  p.vectors = v;
+  // Asked for and undefined: null.
+  p.E_dx = p.E_dl = p.E_discr = p.E_smooth = ErrorValue{};
   Json j = result_to_json(Scene{}, {{p}});
   j.erase("scene");
-  j["engine_version"] = "0.1.0";  // the version the text was captured with
+  j["engine_version"] = "0.2.0";  // the version whose format the text is
   EXPECT_EQ(j.dump(), kPlaneResultText);
 }
 
-/// A probe of the general path: its position and the terms as vectors.
+/// A probe off the plane's normal line: its position and the terms as vectors.
 SceneResult general_result() {
   SceneResult result = sample_result();
   ProbeResult& p = result.probes[0];
-  p.position = Vec2(0.5, -0.25);
+  p.position = Vec3(0.5, -0.25, 0.0);
   GradientVectors v;
-  v.fluid_exact = Vec2(0.9, 0.125);
-  v.fluid_discrete = Vec2(0.91, 0.0625);
-  v.boundary_exact = Vec2(0.1, -0.125);
-  v.boundary_discrete = Vec2(7.0, 7.0);  // not reported: boundary.has_discrete is false
-  v.exact_gradient = Vec2(1.0, 0.0);
+  v.fluid = {Vec3(0.9, 0.125, 0.0), Vec3(0.91, 0.0625, 0.0)};
+  v.boundary = {Vec3(0.1, -0.125, 0.0), std::nullopt};  // as the scalar: not computed
+  v.exact_gradient = Vec3(1.0, 0.0, 0.0);
   p.vectors = v;
   return result;
 }
@@ -702,20 +776,39 @@ TEST(ResultJson, VectorsFollowTheRequestedTerms) {
 }
 
 TEST(ResultJson, EveryGeneralSceneReportsPositions) {
-  for (const char* text : {
-           R"({"probes": {"d_over_R": [0.5], "direction": [0, 1]}})",
-           R"({"quantity": "divergence"})",
-           R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]]},
-               "probes": {"points": [[0.5, 0]]}})",
+  // Every scene's probes have a position, plane scenes and their 3D kin included, with the
+  // scene's dimension as its number of components.
+  for (const auto& [text, position] : std::vector<std::pair<const char*, const char*>>{
+           {R"({"probes": {"d_over_R": [0.5], "direction": [0, 1]}})", "[0, 0]"},
+           {R"({"quantity": "divergence"})", "[0, 0]"},
+           {R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]]},
+                "probes": {"points": [[0.5, 0]]}})",
+            "[0, 0]"},
+           {"{}", "[0, 0]"},
+           {R"({"dimension": 3})", "[0, 0, 0]"},
+           {R"({"dimension": 3, "probes": {"direction": [0, 0, 1]}})", "[0, 0, 0]"},
        }) {
     const Scene scene = scene_from_json(Json::parse(text));
-    EXPECT_TRUE(reports_position(scene)) << text;
     const Json p = result_to_json(scene, sample_result())["probes"][0];
-    EXPECT_EQ(p["position"], Json::parse("[0, 0]")) << text;
+    EXPECT_EQ(p["position"], Json::parse(position)) << text;
     EXPECT_FALSE(p.contains("vectors")) << text;  // only when the engine set them
   }
-  EXPECT_FALSE(reports_position(Scene{}));
-  EXPECT_FALSE(reports_position(scene_from_json(Json::parse(R"({"dimension": 3})"))));
+}
+
+TEST(ResultJson, ThreeDimensionalScenesWriteThreeComponents) {
+  const Scene scene = scene_from_json(Json::parse(R"({"dimension": 3})"));
+  SceneResult result = general_result();
+  ProbeResult& p = result.probes[0];
+  p.position = Vec3(0.25, 0.0, 0.0);
+  p.vectors->fluid = {Vec3(0.9, 0.125, -0.5), Vec3(0.91, 0.0625, -0.25)};
+  p.vectors->boundary = {Vec3(0.1, 0.0, 0.0), Vec3(0.125, 0.0, 0.0)};
+  p.vectors->exact_gradient = Vec3(1.0, 0.5, 0.75);
+  const Json j = result_to_json(scene, result)["probes"][0];
+  EXPECT_EQ(j["position"], Json::parse("[0.25, 0, 0]"));
+  EXPECT_EQ(j["vectors"], Json::parse(R"({
+      "fluid": {"exact": [0.9, 0.125, -0.5], "discrete": [0.91, 0.0625, -0.25]},
+      "boundary": {"exact": [0.1, 0, 0], "discrete": [0.125, 0, 0]},
+      "exact_gradient": [1, 0.5, 0.75]})"));
 }
 
 TEST(SceneJsonGeneral, NumbersBeyondDoubleInTextAreRefusedByTheParser) {
