@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
@@ -79,7 +80,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"NegativeSpacing", R"({"faces": {"R_over_dl": -1}})", "", "faces.R_over_dl: "},
         BadScene{"ProbeOutside", R"({"probes": {"d_over_R": [0, 1.5]}})", "", "probes.d_over_R"},
         BadScene{"ParticleCap", R"({"particles": {"R_over_dx": 64}})", "--max-particles 100",
-                 "particles"}),
+                 "particles"},
+        // Lengths are computed in units of R and terms are |phi| / R: all of them doubles.
+        BadScene{"RadiusBelowRange", R"({"kernel": {"R": 1e-301}})", "", "kernel.R: "},
+        BadScene{"RadiusAboveRange", R"({"kernel": {"R": 1e301}})", "", "kernel.R: "},
+        BadScene{"TermsBeyondDouble",
+                 R"({"kernel": {"R": 1e-200}, "field": {"c": 1e101, "g": [0, 0]}})", "",
+                 "kernel.R: "},
+        BadScene{"DirectionOfADivergence",
+                 R"({"quantity": "divergence", "probes": {"direction": [0, 1]}})", "",
+                 "probes.direction: applies to the gradient only"}),
     [](const ::testing::TestParamInfo<BadScene>& param_info) { return param_info.param.name; });
 
 TEST_F(Cli, UnreadableFileIsBadInput) {
@@ -121,6 +131,92 @@ TEST_F(Cli, EvalGivesEveryRequestedProbe) {
   for (const char* e : {"E_dx", "E_dl", "E_discr", "E_smooth"}) {
     EXPECT_TRUE(result["probes"][0]["errors"].contains(e)) << e;
   }
+  // The plane's probes have their position and the gradient its vectors, as every scene's.
+  EXPECT_EQ(result["probes"][0]["position"], Json::parse("[0, 0]"));
+  EXPECT_EQ(result["probes"][1]["position"], Json::parse("[0.5, 0]"));
+  for (const Json& p : result["probes"]) {
+    ASSERT_TRUE(p.contains("vectors")) << p.dump();
+    EXPECT_EQ(p["vectors"]["fluid"]["exact"][0], p["fluid"]["exact"]);
+    EXPECT_EQ(p["vectors"]["boundary"]["discrete"][0], p["boundary"]["discrete"]);
+    EXPECT_EQ(p["vectors"]["exact_gradient"], Json::parse("[1, 0]"));
+    // The default field is affine: the smoothing is exact.
+    EXPECT_EQ(p["errors"]["E_smooth"], 0.0);
+  }
+}
+
+TEST_F(Cli, EvalIn3dTakesADirectionAndWritesThreeComponents) {
+  const auto scene = dir_.write("scene3d.json", R"({"dimension": 3,
+      "field": {"type": "affine", "c": 1, "g": [1, 0.5, -0.25]},
+      "probes": {"d_over_R": [0.5], "direction": [0, 0, 1]}})");
+  const RunOutput run = run_sphbim(dir_, "eval '" + scene.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json p = Json::parse(run.out)["probes"][0];
+  EXPECT_EQ(p["position"], Json::parse("[0.5, 0, 0]"));
+  EXPECT_EQ(p["vectors"]["exact_gradient"], Json::parse("[1, 0.5, -0.25]"));
+  EXPECT_EQ(p["vectors"]["fluid"]["exact"].size(), 3u);
+  // The scalars are the components along the direction, e_z.
+  EXPECT_EQ(p["exact_gradient"], -0.25);
+  EXPECT_EQ(p["fluid"]["discrete"], p["vectors"]["fluid"]["discrete"][2]);
+  EXPECT_EQ(p["boundary"]["exact"], p["vectors"]["boundary"]["exact"][2]);
+  EXPECT_EQ(p["errors"]["E_smooth"], 0.0);  // affine
+}
+
+TEST_F(Cli, EvalResolvesFieldsAtTheWallAndATinyR) {
+  // phi = (x^2 - y^2)/2 and sin(x + y) at the wall, and R = 1e-150: all within double
+  // precision once every length is in units of R.
+  for (const char* text : {
+           R"({"field": {"type": "quadratic", "c": 0, "g": [0, 0], "H": [[1, 0], [0, -1]]},
+               "probes": {"d_over_R": [0, 0.5]}})",
+           R"({"field": {"type": "sine", "A": 1, "k": [1, 1], "p": 0},
+               "probes": {"d_over_R": [0, 0.5]}})",
+       }) {
+    const auto scene = dir_.write("scene.json", text);
+    const RunOutput run = run_sphbim(dir_, "eval '" + scene.string() + "'");
+    ASSERT_EQ(run.status, 0) << text << "\n" << run.err;
+    for (const Json& p : Json::parse(run.out)["probes"]) {
+      // grad phi = <grad phi> + E_smooth, with <grad phi> = F + B.
+      const double total = p["fluid"]["exact"].get<double>() +
+                           p["boundary"]["exact"].get<double>() +
+                           p["errors"]["E_smooth"].get<double>();
+      EXPECT_NEAR(total, p["exact_gradient"].get<double>(), 1e-12) << text;
+      EXPECT_TRUE(p["errors"]["E_dx"].is_number()) << text;
+      EXPECT_TRUE(p["errors"]["E_discr"].is_number()) << text;
+    }
+  }
+  // phi = 1 + x/R keeps its shape at every R: the relative errors are those of R = 1.
+  const auto unit = dir_.write("unit.json", R"({"probes": {"d_over_R": [0, 0.5]}})");
+  const auto tiny = dir_.write("tiny.json", R"({"kernel": {"R": 1e-150},
+      "field": {"c": 1, "g": [1e150, 0]}, "probes": {"d_over_R": [0, 0.5]}})");
+  const RunOutput a = run_sphbim(dir_, "eval '" + unit.string() + "'");
+  const RunOutput b = run_sphbim(dir_, "eval '" + tiny.string() + "'");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const Json pa = Json::parse(a.out)["probes"], pb = Json::parse(b.out)["probes"];
+  ASSERT_EQ(pb.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    // A relative error is a ratio of terms of size 1: the same to their round-off.
+    for (const char* e : {"E_dx", "E_dl"}) {
+      EXPECT_NEAR(pb[i]["errors"][e].get<double>(), pa[i]["errors"][e].get<double>(), 1e-14) << e;
+    }
+    EXPECT_NEAR(pb[i]["fluid"]["exact"].get<double>() * 1e-150,
+                pa[i]["fluid"]["exact"].get<double>(), 1e-12);
+  }
+  EXPECT_EQ(pb[1]["position"][0], 0.5e-150);
+}
+
+TEST_F(Cli, EvalGivesNullForARelativeErrorOfAVanishingReference) {
+  // sin(x + 2y) is odd along the wall through the probe: B = 0 up to its estimate, so
+  // E_dl = |eps_dl / B| is undefined, while F and E_dx are not.
+  const auto scene = dir_.write("odd.json", R"({
+      "field": {"type": "sine", "A": 1, "k": [1, 2], "p": 0}, "probes": {"d_over_R": [0.3]}})");
+  const RunOutput run = run_sphbim(dir_, "eval '" + scene.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json p = Json::parse(run.out)["probes"][0];
+  EXPECT_LE(std::abs(p["boundary"]["exact"].get<double>()),
+            p["boundary"]["exact_error_estimate"].get<double>());
+  ASSERT_TRUE(p["errors"].contains("E_dl"));
+  EXPECT_TRUE(p["errors"]["E_dl"].is_null());
+  EXPECT_TRUE(p["errors"]["E_dx"].is_number());
 }
 
 TEST_F(Cli, EvalReadsStandardInput) {
@@ -161,7 +257,7 @@ TEST_F(Cli, EvalAtACornerGivesPositionsVectorsAndTheDivergence) {
   ASSERT_EQ(d.status, 0) << d.err;
   const Json p = Json::parse(d.out)["probes"][0];
   EXPECT_EQ(p["exact_gradient"], 5.0);                        // div u = 2 + 3
-  EXPECT_NEAR(p["errors"]["E_smooth"].get<double>(), 0, 1e-12);  // affine: smoothed exactly
+  EXPECT_EQ(p["errors"]["E_smooth"], 0.0);                    // affine: smoothed exactly
   EXPECT_FALSE(p.contains("vectors"));
 }
 
@@ -219,10 +315,14 @@ TEST_F(Cli, SweepWritesOneCsvRowPerPointAndProbe) {
   ASSERT_EQ(run.status, 0) << run.err;
   const auto lines = lines_of(read_file(out));
   ASSERT_EQ(lines.size(), 1u + 2 * 3 * 2);  // header + points x probes
-  EXPECT_EQ(lines[0].rfind("particles.R_over_dx,faces.R_over_dl,d_over_R,gamma,", 0), 0u)
+  // Every probe's position follows d_over_R: (d, 0) on the plane's normal line.
+  EXPECT_EQ(lines[0].rfind(
+                "particles.R_over_dx,faces.R_over_dl,d_over_R,position_x,position_y,gamma,", 0),
+            0u)
       << lines[0];
-  EXPECT_EQ(lines[1].rfind("2,2,0,", 0), 0u) << lines[1];
-  EXPECT_EQ(lines[3].rfind("2,4,0,", 0), 0u) << lines[3];  // the last axis varies fastest
+  EXPECT_EQ(lines[1].rfind("2,2,0,0,0,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[2].rfind("2,2,0.5,0.5,0,", 0), 0u) << lines[2];
+  EXPECT_EQ(lines[3].rfind("2,4,0,0,0,", 0), 0u) << lines[3];  // the last axis varies fastest
   EXPECT_EQ(files_in(out.parent_path()), 1u);              // no temporary file left behind
   EXPECT_NE(run.err.find("6 points"), std::string::npos) << run.err;
 }
