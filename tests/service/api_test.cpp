@@ -67,6 +67,16 @@ TEST_F(Api, ResultsAsJsonAndCsvWithFiltersAndCursorPagination) {
   const Json all = h().get(base);
   ASSERT_EQ(all.at("items").size(), 16u);
   EXPECT_TRUE(all.at("next_cursor").is_null());
+  // Every row has its probe's position; the default probe lies on the wall, at (0, 0).
+  const Json& columns = all.at("columns");
+  ASSERT_GE(columns.size(), 7u);
+  EXPECT_EQ(Json(std::vector<Json>(columns.begin(), columns.begin() + 7)),
+            Json::parse(R"(["index", "hash", "particles.R_over_dx", "faces.R_over_dl",
+                            "d_over_R", "position_x", "position_y"])"));
+  for (const Json& row : all.at("items")) {
+    EXPECT_EQ(row.at("position_x"), 0.0) << row.dump();
+    EXPECT_EQ(row.at("position_y"), 0.0) << row.dump();
+  }
   // Pages of 5 points cover everything once, in order.
   std::vector<std::int64_t> seen;
   std::string cursor = "0";
@@ -94,7 +104,12 @@ TEST_F(Api, ResultsAsJsonAndCsvWithFiltersAndCursorPagination) {
   EXPECT_NE(csv->get_header_value("Content-Type").find("text/csv"), std::string::npos);
   EXPECT_EQ(csv->get_header_value("X-Next-Cursor"), "3");
   EXPECT_EQ(std::count(csv->body.begin(), csv->body.end(), '\n'), 4);  // header + 3 rows
-  EXPECT_EQ(csv->body.rfind("index,hash,particles.R_over_dx,faces.R_over_dl,", 0), 0u);
+  EXPECT_EQ(csv->body.rfind(
+                "index,hash,particles.R_over_dx,faces.R_over_dl,d_over_R,position_x,position_y,"
+                "gamma,",
+                0),
+            0u)
+      << csv->body.substr(0, csv->body.find('\n'));
   const auto csv2 = c.Get((base + "?format=csv").c_str());
   ASSERT_TRUE(csv2);
   EXPECT_EQ(std::count(csv2->body.begin(), csv2->body.end(), '\n'), 17);

@@ -92,6 +92,24 @@ TEST_F(Hostile, WrongTypesAndUnknownKeys) {
                  "a bad point");
 }
 
+TEST_F(Hostile, KernelRadiusOutsideWhatADoubleHolds) {
+  // Lengths are computed in units of R and terms are |phi| / R: R, 1/R and the terms must be
+  // doubles. The base's key is named with its place in the request.
+  expect_refused(post(R"({"base": {"kernel": {"R": 1e-301}}})"), 422, "R below 1e-300",
+                 "base.kernel.R");
+  expect_refused(post(R"({"base": {"kernel": {"R": 1e301}}})"), 422, "R above 1e300",
+                 "base.kernel.R");
+  expect_refused(post(R"({"base": {"kernel": {"R": 1e-200}, "field": {"c": 1e101, "g": [0, 0]}}})"),
+                 422, "|phi| / R above 1e300", "base.kernel.R");
+  // An axis value out of range is named by its axis, with the scene key in the detail.
+  const auto axis = post(R"({"axes": [{"key": "kernel.R", "list": [1, 1e-301]}]})");
+  expect_refused(axis, 422, "an axis value of R below 1e-300", "axes[0]");
+  ASSERT_TRUE(axis);
+  EXPECT_NE(Json::parse(axis->body).at("detail").get<std::string>().find("kernel.R"),
+            std::string::npos)
+      << axis->body;
+}
+
 TEST_F(Hostile, TooManyPoints) {
   expect_refused(post(grid_spec(40).dump()), 422, "1600 points over a limit of 1000");
   expect_refused(post(grid_spec(40).dump(), "/v1/sweeps:validate"), 422, "validate too");
