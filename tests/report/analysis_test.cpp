@@ -245,7 +245,9 @@ TEST(Readers, JsonAndCsvOfOneSweepGiveTheSameReport) {
     Json probes = Json::array();
     for (const Row& r : synthetic.rows) {
       if (synthetic.points[r.point].index != p.index) continue;
+      // Every probe has its position: (d, 0) on the plane's normal line, with R = 1.
       probes.push_back({{"d_over_R", r.d_over_R},
+                        {"position", {r.d_over_R, 0.0}},
                         {"errors", {{"E_dx", r.E_dx}, {"E_dl", r.E_dl}, {"E_discr", r.E_discr}}},
                         {"cost",
                          {{"particles", r.particles},
@@ -266,7 +268,8 @@ TEST(Readers, JsonAndCsvOfOneSweepGiveTheSameReport) {
   const SweepRows from_csv = sweep_from_csv(csv, "x.csv");
   ASSERT_EQ(from_csv.points.size(), synthetic.points.size());
   ASSERT_EQ(from_csv.rows.size(), synthetic.rows.size());
-  EXPECT_EQ(from_csv.axis_keys, synthetic.axis_keys);
+  EXPECT_EQ(from_csv.axis_keys, synthetic.axis_keys);  // the coordinates are no axes
+  EXPECT_NE(csv.find(",d_over_R,position_x,position_y,"), std::string::npos);
   Json a = build_report(from_json, with_target(0.01)),
        b = build_report(from_csv, with_target(0.01));
   for (const char* key : {"point_table", "pareto", "cheapest", "cost_model", "figures"}) {
