@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "io/scene_json.hpp"
+#include "sphbim/evaluator.hpp"
 #include "test_support.hpp"
 
 namespace sphbim::io {
@@ -233,6 +234,15 @@ TEST(PointHash, IsStableAndHex) {
   EXPECT_EQ(h.find_first_not_of("0123456789abcdef"), std::string::npos);
   EXPECT_EQ(h, point_hash(a));
   EXPECT_EQ(h, point_hash(b));  // written differently, the same scene
+}
+
+TEST(PointHash, IsTheSha256OfTheCanonicalTextAndTheEngineVersion) {
+  // A stored result is reused only by the engine version that computed it: the hash of the
+  // default scene, whose canonical text scene_json_test.cpp pins, under engine version 0.2.0.
+  ASSERT_STREQ(engine_version(), "0.2.0");
+  EXPECT_EQ(point_hash(Scene{}),
+            "aeaae42bb955dc156fd36a39b9428eae973d54c2669755e3366d5bca5c8b563f");
+  EXPECT_EQ(point_hash_of_text(scene_to_json(Scene{}).dump()), point_hash(Scene{}));
 }
 
 TEST(PointHash, ChangesWithAnyValue) {
