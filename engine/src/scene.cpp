@@ -309,7 +309,7 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
                                   "sums would overflow)");
     }
     if (const auto* sine = std::get_if<SineField>(&unit)) {
-      const Scalar kR = sine->k.head(s.dimension).norm();
+      const Scalar kR = s.dimension == 3 ? sine->k.norm() : sine->k.head<2>().norm();
       if (kR > kMaxOscillationKR)
         throw InvalidScene(std::string(key) + ".k", "|k| R = " + std::to_string(kR) + " exceeds " +
                                            std::to_string(static_cast<int>(kMaxOscillationKR)) +

@@ -36,7 +36,9 @@ class Hostile : public ::testing::Test {
     }
     EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json") << what;
     EXPECT_EQ(res->body.find("std::"), std::string::npos) << what;  // no internals
-    if (!field.empty()) EXPECT_EQ(Json::parse(res->body).at("field"), field) << what;
+    if (!field.empty()) {
+      EXPECT_EQ(Json::parse(res->body).at("field"), field) << what;
+    }
     auto c = h().client();
     const auto health = c.Get("/healthz");
     ASSERT_TRUE(health) << "after " << what;

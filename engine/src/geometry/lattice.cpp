@@ -47,11 +47,11 @@ void add_intersection(std::int64_t i, std::int64_t k, const std::vector<std::int
   }
 }
 
-bool indices_in_ball(const Lattice& lattice, const Ball& ball, Scalar across2, Scalar half2,
+bool indices_in_ball(const Lattice& lattice, const Ball& ball, Scalar across2, Scalar half,
                      std::int64_t& first, std::int64_t& last) {
   const int axis = lattice.dimension - 1;
   const Scalar c = ball.centre[axis], r2 = ball.radius * ball.radius;
-  lattice.index_range(axis, c, std::sqrt(half2), first, last);
+  lattice.index_range(axis, c, half, first, last);
   auto inside = [&](std::int64_t n) {
     const Scalar t = lattice.coordinate(axis, n) - c;
     return across2 + t * t < r2;

@@ -47,17 +47,14 @@ struct SiteRun {
   std::int64_t count = 0;
 };
 
+/// Index intervals meaning "the whole line".
+inline constexpr std::int64_t kWholeLineLo = INT64_MIN / 4;
+inline constexpr std::int64_t kWholeLineHi = INT64_MAX / 4;
+
 /// A ball of the region whose sites a sum or a disordered cloud needs.
 struct Ball {
   Vec3 centre = Vec3::Zero();
   Scalar radius = 1;
-};
-
-/// The squared distance of a run's line from a ball's centre, and its coordinate along the
-/// run: the pieces of the strict test |site - centre| < radius.
-struct LineOfRun {
-  Scalar across2 = 0;  ///< squared distance of the line from the centre
-  Scalar along = 0;    ///< the centre's coordinate along the line
 };
 
 /// Sorts index intervals (a flat list lo0, hi0, lo1, hi1, ...) and merges those that overlap
@@ -70,23 +67,28 @@ void add_intersection(std::int64_t i, std::int64_t k, const std::vector<std::int
                       const std::vector<std::int64_t>& b, std::vector<SiteRun>& out);
 
 /// The interval of indices along the last axis of the sites strictly inside `ball` on a line
-/// at squared distance `across2` from its centre, the ball's half chord on it being
-/// sqrt(half2); false when none. Only the two ends can touch the sphere: they are tested
-/// exactly.
-bool indices_in_ball(const Lattice& lattice, const Ball& ball, Scalar across2, Scalar half2,
+/// at squared distance `across2` from its centre, the ball's half chord on it being `half`;
+/// false when none. Only the two ends can touch the sphere: they are tested exactly.
+bool indices_in_ball(const Lattice& lattice, const Ball& ball, Scalar across2, Scalar half,
                      std::int64_t& first, std::int64_t& last);
 
+/// Where a lattice line lies: wholly in the fluid, wholly out of it, or crossing the wall (its
+/// fluid intervals must be asked for).
+enum class LineSide { fluid, solid, crossing };
+
 /// The runs of the lattice sites strictly inside the union of `balls` and strictly inside the
-/// fluid, line by line in increasing (i, k). `fluid(i, k, X, Y, lo, hi, intervals)` appends the
-/// sorted disjoint index intervals of the fluid's sites on the line at (X[, Y]) whose coordinate
-/// along the line lies in [lo, hi] (the balls' extent on it); `scratch` is reused.
-template <class FluidIntervals>
-void runs_in_balls(const Lattice& lattice, const std::vector<Ball>& balls,
-                   const FluidIntervals& fluid, std::vector<SiteRun>& out,
-                   std::vector<std::int64_t>& wanted, std::vector<std::int64_t>& allowed) {
+/// fluid, line by line in increasing (i, k). `fluid.side(X, Y)` says where the line at (X[, Y])
+/// lies; for a crossing line `fluid.intervals(X, Y, lo, hi, intervals)` appends the sorted
+/// disjoint index intervals of its fluid sites whose coordinate along it lies in [lo, hi] (the
+/// balls' extent there). `wanted` and `allowed` are scratch.
+template <class Fluid>
+void runs_in_balls(const Lattice& lattice, const std::vector<Ball>& balls, const Fluid& fluid,
+                   std::vector<SiteRun>& out, std::vector<std::int64_t>& wanted,
+                   std::vector<std::int64_t>& allowed) {
   out.clear();
   if (balls.empty()) return;
   const int last_axis = lattice.dimension - 1;
+  const bool one_ball = balls.size() == 1;
   std::int64_t i_first = INT64_MAX, i_last = INT64_MIN;
   for (const Ball& b : balls) {
     std::int64_t a = 0, z = -1;
@@ -94,8 +96,11 @@ void runs_in_balls(const Lattice& lattice, const std::vector<Ball>& balls,
     i_first = std::min(i_first, a);
     i_last = std::max(i_last, z);
   }
-  // One line: the balls' index intervals on it, then the fluid's part of them.
+  // One line: the balls' index intervals on it, then the fluid's part of them. The common
+  // case, one ball and a line wholly in the fluid, is one run and touches no list.
   auto line = [&](std::int64_t i, std::int64_t k, Scalar X, Scalar Y) {
+    const LineSide side = fluid.side(X, Y);
+    if (side == LineSide::solid) return;
     wanted.clear();
     Scalar lo = INFINITY, hi = -INFINITY;
     for (const Ball& b : balls) {
@@ -108,18 +113,28 @@ void runs_in_balls(const Lattice& lattice, const std::vector<Ball>& balls,
         half2 -= v * v;
       }
       if (!(half2 > 0.0)) continue;
+      const Scalar half = std::sqrt(half2);
       std::int64_t first = 0, last = -1;
-      if (!indices_in_ball(lattice, b, across2, half2, first, last)) continue;
+      if (!indices_in_ball(lattice, b, across2, half, first, last)) continue;
+      if (one_ball && side == LineSide::fluid) {
+        out.push_back({i, k, first, last - first + 1});
+        return;
+      }
       wanted.push_back(first);
       wanted.push_back(last);
-      const Scalar c = b.centre[last_axis], half = std::sqrt(half2);
+      const Scalar c = b.centre[last_axis];
       lo = std::min(lo, c - half);
       hi = std::max(hi, c + half);
     }
     if (wanted.empty()) return;
     merge_intervals(wanted);
     allowed.clear();
-    fluid(i, k, X, Y, lo, hi, allowed);
+    if (side == LineSide::fluid) {
+      allowed.push_back(kWholeLineLo);
+      allowed.push_back(kWholeLineHi);
+    } else {
+      fluid.intervals(X, Y, lo, hi, allowed);
+    }
     add_intersection(i, k, wanted, allowed, out);
   };
   for (std::int64_t i = i_first; i <= i_last; ++i) {
@@ -141,8 +156,5 @@ void runs_in_balls(const Lattice& lattice, const std::vector<Ball>& balls,
   }
 }
 
-/// Index intervals meaning "the whole line" (a plane's line in the fluid).
-inline constexpr std::int64_t kWholeLineLo = INT64_MIN / 4;
-inline constexpr std::int64_t kWholeLineHi = INT64_MAX / 4;
 
 }  // namespace sphbim::detail

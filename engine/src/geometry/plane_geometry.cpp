@@ -11,13 +11,11 @@ namespace sphbim::detail {
 void PlaneGeometry::site_runs(const Lattice& lattice, const std::vector<Ball>& balls,
                               std::vector<SiteRun>& runs) const {
   // A line of the lattice at x = X is wholly in the fluid when X > 0, wholly outside otherwise.
-  auto fluid = [](std::int64_t, std::int64_t, Scalar X, Scalar, Scalar, Scalar,
-                  std::vector<std::int64_t>& intervals) {
-    if (!(X > 0.0)) return;
-    intervals.push_back(kWholeLineLo);
-    intervals.push_back(kWholeLineHi);
+  struct Fluid {
+    static LineSide side(Scalar X, Scalar) { return X > 0.0 ? LineSide::fluid : LineSide::solid; }
+    static void intervals(Scalar, Scalar, Scalar, Scalar, std::vector<std::int64_t>&) {}
   };
-  runs_in_balls(lattice, balls, fluid, runs, wanted_, allowed_);
+  runs_in_balls(lattice, balls, Fluid{}, runs, wanted_, allowed_);
 }
 
 void PlaneGeometry::face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const {

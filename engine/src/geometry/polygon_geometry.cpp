@@ -96,11 +96,17 @@ void PolygonGeometry::site_runs(const Lattice& lattice, const std::vector<Ball>&
     crossing.clear();
     for (const WallPiece& p : wall_.pieces()) crossing.push_back({&p, p.lo, p.hi});
   }
-  auto fluid = [&](std::int64_t, std::int64_t, Scalar X, Scalar, Scalar lo, Scalar hi,
-                   std::vector<std::int64_t>& intervals) {
-    column_intervals(lattice, X, lo - margin, hi + margin, crossing, intervals);
+  struct Fluid {
+    const PolygonGeometry& geometry;
+    const Lattice& lattice;
+    const std::vector<NearPiece>& crossing;
+    Scalar margin;
+    static LineSide side(Scalar, Scalar) { return LineSide::crossing; }
+    void intervals(Scalar X, Scalar, Scalar lo, Scalar hi, std::vector<std::int64_t>& out) const {
+      geometry.column_intervals(lattice, X, lo - margin, hi + margin, crossing, out);
+    }
   };
-  runs_in_balls(lattice, balls, fluid, runs, wanted_, allowed_);
+  runs_in_balls(lattice, balls, Fluid{*this, lattice, crossing, margin}, runs, wanted_, allowed_);
 }
 
 void PolygonGeometry::face_points(const FaceLayout& faces, const Vec3& x3, FaceSink sink) const {

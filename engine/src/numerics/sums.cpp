@@ -9,75 +9,87 @@
 namespace sphbim::detail {
 namespace {
 
-/// A run of the ordered lattice: its leading coordinates are those of the line, the last one
-/// (first + n + o) h; phi is computed at each site.
-template <int D, class F>
-struct LatticeLine {
-  static constexpr bool kLeadingFixed = true;
-  const F& field;
-  Scalar X = 0, Y = 0;  ///< the line's leading coordinates (Y in 3D only)
-  Scalar offset = 0, h = 1;
-  std::int64_t first = 0;
-  Scalar last(std::int64_t n) const { return (static_cast<Scalar>(first + n) + offset) * h; }
-  Scalar phi(std::int64_t, Scalar t) const {
-    if constexpr (D == 2) {
-      return field.value(X, t);
-    } else {
-      return field.value(X, Y, t);
-    }
-  }
-};
+/// w = c(phi_j, phi_i) grad_factor(r), r^2 = r2: the pair term of every fluid sum, whatever
+/// the particles' source.
+template <class K, class C>
+inline Scalar pair_weight(const K& kernel, Scalar phi_j, Scalar phi_i, Scalar r2) {
+  return C::apply(phi_j, phi_i) * kernel.grad_factor(std::sqrt(r2));
+}
 
-/// A stretch of a disordered cloud: every coordinate and phi loaded.
 template <int D>
-struct CloudStretch {
-  static constexpr bool kLeadingFixed = false;
-  const Scalar *x = nullptr, *y = nullptr, *z = nullptr, *phi_ = nullptr;
-  Scalar last(std::int64_t n) const { return D == 2 ? y[n] : z[n]; }
-  Scalar lead(int axis, std::int64_t n) const { return axis == 0 ? x[n] : y[n]; }
-  Scalar phi(std::int64_t n, Scalar) const { return phi_[n]; }
-};
+using VecD = Eigen::Matrix<Scalar, D, 1>;
 
-/// The partial sums of one line: over its particles j, w_j = c(phi_j, phi_i) grad_factor(r_j),
-///   sum w_j (x - y_j)_a    for the varying axes a, and
-///   sum w_j                when the leading axes are fixed: their components are that sum times
-///                          (x - y)_a, constant along the line.
-struct LinePartial {
-  Scalar fixed = 0, lead0 = 0, lead1 = 0, last = 0;
-  std::int64_t inside = 0;  ///< particles with r < 1 (counted for a cloud only)
-};
-
-/// The one loop of the fluid sum: particles n in [0, count) of `line`, in SIMD lanes.
-template <int D, class K, class C, class Line>
-LinePartial sum_line(const K& kernel, Scalar phi_i, const Vec3& x, const Line line,
-                     Scalar lead2_fixed, std::int64_t count) {
-  [[maybe_unused]] const Scalar x_last = x[D - 1], x0 = x[0], x1 = x[1];
-  Scalar fixed = 0, lead0 = 0, lead1 = 0, last = 0;
-  std::int64_t inside = 0;
-#pragma omp simd reduction(+ : fixed, lead0, lead1, last, inside)
+/// A run of the ordered lattice, sites (X[, Y], (first + n + o) h) for n in [0, count): summed
+/// in SIMD lanes. Along the run (x - y) is constant in its leading components, so they are
+/// sum(w) times that offset, and the loop accumulates only sum(w) and sum(w (x - y)_last).
+template <int D, class K, class C, class F>
+VecD<D> sum_lattice_run(const K& kernel, const F& field, Scalar phi_i, const Vec3& x,
+                        const Lattice& lattice, const SiteRun& run) {
+  const Scalar X = lattice.coordinate(0, run.i), r0 = x[0] - X;
+  const Scalar Y = D == 3 ? lattice.coordinate(1, run.k) : 0.0, r1 = x[1] - Y;
+  const Scalar lead2 = D == 3 ? r0 * r0 + r1 * r1 : r0 * r0;
+  const Scalar x_last = x[D - 1], offset = lattice.offset[D - 1], h = lattice.h;
+  const std::int64_t first = run.first, count = run.count;
+  Scalar fixed = 0, last = 0;
+#pragma omp simd reduction(+ : fixed, last)
   for (std::int64_t n = 0; n < count; ++n) {
-    const Scalar t = line.last(n), rl = x_last - t;
-    Scalar lead2 = lead2_fixed, r0 = 0, r1 = 0;
-    if constexpr (!Line::kLeadingFixed) {
-      r0 = x0 - line.lead(0, n);
-      lead2 = r0 * r0;
-      if constexpr (D == 3) {
-        r1 = x1 - line.lead(1, n);
-        lead2 += r1 * r1;
-      }
-    }
-    const Scalar r2 = lead2 + rl * rl;
-    const Scalar w = C::apply(line.phi(n, t), phi_i) * kernel.grad_factor(std::sqrt(r2));
-    last += w * rl;
-    if constexpr (Line::kLeadingFixed) {
-      fixed += w;
+    const Scalar t = (static_cast<Scalar>(first + n) + offset) * h, rl = x_last - t;
+    Scalar phi_j;
+    if constexpr (D == 2) {
+      phi_j = field.value(X, t);
     } else {
-      lead0 += w * r0;
-      if constexpr (D == 3) lead1 += w * r1;
-      inside += r2 < 1.0 ? 1 : 0;
+      phi_j = field.value(X, Y, t);
     }
+    const Scalar w = pair_weight<K, C>(kernel, phi_j, phi_i, lead2 + rl * rl);
+    fixed += w;
+    last += w * rl;
   }
-  return {fixed, lead0, lead1, last, inside};
+  if constexpr (D == 2) {
+    return VecD<2>(fixed * r0, last);
+  } else {
+    return VecD<3>(fixed * r0, fixed * r1, last);
+  }
+}
+
+/// A stretch of a disordered cloud, particles [0, count) of the arrays: every coordinate and
+/// phi loaded, summed in SIMD lanes; counts the particles with r < 1.
+template <int D, class K, class C>
+VecD<D> sum_cloud_stretch(const K& kernel, Scalar phi_i, const Vec3& x, const Scalar* px,
+                          const Scalar* py, const Scalar* pz, const Scalar* phi,
+                          std::int64_t count, std::int64_t& inside) {
+  const Scalar x0 = x[0], x1 = x[1], x2 = x[2];
+  Scalar s0 = 0, s1 = 0, s2 = 0;
+  std::int64_t n_inside = 0;
+#pragma omp simd reduction(+ : s0, s1, s2, n_inside)
+  for (std::int64_t n = 0; n < count; ++n) {
+    const Scalar r0 = x0 - px[n], r1 = x1 - py[n];
+    Scalar r2 = r0 * r0 + r1 * r1, rz = 0;
+    if constexpr (D == 3) {
+      rz = x2 - pz[n];
+      r2 += rz * rz;
+    }
+    const Scalar w = pair_weight<K, C>(kernel, phi[n], phi_i, r2);
+    s0 += w * r0;
+    s1 += w * r1;
+    if constexpr (D == 3) s2 += w * rz;
+    n_inside += r2 < 1.0 ? 1 : 0;
+  }
+  inside += n_inside;
+  if constexpr (D == 2) {
+    return VecD<2>(s0, s1);
+  } else {
+    return VecD<3>(s0, s1, s2);
+  }
+}
+
+/// The first D components as a Vec3 (the z component 0 in 2D).
+template <int D>
+Vec3 as_vec3(const VecD<D>& v) {
+  if constexpr (D == 2) {
+    return Vec3(v.x(), v.y(), 0.0);
+  } else {
+    return v;
+  }
 }
 
 template <int D>
@@ -93,24 +105,17 @@ template <int D, class K, class F, class C>
 VectorSample ordered(const K& kernel, const F& field, const Lattice& lattice,
                      const std::vector<SiteRun>& runs, const Vec3& x) {
   const Scalar phi_i = value_at<D>(field, x);
-  CompensatedSum<Vec3> total;
+  // Each run summed plainly (at most 2 R/dx terms, in SIMD lanes), the runs with compensation:
+  // the error stays near eps however many runs (R/dx = 4096: 10^7 particles).
+  CompensatedSum<VecD<D>> total;
   std::int64_t count = 0;
   for (const SiteRun& run : runs) {
-    LatticeLine<D, F> line{field, lattice.coordinate(0, run.i), 0.0, lattice.offset[D - 1],
-                           lattice.h, run.first};
-    const Scalar r0 = x[0] - line.X;  // (x_i - x_j) . e_x, the same along the line
-    Scalar lead2 = r0 * r0, r1 = 0;
-    if constexpr (D == 3) {
-      line.Y = lattice.coordinate(1, run.k);
-      r1 = x[1] - line.Y;
-      lead2 += r1 * r1;
-    }
-    const LinePartial p = sum_line<D, K, C>(kernel, phi_i, x, line, lead2, run.count);
-    total.add(D == 2 ? Vec3(p.fixed * r0, p.last, 0.0) : Vec3(p.fixed * r0, p.fixed * r1, p.last));
+    total.add(sum_lattice_run<D, K, C>(kernel, field, phi_i, x, lattice, run));
     count += run.count;
   }
   const Scalar h = lattice.h;
-  return {D == 2 ? Vec3(total.value() * h * h) : Vec3(total.value() * h * h * h), count};
+  return {D == 2 ? as_vec3<D>(total.value() * h * h) : as_vec3<D>(total.value() * h * h * h),
+          count};
 }
 
 template <int D, class K, class F, class C>
@@ -118,10 +123,8 @@ VectorSample disordered(const K& kernel, const F& field, const Lattice& lattice,
                         const ParticleCloud& cloud, std::size_t c, const Vec3& x, Scalar reach) {
   const Scalar phi_i = value_at<D>(field, x);
   const Ball ball{x, reach};
-  CompensatedSum<Vec3> total;
+  CompensatedSum<VecD<D>> total;
   std::int64_t count = 0;
-  const CloudStretch<D> all{cloud.x.data(), cloud.y.data(), D == 3 ? cloud.z.data() : nullptr,
-                            cloud.phi[c].data()};
   for (std::size_t r = 0; r < cloud.runs.size(); ++r) {
     // The stretch of this run whose sites lie within reach of x: the particles farther away
     // come from sites beyond R + 8 sigma, and cannot reach the support.
@@ -135,21 +138,16 @@ VectorSample disordered(const K& kernel, const F& field, const Lattice& lattice,
     }
     if (!(half2 > 0.0)) continue;
     std::int64_t first = 0, last = -1;
-    if (!indices_in_ball(lattice, ball, across2, half2, first, last)) continue;
+    if (!indices_in_ball(lattice, ball, across2, std::sqrt(half2), first, last)) continue;
     first = std::max(first, run.first);
     last = std::min(last, run.first + run.count - 1);
     if (first > last) continue;
-    const std::size_t offset = cloud.start[r] + static_cast<std::size_t>(first - run.first);
-    CloudStretch<D> stretch = all;
-    stretch.x += offset;
-    stretch.y += offset;
-    if constexpr (D == 3) stretch.z += offset;
-    stretch.phi_ += offset;
-    const LinePartial p = sum_line<D, K, C>(kernel, phi_i, x, stretch, 0.0, last - first + 1);
-    total.add(D == 2 ? Vec3(p.lead0, p.last, 0.0) : Vec3(p.lead0, p.lead1, p.last));
-    count += p.inside;
+    const std::size_t o = cloud.start[r] + static_cast<std::size_t>(first - run.first);
+    total.add(sum_cloud_stretch<D, K, C>(kernel, phi_i, x, cloud.x.data() + o, cloud.y.data() + o,
+                                         D == 3 ? cloud.z.data() + o : nullptr,
+                                         cloud.phi[c].data() + o, last - first + 1, count));
   }
-  return {total.value() * lattice.volume(), count};
+  return {as_vec3<D>(total.value() * lattice.volume()), count};
 }
 
 template <int D, class K, class F, class C>

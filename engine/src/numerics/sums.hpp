@@ -3,9 +3,10 @@
 //   fluid:    sum_j c(phi_j, phi_i) grad_i W_ij h^n          (grad_i W_ij = W'(r)/r (x_i - x_j))
 //   boundary: sum_s c(phi_s, phi_i) W_is n_s w_s             (n_s out of the fluid)
 // with c the operator's combination and n the dimension. Vectors of `dimension` components.
-// The fluid sum has one loop for every wall and for ordered and disordered particles alike
-// (sum_line in sums.cpp): a run of the lattice or a stretch of a disordered cloud, summed in SIMD lanes,
-// the runs with Neumaier compensation.
+// The fluid sum is the same for every wall: one pair term, a loop for a run of the ordered
+// lattice (its sites computed, its fixed coordinates hoisted) and one for a stretch of a
+// disordered cloud (every coordinate loaded), each in SIMD lanes, the runs with Neumaier
+// compensation.
 
 #include <cstdint>
 #include <vector>
