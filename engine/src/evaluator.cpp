@@ -130,9 +130,9 @@ struct Evaluator::Impl {
   std::vector<TermKey> keys;
   std::vector<Found> fluid_found;
   std::vector<std::size_t> missing;
-  std::vector<detail::SiteRun> runs;
   std::vector<detail::Ball> balls;
   detail::ParticleCloud cloud;
+  std::vector<std::vector<detail::Stretch>> stretches;  ///< per probe of a disordered sum
   std::vector<std::optional<Scalar>> samples;
 
   // Bounded memory for long sweeps: past this many entries, start afresh.
@@ -230,11 +230,7 @@ struct Evaluator::Impl {
     for (const std::size_t p : missing) {
       // The sites are generated inside the timed work: they are part of the sum's cost.
       *fluid_found[p].entry = timed_term([&](std::size_t c) {
-        if (c == 0) {
-          balls.assign(1, detail::Ball{unit.probes[p], 1.0});
-          geometry->site_runs(unit.lattice, balls, runs);
-        }
-        return detail::fluid_sum(unit.kernel, unit.fields[c], s.op, unit.lattice, runs,
+        return detail::fluid_sum(unit.kernel, unit.fields[c], s.op, *geometry, unit.lattice,
                                  unit.probes[p]);
       });
       counters.particles_generated += static_cast<std::int64_t>(fluid_found[p].entry->points);
@@ -269,22 +265,28 @@ struct Evaluator::Impl {
     std::vector<Discrete> computed(missing.size());
     for (Discrete& d : computed) d.values.assign(realizations, PerField{});
     std::vector<Scalar> points(missing.size(), 0.0);
+    stretches.resize(missing.size());
     std::int64_t generated = 0;
     const detail::Timed t = detail::time_repeated(options.timing, [&] {
       generated = 0;
       std::fill(points.begin(), points.end(), 0.0);
+      // The sites, and which of them each probe sums, are the same for every realization.
       balls.clear();
       for (const std::size_t p : missing) balls.push_back({unit.probes[p], reach});
+      detail::find_cloud_sites(*geometry, unit.lattice, balls, cloud);
+      for (std::size_t m = 0; m < missing.size(); ++m)
+        detail::stretches_within(unit.lattice, cloud, unit.probes[missing[m]], reach,
+                                 stretches[m]);
       for (int r = 0; r < realizations; ++r) {
         const detail::DisorderDraw draw{unit.sigma, s.particles.disorder.seed,
                                         static_cast<std::uint64_t>(r)};
-        detail::generate_cloud(*geometry, unit.lattice, balls, draw, unit.fields, cloud);
+        detail::displace_cloud(*geometry, unit.lattice, draw, unit.fields, cloud);
         generated += static_cast<std::int64_t>(cloud.size());
         for (std::size_t m = 0; m < missing.size(); ++m) {
           for (std::size_t c = 0; c < unit.fields.size(); ++c) {
-            const detail::VectorSample v =
-                detail::fluid_sum(unit.kernel, unit.fields[c], s.op, unit.lattice, cloud, c,
-                                  unit.probes[missing[m]], reach);
+            const detail::VectorSample v = detail::fluid_sum(
+                unit.kernel, unit.fields[c], s.op, unit.lattice, cloud, c, stretches[m],
+                unit.probes[missing[m]]);
             computed[m].values[r][c] = v.value;
             if (c == 0) points[m] += static_cast<Scalar>(v.points);
           }

@@ -331,11 +331,12 @@ void validate(const Scene& scene, const Limits& limits) {
 
 std::int64_t particles_in_support(const Scene& scene, Scalar d_over_R) {
   const auto geometry = detail::make_geometry(scene, false);
-  std::vector<detail::SiteRun> runs;
-  geometry->site_runs(detail::lattice_of(scene), {detail::Ball{Vec3(d_over_R, 0.0, 0.0), 1.0}},
-                      runs);
+  const detail::Ball support{Vec3(d_over_R, 0.0, 0.0), 1.0};
   std::int64_t count = 0;
-  for (const detail::SiteRun& run : runs) count += run.count;
+  geometry->visit_site_runs(detail::lattice_of(scene), {&support, 1},
+                            [&](std::span<const detail::SiteRun> runs) {
+                              for (const detail::SiteRun& run : runs) count += run.count;
+                            });
   return count;
 }
 

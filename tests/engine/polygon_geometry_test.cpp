@@ -447,7 +447,8 @@ TEST(GeneralWall, DisorderAtACornerKeepsEveryParticleInTheFluidAndIsReproducible
   const detail::Lattice lattice{0.125, Vec3(0.5, 0.5, 0), 2};
   const Vec3 x(0.05, 0.05, 0.0);
   std::vector<detail::SiteRun> runs;
-  geometry.site_runs(lattice, {detail::Ball{x, 1.4}}, runs);
+  const detail::Ball reach{x, 1.4};
+  geometry.site_runs(lattice, {&reach, 1}, runs);
   std::vector<Vec3> sites;
   std::vector<std::array<std::int64_t, 2>> indices;
   for (const detail::SiteRun& run : runs) {

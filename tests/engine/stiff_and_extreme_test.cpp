@@ -162,10 +162,9 @@ TEST(RoundOff, CompensatedLatticeSumOfMillionsOfTermsStaysBelow1e13WhereANaiveSu
   const Kernel kernel = make_kernel(KernelType::wendland_c2, 1.0, 2);
   const detail::Lattice unit_lattice{dx, Vec3(0.5, 0.0, 0.0), 2};
   const Vec3 x(d, 0.0, 0.0);
-  std::vector<detail::SiteRun> runs;
-  detail::PlaneGeometry(2).site_runs(unit_lattice, {detail::Ball{x, 1.0}}, runs);
-  const detail::VectorSample engine = detail::fluid_sum(
-      kernel, AffineField{c, Vec3Param(1, 0, 0)}, Operator::plain, unit_lattice, runs, x);
+  const detail::VectorSample engine =
+      detail::fluid_sum(kernel, AffineField{c, Vec3Param(1, 0, 0)}, Operator::plain,
+                        detail::PlaneGeometry(2), unit_lattice, x);
   const double ref = exact.value();
   EXPECT_GE(n, 1'000'000);
   EXPECT_EQ(engine.points, n);

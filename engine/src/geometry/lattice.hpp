@@ -13,8 +13,10 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
+#include "pipeline/function_ref.hpp"
 #include "sphbim/types.hpp"
 
 namespace sphbim::detail {
@@ -72,6 +74,10 @@ void add_intersection(std::int64_t i, std::int64_t k, const std::vector<std::int
 bool indices_in_ball(const Lattice& lattice, const Ball& ball, Scalar across2, Scalar half,
                      std::int64_t& first, std::int64_t& last);
 
+/// Receives the runs of a sum chunk by chunk, in order: nothing of the size of the support is
+/// stored (a 3D support at R/dx = 128 has 2.6e4 lines).
+using RunSink = FunctionRef<void(std::span<const SiteRun>)>;
+
 /// Where a lattice line lies: wholly in the fluid, wholly out of it, or crossing the wall (its
 /// fluid intervals must be asked for).
 enum class LineSide { fluid, solid, crossing };
@@ -80,11 +86,13 @@ enum class LineSide { fluid, solid, crossing };
 /// fluid, line by line in increasing (i, k). `fluid.side(X, Y)` says where the line at (X[, Y])
 /// lies; for a crossing line `fluid.intervals(X, Y, lo, hi, intervals)` appends the sorted
 /// disjoint index intervals of its fluid sites whose coordinate along it lies in [lo, hi] (the
-/// balls' extent there). `wanted` and `allowed` are scratch.
+/// balls' extent there). The runs go to `sink` in chunks; `out`, `wanted` and `allowed` are
+/// scratch.
 template <class Fluid>
-void runs_in_balls(const Lattice& lattice, const std::vector<Ball>& balls, const Fluid& fluid,
-                   std::vector<SiteRun>& out, std::vector<std::int64_t>& wanted,
+void runs_in_balls(const Lattice& lattice, std::span<const Ball> balls, const Fluid& fluid,
+                   RunSink sink, std::vector<SiteRun>& out, std::vector<std::int64_t>& wanted,
                    std::vector<std::int64_t>& allowed) {
+  constexpr std::size_t kChunk = 512;
   out.clear();
   if (balls.empty()) return;
   const int last_axis = lattice.dimension - 1;
@@ -153,7 +161,13 @@ void runs_in_balls(const Lattice& lattice, const std::vector<Ball>& balls, const
       k_last = std::max(k_last, z);
     }
     for (std::int64_t k = k_first; k <= k_last; ++k) line(i, k, X, lattice.coordinate(1, k));
+    if (out.size() >= kChunk) {
+      sink(out);
+      out.clear();
+    }
   }
+  if (!out.empty()) sink(out);
+  out.clear();
 }
 
 

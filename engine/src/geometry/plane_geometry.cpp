@@ -8,14 +8,14 @@
 
 namespace sphbim::detail {
 
-void PlaneGeometry::site_runs(const Lattice& lattice, const std::vector<Ball>& balls,
-                              std::vector<SiteRun>& runs) const {
+void PlaneGeometry::visit_site_runs(const Lattice& lattice, std::span<const Ball> balls,
+                                    RunSink sink) const {
   // A line of the lattice at x = X is wholly in the fluid when X > 0, wholly outside otherwise.
   struct Fluid {
     static LineSide side(Scalar X, Scalar) { return X > 0.0 ? LineSide::fluid : LineSide::solid; }
     static void intervals(Scalar, Scalar, Scalar, Scalar, std::vector<std::int64_t>&) {}
   };
-  runs_in_balls(lattice, balls, Fluid{}, runs, wanted_, allowed_);
+  runs_in_balls(lattice, balls, Fluid{}, sink, runs_, wanted_, allowed_);
 }
 
 void PlaneGeometry::face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const {

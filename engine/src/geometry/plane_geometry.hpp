@@ -13,8 +13,8 @@ class PlaneGeometry final : public WallGeometry {
  public:
   explicit PlaneGeometry(int dimension) : dimension_(dimension) {}
 
-  void site_runs(const Lattice& lattice, const std::vector<Ball>& balls,
-                 std::vector<SiteRun>& runs) const override;
+  void visit_site_runs(const Lattice& lattice, std::span<const Ball> balls,
+                       RunSink sink) const override;
   void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const override;
   Scalar face_points_bound(Scalar w, int points_per_face) const override;
   WallFactorAt wall_factor(const Kernel& unit_kernel, const Vec3& x) const override;
@@ -26,6 +26,7 @@ class PlaneGeometry final : public WallGeometry {
 
  private:
   int dimension_;
+  mutable std::vector<SiteRun> runs_;
   mutable std::vector<std::int64_t> wanted_, allowed_;
   mutable std::vector<FacePoint> chunk_;
 };

@@ -81,8 +81,8 @@ void PolygonGeometry::column_intervals(const Lattice& lattice, Scalar X, Scalar 
   }
 }
 
-void PolygonGeometry::site_runs(const Lattice& lattice, const std::vector<Ball>& balls,
-                                std::vector<SiteRun>& runs) const {
+void PolygonGeometry::visit_site_runs(const Lattice& lattice, std::span<const Ball> balls,
+                                      RunSink sink) const {
   // The column's fluid intervals are taken over the balls' extent widened by two sites, so
   // that only the balls' own exact test trims the ends of a run. The pieces that may cross a
   // column there: those near the one ball, or every piece for several (a gap between balls
@@ -106,7 +106,8 @@ void PolygonGeometry::site_runs(const Lattice& lattice, const std::vector<Ball>&
       geometry.column_intervals(lattice, X, lo - margin, hi + margin, crossing, out);
     }
   };
-  runs_in_balls(lattice, balls, Fluid{*this, lattice, crossing, margin}, runs, wanted_, allowed_);
+  runs_in_balls(lattice, balls, Fluid{*this, lattice, crossing, margin}, sink, runs_, wanted_,
+                allowed_);
 }
 
 void PolygonGeometry::face_points(const FaceLayout& faces, const Vec3& x3, FaceSink sink) const {

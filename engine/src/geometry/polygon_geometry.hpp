@@ -20,8 +20,8 @@ class PolygonGeometry final : public WallGeometry {
   /// references, the plane's own faces (one line with centres at (0, (k + offset) w)).
   static PolygonGeometry plane();
 
-  void site_runs(const Lattice& lattice, const std::vector<Ball>& balls,
-                 std::vector<SiteRun>& runs) const override;
+  void visit_site_runs(const Lattice& lattice, std::span<const Ball> balls,
+                       RunSink sink) const override;
   void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const override;
   Scalar face_points_bound(Scalar w, int points_per_face) const override;
   WallFactorAt wall_factor(const Kernel& unit_kernel, const Vec3& x) const override;
@@ -51,6 +51,7 @@ class PolygonGeometry final : public WallGeometry {
   bool plane_faces_ = false;  ///< the plane as a polygon: its faces are the plane's
   mutable std::vector<NearPiece> near_;
   mutable std::vector<Scalar> cuts_;
+  mutable std::vector<SiteRun> runs_;
   mutable std::vector<std::int64_t> wanted_, allowed_;
   mutable std::vector<FacePoint> chunk_;
 };

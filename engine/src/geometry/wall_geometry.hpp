@@ -74,9 +74,16 @@ class WallGeometry {
   virtual ~WallGeometry() = default;
 
   /// Runs of the lattice sites strictly inside the fluid and the union of `balls`, line by line
-  /// in increasing (i, k).
-  virtual void site_runs(const Lattice& lattice, const std::vector<Ball>& balls,
-                         std::vector<SiteRun>& runs) const = 0;
+  /// in increasing (i, k), handed to `sink` in chunks.
+  virtual void visit_site_runs(const Lattice& lattice, std::span<const Ball> balls,
+                               RunSink sink) const = 0;
+  /// The same runs, collected.
+  void site_runs(const Lattice& lattice, std::span<const Ball> balls,
+                 std::vector<SiteRun>& runs) const {
+    runs.clear();
+    visit_site_runs(lattice, balls,
+                    [&](std::span<const SiteRun> chunk) { runs.insert(runs.end(), chunk.begin(), chunk.end()); });
+  }
   /// The face points strictly inside the unit support of x, handed to `sink` in chunks.
   virtual void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const = 0;
   /// Upper bound of the face points in the support of one probe (refused above the limit), for

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "geometry/wall_geometry.hpp"
@@ -106,24 +107,41 @@ struct DisorderDraw {
 
 /// A realization of the disordered lattice about a set of probes, as structure of arrays so the
 /// per-probe sums vectorise: the particles of run r are [start[r], start[r] + runs[r].count), one
-/// per site, in site order; phi[c] is field c at each particle (shared by every probe).
+/// per site, in site order; phi[c] is field c at each particle (shared by every probe). The
+/// sites (runs, start) do not depend on the realization: they are found once.
 struct ParticleCloud {
   std::vector<SiteRun> runs;
   std::vector<std::size_t> start;
+  std::size_t sites = 0;
   std::vector<Scalar> x, y, z;  ///< z empty in 2D
   std::vector<std::vector<Scalar>> phi;
   std::size_t size() const { return x.size(); }
+};
+
+/// Consecutive particles [offset, offset + count) of a cloud.
+struct Stretch {
+  std::size_t offset = 0;
+  std::int64_t count = 0;
 };
 
 /// The particle of a site (i, k[, m]) at `site`, displaced as the header says.
 Vec3 displaced(const WallGeometry& geometry, const Lattice& lattice, const DisorderDraw& draw,
                std::int64_t i, std::int64_t k, std::int64_t m, const Vec3& site);
 
-/// Fills `cloud` (reusing its storage) with the displaced particles of every fluid site inside
-/// the balls (the probes' supports widened by kDisorderReachInSigmas sigma), and each field at
-/// each of them.
-void generate_cloud(const WallGeometry& geometry, const Lattice& lattice,
-                    const std::vector<Ball>& balls, const DisorderDraw& draw,
+/// The sites of a cloud (reusing its storage): every fluid site inside the balls (the probes'
+/// supports widened by kDisorderReachInSigmas sigma).
+void find_cloud_sites(const WallGeometry& geometry, const Lattice& lattice,
+                      std::span<const Ball> balls, ParticleCloud& cloud);
+
+/// One realization: the displaced particle of every site of the cloud, and each field at each
+/// of them.
+void displace_cloud(const WallGeometry& geometry, const Lattice& lattice, const DisorderDraw& draw,
                     const std::vector<Field>& fields, ParticleCloud& cloud);
+
+/// Stretches of the cloud that hold every site within `reach` of x (the particles farther away
+/// come from sites beyond R + 8 sigma, and cannot reach the support), adjacent ones joined: the
+/// same for every realization.
+void stretches_within(const Lattice& lattice, const ParticleCloud& cloud, const Vec3& x,
+                      Scalar reach, std::vector<Stretch>& out);
 
 }  // namespace sphbim::detail

@@ -102,17 +102,20 @@ Scalar value_at(const auto& field, const Vec3& x) {
 }
 
 template <int D, class K, class F, class C>
-VectorSample ordered(const K& kernel, const F& field, const Lattice& lattice,
-                     const std::vector<SiteRun>& runs, const Vec3& x) {
+VectorSample ordered(const K& kernel, const F& field, const WallGeometry& geometry,
+                     const Lattice& lattice, const Vec3& x) {
   const Scalar phi_i = value_at<D>(field, x);
   // Each run summed plainly (at most 2 R/dx terms, in SIMD lanes), the runs with compensation:
   // the error stays near eps however many runs (R/dx = 4096: 10^7 particles).
   CompensatedSum<VecD<D>> total;
   std::int64_t count = 0;
-  for (const SiteRun& run : runs) {
-    total.add(sum_lattice_run<D, K, C>(kernel, field, phi_i, x, lattice, run));
-    count += run.count;
-  }
+  const Ball support{x, 1.0};
+  geometry.visit_site_runs(lattice, {&support, 1}, [&](std::span<const SiteRun> runs) {
+    for (const SiteRun& run : runs) {
+      total.add(sum_lattice_run<D, K, C>(kernel, field, phi_i, x, lattice, run));
+      count += run.count;
+    }
+  });
   const Scalar h = lattice.h;
   return {D == 2 ? as_vec3<D>(total.value() * h * h) : as_vec3<D>(total.value() * h * h * h),
           count};
@@ -120,32 +123,21 @@ VectorSample ordered(const K& kernel, const F& field, const Lattice& lattice,
 
 template <int D, class K, class F, class C>
 VectorSample disordered(const K& kernel, const F& field, const Lattice& lattice,
-                        const ParticleCloud& cloud, std::size_t c, const Vec3& x, Scalar reach) {
+                        const ParticleCloud& cloud, std::size_t c,
+                        const std::vector<Stretch>& stretches, const Vec3& x) {
   const Scalar phi_i = value_at<D>(field, x);
-  const Ball ball{x, reach};
   CompensatedSum<VecD<D>> total;
   std::int64_t count = 0;
-  for (std::size_t r = 0; r < cloud.runs.size(); ++r) {
-    // The stretch of this run whose sites lie within reach of x: the particles farther away
-    // come from sites beyond R + 8 sigma, and cannot reach the support.
-    const SiteRun& run = cloud.runs[r];
-    const Scalar u = lattice.coordinate(0, run.i) - x.x();
-    Scalar across2 = u * u, half2 = (reach - u) * (reach + u);
-    if constexpr (D == 3) {
-      const Scalar v = lattice.coordinate(1, run.k) - x.y();
-      across2 += v * v;
-      half2 -= v * v;
+  // Blocks of a stretch summed plainly in SIMD lanes, the blocks with compensation.
+  constexpr std::int64_t kBlock = 2048;
+  for (const Stretch& s : stretches) {
+    for (std::int64_t b = 0; b < s.count; b += kBlock) {
+      const std::size_t o = s.offset + static_cast<std::size_t>(b);
+      total.add(sum_cloud_stretch<D, K, C>(
+          kernel, phi_i, x, cloud.x.data() + o, cloud.y.data() + o,
+          D == 3 ? cloud.z.data() + o : nullptr, cloud.phi[c].data() + o,
+          std::min(kBlock, s.count - b), count));
     }
-    if (!(half2 > 0.0)) continue;
-    std::int64_t first = 0, last = -1;
-    if (!indices_in_ball(lattice, ball, across2, std::sqrt(half2), first, last)) continue;
-    first = std::max(first, run.first);
-    last = std::min(last, run.first + run.count - 1);
-    if (first > last) continue;
-    const std::size_t o = cloud.start[r] + static_cast<std::size_t>(first - run.first);
-    total.add(sum_cloud_stretch<D, K, C>(kernel, phi_i, x, cloud.x.data() + o, cloud.y.data() + o,
-                                         D == 3 ? cloud.z.data() + o : nullptr,
-                                         cloud.phi[c].data() + o, last - first + 1, count));
   }
   return {as_vec3<D>(total.value() * lattice.volume()), count};
 }
@@ -170,24 +162,24 @@ VectorSample faces(const K& kernel, const F& field, const WallGeometry& geometry
 }  // namespace
 
 VectorSample fluid_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
-                       const Lattice& lattice, const std::vector<SiteRun>& runs, const Vec3& x) {
+                       const WallGeometry& geometry, const Lattice& lattice, const Vec3& x) {
   return dispatch(unit_kernel, unit_field, op, [&](const auto& k, const auto& f, auto c) {
     using K = std::decay_t<decltype(k)>;
     using F = std::decay_t<decltype(f)>;
-    if (lattice.dimension == 3) return ordered<3, K, F, decltype(c)>(k, f, lattice, runs, x);
-    return ordered<2, K, F, decltype(c)>(k, f, lattice, runs, x);
+    if (lattice.dimension == 3) return ordered<3, K, F, decltype(c)>(k, f, geometry, lattice, x);
+    return ordered<2, K, F, decltype(c)>(k, f, geometry, lattice, x);
   });
 }
 
 VectorSample fluid_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
                        const Lattice& lattice, const ParticleCloud& cloud, std::size_t c,
-                       const Vec3& x, Scalar reach) {
+                       const std::vector<Stretch>& stretches, const Vec3& x) {
   return dispatch(unit_kernel, unit_field, op, [&](const auto& k, const auto& f, auto combine) {
     using K = std::decay_t<decltype(k)>;
     using F = std::decay_t<decltype(f)>;
     using C = decltype(combine);
-    if (lattice.dimension == 3) return disordered<3, K, F, C>(k, f, lattice, cloud, c, x, reach);
-    return disordered<2, K, F, C>(k, f, lattice, cloud, c, x, reach);
+    if (lattice.dimension == 3) return disordered<3, K, F, C>(k, f, lattice, cloud, c, stretches, x);
+    return disordered<2, K, F, C>(k, f, lattice, cloud, c, stretches, x);
   });
 }
 

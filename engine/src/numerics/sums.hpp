@@ -24,15 +24,16 @@ struct VectorSample {
   std::int64_t points = 0;  ///< particles or face points inside the support
 };
 
-/// The ordered lattice: the runs of the sites strictly inside the fluid and the support of x.
+/// The ordered lattice: the sites strictly inside the fluid and the support of x, streamed
+/// from the geometry run by run.
 VectorSample fluid_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
-                       const Lattice& lattice, const std::vector<SiteRun>& runs, const Vec3& x);
+                       const WallGeometry& geometry, const Lattice& lattice, const Vec3& x);
 
-/// A disordered realization: the cloud's particles from the sites within `reach` of x, with
-/// field number `c` of the cloud (unit_field).
+/// A disordered realization: the cloud's particles of `stretches` (those within reach of x),
+/// with field number `c` of the cloud (unit_field).
 VectorSample fluid_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
                        const Lattice& lattice, const ParticleCloud& cloud, std::size_t c,
-                       const Vec3& x, Scalar reach);
+                       const std::vector<Stretch>& stretches, const Vec3& x);
 
 /// The face points strictly inside the support of x, as the geometry gives them.
 VectorSample boundary_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
