@@ -47,18 +47,4 @@ void add_intersection(std::int64_t i, std::int64_t k, const std::vector<std::int
   }
 }
 
-bool indices_in_ball(const Lattice& lattice, const Ball& ball, Scalar across2, Scalar half,
-                     std::int64_t& first, std::int64_t& last) {
-  const int axis = lattice.dimension - 1;
-  const Scalar c = ball.centre[axis], r2 = ball.radius * ball.radius;
-  lattice.index_range(axis, c, half, first, last);
-  auto inside = [&](std::int64_t n) {
-    const Scalar t = lattice.coordinate(axis, n) - c;
-    return across2 + t * t < r2;
-  };
-  if (first <= last && !inside(first)) ++first;
-  if (first <= last && !inside(last)) --last;
-  return first <= last;
-}
-
 }  // namespace sphbim::detail

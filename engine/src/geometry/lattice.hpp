@@ -71,8 +71,19 @@ void add_intersection(std::int64_t i, std::int64_t k, const std::vector<std::int
 /// The interval of indices along the last axis of the sites strictly inside `ball` on a line
 /// at squared distance `across2` from its centre, the ball's half chord on it being `half`;
 /// false when none. Only the two ends can touch the sphere: they are tested exactly.
-bool indices_in_ball(const Lattice& lattice, const Ball& ball, Scalar across2, Scalar half,
-                     std::int64_t& first, std::int64_t& last);
+inline bool indices_in_ball(const Lattice& lattice, const Ball& ball, Scalar across2, Scalar half,
+                            std::int64_t& first, std::int64_t& last) {
+  const int axis = lattice.dimension - 1;
+  const Scalar c = ball.centre[axis], r2 = ball.radius * ball.radius;
+  lattice.index_range(axis, c, half, first, last);
+  auto inside = [&](std::int64_t n) {
+    const Scalar t = lattice.coordinate(axis, n) - c;
+    return across2 + t * t < r2;
+  };
+  if (first <= last && !inside(first)) ++first;
+  if (first <= last && !inside(last)) --last;
+  return first <= last;
+}
 
 /// Receives the runs of a sum chunk by chunk, in order: nothing of the size of the support is
 /// stored (a 3D support at R/dx = 128 has 2.6e4 lines).

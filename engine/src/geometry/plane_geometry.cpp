@@ -10,12 +10,51 @@ namespace sphbim::detail {
 
 void PlaneGeometry::visit_site_runs(const Lattice& lattice, std::span<const Ball> balls,
                                     RunSink sink) const {
+  if (balls.size() == 1) {
+    support_runs(lattice, balls[0], sink);
+    return;
+  }
   // A line of the lattice at x = X is wholly in the fluid when X > 0, wholly outside otherwise.
   struct Fluid {
     static LineSide side(Scalar X, Scalar) { return X > 0.0 ? LineSide::fluid : LineSide::solid; }
     static void intervals(Scalar, Scalar, Scalar, Scalar, std::vector<std::int64_t>&) {}
   };
   runs_in_balls(lattice, balls, Fluid{}, sink, runs_, wanted_, allowed_);
+}
+
+void PlaneGeometry::support_runs(const Lattice& lattice, const Ball& ball, RunSink sink) const {
+  // One ball: every line of the fluid side is one run, the ball's chord of it. The columns
+  // start at the first one strictly in the fluid (X > 0).
+  constexpr std::size_t kChunk = 512;
+  runs_.clear();
+  std::int64_t i_first = 0, i_last = -1;
+  lattice.index_range(0, ball.centre.x(), ball.radius, i_first, i_last);
+  while (i_first <= i_last && !(lattice.coordinate(0, i_first) > 0.0)) ++i_first;
+  for (std::int64_t i = i_first; i <= i_last; ++i) {
+    const Scalar u = lattice.coordinate(0, i) - ball.centre.x();
+    const Scalar disk2 = (ball.radius - u) * (ball.radius + u);  // exact near the sphere
+    if (!(disk2 > 0.0)) continue;
+    if (dimension_ == 2) {
+      std::int64_t first = 0, last = -1;
+      if (indices_in_ball(lattice, ball, u * u, std::sqrt(disk2), first, last))
+        runs_.push_back({i, 0, first, last - first + 1});
+      continue;
+    }
+    std::int64_t k_first = 0, k_last = -1;
+    lattice.index_range(1, ball.centre.y(), std::sqrt(disk2), k_first, k_last);
+    for (std::int64_t k = k_first; k <= k_last; ++k) {
+      const Scalar v = lattice.coordinate(1, k) - ball.centre.y(), half2 = disk2 - v * v;
+      if (!(half2 > 0.0)) continue;
+      std::int64_t first = 0, last = -1;
+      if (indices_in_ball(lattice, ball, u * u + v * v, std::sqrt(half2), first, last))
+        runs_.push_back({i, k, first, last - first + 1});
+    }
+    if (runs_.size() >= kChunk) {
+      sink(runs_);
+      runs_.clear();
+    }
+  }
+  if (!runs_.empty()) sink(runs_);
 }
 
 void PlaneGeometry::face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const {

@@ -25,6 +25,9 @@ class PlaneGeometry final : public WallGeometry {
   Scalar max_linear_in_ball(const Vec3& x, const Vec3& k, Scalar radius) const override;
 
  private:
+  /// The runs of one ball (a sum's support): the plane's simplest case, without the union.
+  void support_runs(const Lattice& lattice, const Ball& ball, RunSink sink) const;
+
   int dimension_;
   mutable std::vector<SiteRun> runs_;
   mutable std::vector<std::int64_t> wanted_, allowed_;
