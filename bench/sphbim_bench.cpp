@@ -231,8 +231,7 @@ int main(int argc, char** argv) {
   int repetitions = 5;
   std::string reference = SPHBIM_NUMPY_REFERENCE, python;
   bool no_reference = false, json = false;
-  app.add_option("--workload", workloads,
-                 "map, disorder, highres, plane3d, corner (default: all)")
+  app.add_option("--workload", workloads, "map, disorder, highres, plane3d, corner (default: all)")
       ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d", "corner"}));
   app.add_option("--repetitions", repetitions, "runs of each workload; the median is reported")
       ->check(CLI::Range(1, 1000));

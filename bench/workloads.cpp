@@ -89,8 +89,8 @@ std::vector<HighresProbe> run_highres() {
   scene.outputs = OutputSet{true, false, false, false, false};
   std::vector<HighresProbe> out;
   for (const auto& p : evaluate(scene).probes)
-    out.push_back({p.d_over_R, *p.fluid.discrete, *p.fluid.exact, *p.fluid.discrete - *p.fluid.exact,
-                   static_cast<long long>(p.cost.particles)});
+    out.push_back({p.d_over_R, *p.fluid.discrete, *p.fluid.exact,
+                   *p.fluid.discrete - *p.fluid.exact, static_cast<long long>(p.cost.particles)});
   return out;
 }
 

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <exception>
 #include <optional>
-
 #include <sphbim/sphbim.hpp>
 
 namespace {

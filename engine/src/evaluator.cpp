@@ -275,8 +275,7 @@ struct Evaluator::Impl {
       for (const std::size_t p : missing) balls.push_back({unit.probes[p], reach});
       detail::find_cloud_sites(*geometry, unit.lattice, balls, cloud);
       for (std::size_t m = 0; m < missing.size(); ++m)
-        detail::stretches_within(unit.lattice, cloud, unit.probes[missing[m]], reach,
-                                 stretches[m]);
+        detail::stretches_within(unit.lattice, cloud, unit.probes[missing[m]], reach, stretches[m]);
       for (int r = 0; r < realizations; ++r) {
         const detail::DisorderDraw draw{unit.sigma, s.particles.disorder.seed,
                                         static_cast<std::uint64_t>(r)};
@@ -284,9 +283,9 @@ struct Evaluator::Impl {
         generated += static_cast<std::int64_t>(cloud.size());
         for (std::size_t m = 0; m < missing.size(); ++m) {
           for (std::size_t c = 0; c < unit.fields.size(); ++c) {
-            const detail::VectorSample v = detail::fluid_sum(
-                unit.kernel, unit.fields[c], s.op, unit.lattice, cloud, c, stretches[m],
-                unit.probes[missing[m]]);
+            const detail::VectorSample v =
+                detail::fluid_sum(unit.kernel, unit.fields[c], s.op, unit.lattice, cloud, c,
+                                  stretches[m], unit.probes[missing[m]]);
             computed[m].values[r][c] = v.value;
             if (c == 0) points[m] += static_cast<Scalar>(v.points);
           }
@@ -382,21 +381,21 @@ struct Evaluator::Impl {
       out.E_dx = over_realizations([&](Scalar v) { return detail::relative_error(F, error, v); });
     }
     if (want.E_dl && bd && out.boundary.exact)
-      out.E_dl = ErrorValue{detail::relative_error(*out.boundary.exact,
-                                                   *out.boundary.exact_error_estimate,
-                                                   *out.boundary.discrete),
-                            {}};
+      out.E_dl =
+          ErrorValue{detail::relative_error(*out.boundary.exact, *out.boundary.exact_error_estimate,
+                                            *out.boundary.discrete),
+                     {}};
     if (want.E_discr && fl && bd && out.fluid.exact && out.boundary.exact) {
       const Scalar F = *out.fluid.exact, B = *out.boundary.exact, Bd = *out.boundary.discrete;
-      out.E_discr = over_realizations(
-          [&](Scalar v) -> std::optional<Scalar> { return (F + B) - (v + Bd); });
+      out.E_discr =
+          over_realizations([&](Scalar v) -> std::optional<Scalar> { return (F + B) - (v + Bd); });
     }
     // The smoothed gradient integrated directly, not as F + B: those two are of size |phi|/R
     // and cancel, which would put their round-off into E_smooth. An affine field is smoothed
     // exactly.
     if (want.E_smooth && ref.smoothed)
-      out.E_smooth = ErrorValue{
-          ref.affine ? 0.0 : out.exact_gradient - scalar(*ref.smoothed) / g, {}};
+      out.E_smooth =
+          ErrorValue{ref.affine ? 0.0 : out.exact_gradient - scalar(*ref.smoothed) / g, {}};
     if (!divergence) out.vectors = vectors(ref, fl, bd);
     return out;
   }

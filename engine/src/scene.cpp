@@ -270,10 +270,10 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
   const Scalar sites = estimated_sites(s, reach);
   if (sites > static_cast<Scalar>(limits.max_particles)) {
     const std::string per = std::holds_alternative<PointProbes>(s.probes) ? " per probe" : "";
-    throw InvalidScene("particles.R_over_dx",
-                       "needs about " + std::to_string(static_cast<long long>(sites)) +
-                           " particles" + per + ", above the limit of " +
-                           std::to_string(limits.max_particles));
+    throw InvalidScene("particles.R_over_dx", "needs about " +
+                                                  std::to_string(static_cast<long long>(sites)) +
+                                                  " particles" + per + ", above the limit of " +
+                                                  std::to_string(limits.max_particles));
   }
   if (geometry.face_points_bound(1.0 / s.faces.R_over_dl, s.faces.points_per_face) >
       static_cast<Scalar>(limits.max_faces))
@@ -303,17 +303,19 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
       log_bound = std::log(std::abs(e->A)) + top;
     }
     if (!(log_bound <= std::log(kMaxFieldMagnitude))) {
-      throw InvalidScene(std::string(key), "|phi| reaches about 1e" +
-                                  std::to_string(static_cast<long long>(log_bound / std::log(10.0))) +
-                                  " within the kernel supports, above the limit of 1e250 (the "
-                                  "sums would overflow)");
+      throw InvalidScene(std::string(key),
+                         "|phi| reaches about 1e" +
+                             std::to_string(static_cast<long long>(log_bound / std::log(10.0))) +
+                             " within the kernel supports, above the limit of 1e250 (the "
+                             "sums would overflow)");
     }
     if (const auto* sine = std::get_if<SineField>(&unit)) {
       const Scalar kR = s.dimension == 3 ? sine->k.norm() : sine->k.head<2>().norm();
       if (kR > kMaxOscillationKR)
-        throw InvalidScene(std::string(key) + ".k", "|k| R = " + std::to_string(kR) + " exceeds " +
-                                           std::to_string(static_cast<int>(kMaxOscillationKR)) +
-                                           ": too many oscillations in the support to resolve");
+        throw InvalidScene(std::string(key) + ".k",
+                           "|k| R = " + std::to_string(kR) + " exceeds " +
+                               std::to_string(static_cast<int>(kMaxOscillationKR)) +
+                               ": too many oscillations in the support to resolve");
     }
     if (!(log_bound - std::log(s.kernel.R) <= std::log(kMaxTermMagnitude)))
       throw InvalidScene("kernel.R",

@@ -256,8 +256,8 @@ TEST_F(Cli, EvalAtACornerGivesPositionsVectorsAndTheDivergence) {
   const RunOutput d = run_sphbim(dir_, "eval '" + div.string() + "'");
   ASSERT_EQ(d.status, 0) << d.err;
   const Json p = Json::parse(d.out)["probes"][0];
-  EXPECT_EQ(p["exact_gradient"], 5.0);                        // div u = 2 + 3
-  EXPECT_EQ(p["errors"]["E_smooth"], 0.0);                    // affine: smoothed exactly
+  EXPECT_EQ(p["exact_gradient"], 5.0);      // div u = 2 + 3
+  EXPECT_EQ(p["errors"]["E_smooth"], 0.0);  // affine: smoothed exactly
   EXPECT_FALSE(p.contains("vectors"));
 }
 
@@ -300,8 +300,8 @@ TEST_F(Cli, SweepAtACornerWritesThePositions) {
   ASSERT_EQ(run.status, 0) << run.err;
   const auto lines = lines_of(read_file(out));
   ASSERT_EQ(lines.size(), 1u + 4 * 2);
-  EXPECT_EQ(lines[0].rfind("particles.R_over_dx,faces.R_over_dl,d_over_R,position_x,position_y,", 0),
-            0u)
+  EXPECT_EQ(
+      lines[0].rfind("particles.R_over_dx,faces.R_over_dl,d_over_R,position_x,position_y,", 0), 0u)
       << lines[0];
   EXPECT_NE(lines[2].find(",0.5,0.10000000000000001,"), std::string::npos) << lines[2];
 }
@@ -323,7 +323,7 @@ TEST_F(Cli, SweepWritesOneCsvRowPerPointAndProbe) {
   EXPECT_EQ(lines[1].rfind("2,2,0,0,0,", 0), 0u) << lines[1];
   EXPECT_EQ(lines[2].rfind("2,2,0.5,0.5,0,", 0), 0u) << lines[2];
   EXPECT_EQ(lines[3].rfind("2,4,0,0,0,", 0), 0u) << lines[3];  // the last axis varies fastest
-  EXPECT_EQ(files_in(out.parent_path()), 1u);              // no temporary file left behind
+  EXPECT_EQ(files_in(out.parent_path()), 1u);                  // no temporary file left behind
   EXPECT_NE(run.err.find("6 points"), std::string::npos) << run.err;
 }
 

@@ -10,16 +10,14 @@
 #include <vector>
 
 #include "sphbim/sphbim.hpp"
-#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/orders.hpp"
+#include "sphbim/verification/results.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {
 namespace {
 
 using verification::error_value;
-
-
 
 ProbeResult wall_probe(double R_over_dx, double R_over_dl, double face_offset = 0) {
   Scene scene;

@@ -1,4 +1,6 @@
 // Fields: values by their formulas, analytic gradients against central differences, names.
+#include "sphbim/field.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 #include <string>
 
 #include "independent.hpp"
-#include "sphbim/field.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {

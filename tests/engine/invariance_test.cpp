@@ -37,7 +37,6 @@ Field rescaled(const Field& field, double s) {
       field);
 }
 
-
 Field quadratic_field() {
   QuadraticField q;
   q.c = 2.0;

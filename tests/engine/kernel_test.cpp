@@ -1,4 +1,6 @@
 // Kernels: normalisation, the formula table, derivatives, support and scaling.
+#include "sphbim/kernel.hpp"
+
 #include <gtest/gtest.h>
 
 #include <set>
@@ -6,7 +8,6 @@
 
 #include "independent.hpp"
 #include "numerics/quadrature.hpp"
-#include "sphbim/kernel.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {

@@ -79,7 +79,8 @@ TEST(Pipeline, The3dPlanesVectorsAreAffineExactInEveryComponent) {
   for (const ProbeResult& p : evaluate(s).probes) {
     SCOPED_TRACE("d/R " + std::to_string(p.d_over_R));
     const Vec3 total = *p.vectors->fluid.exact + *p.vectors->boundary.exact;
-    for (int a = 0; a < 3; ++a) EXPECT_WITHIN(total[a], p.vectors->exact_gradient[a], tol::kReference);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_WITHIN(total[a], p.vectors->exact_gradient[a], tol::kReference);
     EXPECT_EQ(p.vectors->boundary.exact->y(), 0.0);
     EXPECT_EQ(p.vectors->boundary.exact->z(), 0.0);
   }

@@ -13,8 +13,8 @@
 #include "independent.hpp"
 #include "numerics/disorder.hpp"
 #include "sphbim/sphbim.hpp"
-#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/orders.hpp"
+#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/scenes.hpp"
 #include "tolerance.hpp"
 
@@ -25,7 +25,6 @@ using verification::to_string;
 
 using verification::error_value;
 
-
 constexpr double kPiTest = 3.141592653589793238462643383279502884;
 
 /// The default scene in 3D at the given ratios.
@@ -35,7 +34,6 @@ Scene scene_3d(double R_over_dx = 4, double R_over_dl = 4) {
   s.faces.R_over_dl = R_over_dl;
   return s;
 }
-
 
 // --- gamma ------------------------------------------------------------------------------------
 
@@ -251,10 +249,8 @@ TEST(Plane3dSums, MatchABruteForceSumOverTheBoundingBox) {
             ++points;
           }
     const double gamma = p.gamma;
-    EXPECT_WITHIN(p.fluid.discrete.value() * gamma, static_cast<double>(fluid), tol::kSameSum)
-        << d;
-    EXPECT_WITHIN(p.boundary.discrete.value() * gamma, static_cast<double>(boundary),
-                  tol::kSameSum)
+    EXPECT_WITHIN(p.fluid.discrete.value() * gamma, static_cast<double>(fluid), tol::kSameSum) << d;
+    EXPECT_WITHIN(p.boundary.discrete.value() * gamma, static_cast<double>(boundary), tol::kSameSum)
         << d;
     EXPECT_EQ(p.cost.particles, particles) << d;
     EXPECT_EQ(particles_in_support(s, d), particles) << d;

@@ -4,6 +4,8 @@
 // every wall obeys (constant-field cancellation, F + B = the smoothed gradient, affine
 // exactness), invariance under rotation and translation, and the observed orders of E_dx and
 // E_dl at corners.
+#include "geometry/polygon_geometry.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -15,11 +17,10 @@
 #include <vector>
 
 #include "geometry/lattice.hpp"
-#include "geometry/polygon_geometry.hpp"
 #include "numerics/disorder.hpp"
 #include "sphbim/sphbim.hpp"
-#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/orders.hpp"
+#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/scenes.hpp"
 
 namespace sphbim::test {
@@ -71,8 +72,8 @@ TEST(GeneralWall, ThePlaneThroughTheGeneralPathEqualsThePlanarPath) {
       {KernelType::wendland_c2, AffineField{}, Operator::plain, 4, 4, 0, 1},
       {KernelType::wendland_c2, QuadraticField{0.3, Vec3Param(1, -0.5, 0), Mat3Param::Identity()},
        Operator::difference, 7.3, 2.5, 0.25, 1},
-      {KernelType::wendland_c4, SineField{1.0, Vec3Param(2.0, 1.0, 0), 0.3}, Operator::symmetric, 10,
-       3, 0.5, 2},
+      {KernelType::wendland_c4, SineField{1.0, Vec3Param(2.0, 1.0, 0), 0.3}, Operator::symmetric,
+       10, 3, 0.5, 2},
       {KernelType::wendland_c6, ExponentialField{1.0, Vec3Param(-3.0, 0.5, 0)}, Operator::plain, 5,
        1.5, 0, 3},
   };
@@ -147,8 +148,8 @@ TEST(GeneralWall, GammaByQuadratureMatchesThePerSegmentClosedFormAtCornersAndOnT
   const std::vector<std::pair<PolygonWall, std::vector<Vec2>>> walls = {
       {PolygonWall::open(quadrant()), {Vec2(0.3, 0.2), Vec2(0, 0), Vec2(0.5, 0), Vec2(0.01, 0.7)}},
       {PolygonWall::open(wedge(10)), {Vec2(0.5, 0.03), Vec2(0.05, 0.004), Vec2(0.9, 0.0)}},
-      {PolygonWall::open(step()), {Vec2(0.1, 0.1), Vec2(0.2, -0.3), Vec2(0, -0.3), Vec2(-0.2, 0),
-                                   Vec2(0, 0), Vec2(0, -0.5)}},
+      {PolygonWall::open(step()),
+       {Vec2(0.1, 0.1), Vec2(0.2, -0.3), Vec2(0, -0.3), Vec2(-0.2, 0), Vec2(0, 0), Vec2(0, -0.5)}},
       {PolygonWall::closed(cylinder(0.5, 64), FluidSide::outside),
        {Vec2(0.6, 0.1), Vec2(0.5, 0), Vec2(-0.7, -0.4)}},
   };
@@ -173,8 +174,8 @@ std::vector<CornerCase> corner_cases() {
   std::vector<CornerCase> cases = {
       {"90-degree corner", polygon_scene(quadrant(), {Vec2(0.2, 0.3), Vec2(0, 0), Vec2(0.6, 0)})},
       {"10-degree wedge", polygon_scene(wedge(10), {Vec2(0.6, 0.05), Vec2(0.2, 0.01)})},
-      {"convex step", polygon_scene(step(), {Vec2(0.1, 0.05), Vec2(0.3, -0.4), Vec2(-0.2, 0.2),
-                                             Vec2(0, 0)})},
+      {"convex step",
+       polygon_scene(step(), {Vec2(0.1, 0.05), Vec2(0.3, -0.4), Vec2(-0.2, 0.2), Vec2(0, 0)})},
       {"cylinder", polygon_scene(cylinder(0.5, 48), {Vec2(0.7, 0.1), Vec2(0.0, 0.55)}, true,
                                  FluidSide::outside)},
   };
@@ -523,8 +524,8 @@ TEST(GeneralWall, TheDivergenceIsTheSumOfTheComponentsGradients) {
       EXPECT_NEAR(dF.discrete.value(), aF.discrete.value() + bF.discrete.value(), 1e-14);
       EXPECT_NEAR(dB.exact.value(), aB.exact.value() + bB.exact.value(), 1e-14);
       EXPECT_NEAR(dB.discrete.value(), aB.discrete.value() + bB.discrete.value(), 1e-14);
-      EXPECT_NEAR(error_value(d[p].E_smooth), error_value(a[p].E_smooth) + error_value(b[p].E_smooth),
-                  1e-13);
+      EXPECT_NEAR(error_value(d[p].E_smooth),
+                  error_value(a[p].E_smooth) + error_value(b[p].E_smooth), 1e-13);
     }
   }
 }

@@ -3,6 +3,8 @@
 // coordinates about the point, exact radial antiderivative typed from formulas.md's w, adaptive
 // in the angle between the exact break angles), against finite differences, and for the
 // identities: vertex value theta/(2 pi), continuity, complement, scale and translation.
+#include "sphbim/polygon_wall.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,7 +17,6 @@
 
 #include "numerics/quadrature.hpp"
 #include "sphbim/kernel.hpp"
-#include "sphbim/polygon_wall.hpp"
 #include "sphbim/wall.hpp"
 #include "tolerance.hpp"
 

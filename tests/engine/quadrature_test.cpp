@@ -1,5 +1,7 @@
 // Quadrature: Gauss-Legendre and G7/K15 exactness degrees, the adaptive integrator's error
 // estimate, and compensated summation against a long double reference.
+#include "numerics/quadrature.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "independent.hpp"
-#include "numerics/quadrature.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {

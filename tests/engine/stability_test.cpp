@@ -1,11 +1,11 @@
 // The stability catalogue (sphbim/verification/stability.hpp): every case passes, and the runner
 // reports a failing or throwing case as a failure rather than hiding it.
+#include "sphbim/verification/stability.hpp"
+
 #include <gtest/gtest.h>
 
 #include <set>
 #include <string>
-
-#include "sphbim/verification/stability.hpp"
 
 namespace sphbim::test {
 namespace {
@@ -57,16 +57,18 @@ TEST(StabilityCatalogueShape, NamesAreUniqueAndEveryKindAndGroupAppears) {
     kinds.insert(c.kind);
   }
   EXPECT_EQ(kinds.size(), 4u);
-  for (const char* g : {"stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d", "walls"})
+  for (const char* g :
+       {"stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d", "walls"})
     EXPECT_EQ(groups.count(g), 1u) << g;
 }
 
 TEST(StabilityCatalogueShape, AFailingOrThrowingCaseIsReportedAsFailed) {
-  const StabilityCase fails{"fails", "test", ExpectationKind::bound, "never",
-                            [] { return StabilityOutcome{false, "1 > 0"}; }};
-  const StabilityCase throws{"throws", "test", ExpectationKind::value, "never", []() -> StabilityOutcome {
-                               throw NumericalError("did not converge");
-                             }};
+  const StabilityCase fails{"fails", "test", ExpectationKind::bound, "never", [] {
+                              return StabilityOutcome{false, "1 > 0"};
+                            }};
+  const StabilityCase throws{
+      "throws", "test", ExpectationKind::value, "never",
+      []() -> StabilityOutcome { throw NumericalError("did not converge"); }};
   EXPECT_FALSE(run_stability_case(fails).outcome.passed);
   const StabilityResult r = run_stability_case(throws);
   EXPECT_FALSE(r.outcome.passed);

@@ -15,9 +15,9 @@
 #include "numerics/quadrature.hpp"
 #include "numerics/sums.hpp"
 #include "sphbim/sphbim.hpp"
-#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/exact_sum.hpp"
 #include "sphbim/verification/references_1d.hpp"
+#include "sphbim/verification/results.hpp"
 #include "sphbim/verification/scenes.hpp"
 #include "tolerance.hpp"
 
@@ -258,10 +258,9 @@ TEST(ExtremeScenes, EachGivesFiniteNumbersOrANamedRefusal) {
 }
 
 TEST(ExtremeScenes, StiffFieldsAtEveryExtremeProbeAreFinite) {
-  const Field fields[] = {ExponentialField{1.0, Vec3Param(-1e3, 0, 0)},
-                          ExponentialField{2.0, Vec3Param(-1e3, 5.0, 0)},
-                          SineField{1.0, Vec3Param(100, 0, 0), 0.2},
-                          SineField{1.0, Vec3Param(0, 100, 0), 0.5 * kPi}};
+  const Field fields[] = {
+      ExponentialField{1.0, Vec3Param(-1e3, 0, 0)}, ExponentialField{2.0, Vec3Param(-1e3, 5.0, 0)},
+      SineField{1.0, Vec3Param(100, 0, 0), 0.2}, SineField{1.0, Vec3Param(0, 100, 0), 0.5 * kPi}};
   for (const Field& f : fields) {
     for (const Operator op : {Operator::plain, Operator::difference}) {
       // The sines' references cost ~0.05 s a probe: the two extreme probes only (the

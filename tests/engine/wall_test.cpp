@@ -1,5 +1,7 @@
 // The wall renormalisation gamma of the planar wall: formulas.md's table, gamma <= 1, and
 // 1 - gamma near the edge of the support against the tests' own quadrature (independent.hpp).
+#include "sphbim/wall.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 
 #include "independent.hpp"
 #include "sphbim/kernel.hpp"
-#include "sphbim/wall.hpp"
 #include "tolerance.hpp"
 
 namespace sphbim::test {

@@ -70,8 +70,8 @@ TEST(EngineCompute, TheStoredSceneWinsOverASpecThatGivesAnotherText) {
   EXPECT_EQ(without_timings(from_spec(claim)), without_timings(expected));
   // ... and it is not the spec's point 0.
   const Scene spec_point = io::scene_of_point(io::point_at(spec, 0), {});
-  EXPECT_NE(without_timings(from_spec(claim)),
-            without_timings(io::stored_result_to_json(spec_point, Evaluator().evaluate(spec_point))));
+  EXPECT_NE(without_timings(from_spec(claim)), without_timings(io::stored_result_to_json(
+                                                   spec_point, Evaluator().evaluate(spec_point))));
 }
 
 TEST(EngineCompute, ASpecThatCannotBeReadFallsBackToTheText) {

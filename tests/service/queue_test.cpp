@@ -12,9 +12,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "../common/temp_dir.hpp"
 #include "service/worker_pool.hpp"
 #include "store/store.hpp"
-#include "../common/temp_dir.hpp"
 
 namespace sphbim::service {
 namespace {

@@ -11,10 +11,10 @@
 #include <string>
 #include <thread>
 
-#include "service/http.hpp"
-#include "service/tools/server_process.hpp"
 #include "../common/grid_spec.hpp"
 #include "../common/temp_dir.hpp"
+#include "service/http.hpp"
+#include "service/tools/server_process.hpp"
 
 namespace sphbim::service::testing {
 

@@ -7,14 +7,14 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/point_counts.hpp"
-#include "store/schema.hpp"
 #include "../common/temp_dir.hpp"
+#include "store/schema.hpp"
 
 namespace sphbim::store {
 namespace {
 
-using testing::expect_counts_match_the_points;
 using test_support::TempDir;
+using testing::expect_counts_match_the_points;
 
 NewSweep make_sweep(int points, const std::string& prefix = "h", bool force = false) {
   NewSweep sweep;
@@ -359,8 +359,8 @@ TEST(Store, MigrationTwoCountsTheSweepsOfAnOlderFile) {
     for (int i = 0; i < 6; ++i) {
       db.exec("INSERT INTO scenes VALUES ('h" + std::to_string(i) + "', 'test', '{}')");
       db.exec("INSERT INTO points (sweep_id, idx, hash, parameters, state, reused) VALUES (1, " +
-              std::to_string(i) + ", 'h" + std::to_string(i) + "', '{}', '" + states[i] +
-              "', " + (i == 3 ? "1" : "0") + ")");
+              std::to_string(i) + ", 'h" + std::to_string(i) + "', '{}', '" + states[i] + "', " +
+              (i == 3 ? "1" : "0") + ")");
     }
   }
   Store store(path);

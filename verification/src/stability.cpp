@@ -56,7 +56,8 @@ struct SmoothCheck {
 };
 SmoothCheck smoothed_check(const ProbeResult& p, Scalar expected, Scalar rel_tol) {
   const Scalar got = (p.fluid.exact.value() + p.boundary.exact.value()) * p.gamma;
-  const Scalar estimates = (p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value()) * p.gamma;
+  const Scalar estimates =
+      (p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value()) * p.gamma;
   return {std::abs(got - expected), rel_tol * std::abs(expected) + estimates};
 }
 
@@ -156,7 +157,8 @@ StabilityOutcome cosine_y(Scalar kR) {
   const Scalar b_bound = 1e-10 * std::abs(B) + p.boundary.exact_error_estimate.value() * p.gamma;
   // d phi/dx = 0: the smoothed gradient is exactly 0, so F = -B.
   const Scalar f_diff = std::abs(p.fluid.exact.value() + p.boundary.exact.value());
-  const Scalar f_bound = 1e-10 * std::abs(B) + p.fluid.exact_error_estimate.value() + p.boundary.exact_error_estimate.value();
+  const Scalar f_bound = 1e-10 * std::abs(B) + p.fluid.exact_error_estimate.value() +
+                         p.boundary.exact_error_estimate.value();
   const Scalar smooth = std::abs(error_value(p.E_smooth));
   return {b_diff <= b_bound && f_diff <= f_bound && smooth <= 1e-15,
           "B gamma = " + sci(B, 6) + ", rel diff " + sci(b_diff / std::abs(B), 1) + " (bound " +
@@ -281,8 +283,9 @@ StabilityOutcome fine_lattice_order() {
 /// One error at the wall over refinements: the fitted order and the local order of every
 /// refinement within [low, high].
 StabilityOutcome order_in_band(Scene s, const std::vector<Scalar>& ratios,
-                               void (*refine)(Scene&, Scalar), std::optional<ErrorValue> ProbeResult::*error,
-                               Scalar low, Scalar high) {
+                               void (*refine)(Scene&, Scalar),
+                               std::optional<ErrorValue> ProbeResult::*error, Scalar low,
+                               Scalar high) {
   const auto e = errors_of(refined_at_wall(std::move(s), ratios, refine), error);
   const ObservedOrders o = observed_orders(ratios, e);
   bool ok = low <= o.fitted && o.fitted <= high;  // false for a NaN
@@ -338,7 +341,8 @@ StabilityOutcome strong_disorder() {
 StabilityOutcome near_wall(int dimension) {
   const Scene s = default_scene(dimension);
   const ProbeResult a = probe_at(s, 0.0), b = probe_at(s, 1e-14);
-  const Scalar worst = std::max({rel(b.fluid.exact.value(), a.fluid.exact.value()), rel(b.fluid.discrete.value(), a.fluid.discrete.value()),
+  const Scalar worst = std::max({rel(b.fluid.exact.value(), a.fluid.exact.value()),
+                                 rel(b.fluid.discrete.value(), a.fluid.discrete.value()),
                                  rel(b.boundary.exact.value(), a.boundary.exact.value()),
                                  rel(b.boundary.discrete.value(), a.boundary.discrete.value())});
   return {worst <= 1e-12,
@@ -369,8 +373,8 @@ StabilityOutcome edge_of_support(int dimension) {
   const Scalar E = error_value(p.E_dl);
   const Scalar fluid = rel(p.fluid.exact.value(), q.fluid.exact.value());
   const Scalar gamma_gap = std::max(std::abs(1.0 - p.gamma), std::abs(1.0 - q.gamma));
-  return {rel(E, asymptote) <= 1e-6 && p.boundary.exact.value() < 0.0 && fluid <= 1e-12 && !q.E_dl->value &&
-              gamma_gap <= 1e-12 && all_finite(p) && all_finite(q),
+  return {rel(E, asymptote) <= 1e-6 && p.boundary.exact.value() < 0.0 && fluid <= 1e-12 &&
+              !q.E_dl->value && gamma_gap <= 1e-12 && all_finite(p) && all_finite(q),
           "B " + sci(p.boundary.exact.value(), 3) + ", E_dl " + general(E, 10) + " (asymptote " +
               general(asymptote, 10) + "); fluid term within " + sci(fluid, 1) +
               " of d = R; E_dl at d = R: " + (q.E_dl->value ? "a number" : "null") +
@@ -427,8 +431,10 @@ StabilityOutcome translated(int dimension) {
   for (std::size_t i = 0; i < a.probes.size(); ++i) {
     const ProbeResult &p = a.probes[i], &q = b.probes[i];
     // Bitwise: no coordinate of size 1e8 is ever formed.
-    same = same && p.fluid.exact.value() == q.fluid.exact.value() && p.fluid.discrete.value() == q.fluid.discrete.value() &&
-           p.boundary.exact.value() == q.boundary.exact.value() && p.boundary.discrete.value() == q.boundary.discrete.value();
+    same = same && p.fluid.exact.value() == q.fluid.exact.value() &&
+           p.fluid.discrete.value() == q.fluid.discrete.value() &&
+           p.boundary.exact.value() == q.boundary.exact.value() &&
+           p.boundary.discrete.value() == q.boundary.discrete.value();
   }
   return {same, same ? "every term identical to the untranslated scene" : "terms differ"};
 }
@@ -540,11 +546,11 @@ void add_3d_cases(Add& add) {
         Scene tiny = ordered;
         tiny.particles.disorder = {1e-9, SigmaRelativeTo::dx, 1, 4};
         const ProbeResult a = probe_at(ordered, 0.0), b = probe_at(tiny, 0.0);
-        const Scalar diff = std::abs(b.fluid.discrete.value() - a.fluid.discrete.value()) / std::abs(a.fluid.exact.value());
-        return StabilityOutcome{diff <= 1e-7, "fluid terms differ by " + sci(diff, 1) +
-                                                  " of the term, over " +
-                                                  std::to_string(b.cost.realizations) +
-                                                  " realizations"};
+        const Scalar diff = std::abs(b.fluid.discrete.value() - a.fluid.discrete.value()) /
+                            std::abs(a.fluid.exact.value());
+        return StabilityOutcome{diff <= 1e-7,
+                                "fluid terms differ by " + sci(diff, 1) + " of the term, over " +
+                                    std::to_string(b.cost.realizations) + " realizations"};
       });
   add("3d_R_over_dx_400_refused", "3d", K::refusal,
       "3D, R/dx = 400 (1.3e8 particles in the half ball): InvalidScene \"particles.R_over_dx\" "
@@ -577,12 +583,13 @@ StabilityOutcome wedge_tip_continuity() {
       wall_scene(wedge(10), {Vec2(0, 0), Vec2(1e-14 * std::cos(half), 1e-14 * std::sin(half))});
   const auto p = evaluate(s).probes;
   const Scalar scale = std::abs(p[0].fluid.exact.value()) + std::abs(p[0].boundary.exact.value());
-  const Scalar worst = std::max({std::abs(p[1].fluid.exact.value() - p[0].fluid.exact.value()),
-                                 std::abs(p[1].boundary.exact.value() - p[0].boundary.exact.value()),
-                                 std::abs(p[1].gamma - p[0].gamma)}) / scale;
-  return {worst <= 1e-10, "terms 1e-14 R inside the tip differ from the tip's by " +
-                              sci(worst, 1) + " of |F| + |B| (gamma " + fixed(p[0].gamma, 6) +
-                              " = 10/360)"};
+  const Scalar worst =
+      std::max({std::abs(p[1].fluid.exact.value() - p[0].fluid.exact.value()),
+                std::abs(p[1].boundary.exact.value() - p[0].boundary.exact.value()),
+                std::abs(p[1].gamma - p[0].gamma)}) /
+      scale;
+  return {worst <= 1e-10, "terms 1e-14 R inside the tip differ from the tip's by " + sci(worst, 1) +
+                              " of |F| + |B| (gamma " + fixed(p[0].gamma, 6) + " = 10/360)"};
 }
 
 StabilityOutcome vertex_of_polygon_of_diameter_R() {
@@ -593,9 +600,9 @@ StabilityOutcome vertex_of_polygon_of_diameter_R() {
   const Scalar quadrature =
       polygon_wall_factor_by_quadrature(wall, make_kernel(KernelType::wendland_c2, 1.0, 2), x)
           .gamma;
-  return {std::abs(closed - quadrature) <= 1e-11,
-          "gamma " + general(closed, 15) + " closed form, " + general(quadrature, 15) +
-              " polar quadrature"};
+  return {std::abs(closed - quadrature) <= 1e-11, "gamma " + general(closed, 15) +
+                                                      " closed form, " + general(quadrature, 15) +
+                                                      " polar quadrature"};
 }
 
 StabilityOutcome corner_integration_by_parts(const Field& field) {
@@ -626,10 +633,12 @@ void add_wall_cases(Add& add) {
       "closed-form gamma = polar quadrature to 1e-11",
       [] { return vertex_of_polygon_of_diameter_R(); });
   add("corner_exp_layer_1e-3", "walls", K::value,
-      "90-degree corner, phi = exp(-1000 x): F + B = int W grad phi / gamma to 1e-10",
-      [] { return corner_integration_by_parts(ExponentialField{1.0, Vec3Param(-1000, 0, 0)}); });
-  add("corner_sine_kR_100", "walls", K::value, "90-degree corner, phi = sin(100 x): the same",
-      [] { return corner_integration_by_parts(SineField{1.0, Vec3Param(100, 0, 0), 0.3}); });
+      "90-degree corner, phi = exp(-1000 x): F + B = int W grad phi / gamma to 1e-10", [] {
+        return corner_integration_by_parts(ExponentialField{1.0, Vec3Param(-1000, 0, 0)});
+      });
+  add("corner_sine_kR_100", "walls", K::value, "90-degree corner, phi = sin(100 x): the same", [] {
+    return corner_integration_by_parts(SineField{1.0, Vec3Param(100, 0, 0), 0.3});
+  });
   add("corner_R_over_dl_0.1", "walls", K::value,
       "90-degree corner, R/dl = 0.1: no face point in the support, E_dl = 1",
       [] { return corner_long_faces(); });
@@ -656,7 +665,9 @@ void add_wall_cases(Add& add) {
   add("polygon_far_vertex_refused", "walls", K::refusal,
       "a vertex at 1e9 R: InvalidScene \"wall.vertices[0]\" (its round-off would reach R)", [] {
         return refused(
-            [](Scene& s) { s = wall_scene({Vec2(0, 1e9), Vec2(0, 0), Vec2(4, 0)}, {Vec2(1, 1)}); },
+            [](Scene& s) {
+              s = wall_scene({Vec2(0, 1e9), Vec2(0, 0), Vec2(4, 0)}, {Vec2(1, 1)});
+            },
             "wall.vertices[0]");
       });
 }
@@ -737,18 +748,23 @@ std::vector<StabilityCase> make_catalogue() {
       [] { return long_sum(1024, 100.0, 1.0); });
   add("exp_overflow_refused", "refusal", K::refusal,
       "phi = exp(1000 x): InvalidScene \"field\" (|phi| would overflow)", [] {
-        return refused([](Scene& s) { s.quantity = Gradient{ExponentialField{1.0, Vec3Param(1e3, 0, 0)}}; },
-                       "field");
+        return refused(
+            [](Scene& s) {
+              s.quantity = Gradient{ExponentialField{1.0, Vec3Param(1e3, 0, 0)}};
+            },
+            "field");
       });
   add("sine_kR_1e4_refused", "refusal", K::refusal,
       "phi = sin(kx), kR = 1e4: InvalidScene \"field.k\" (too many oscillations to resolve)", [] {
-        return refused([](Scene& s) { s.quantity = Gradient{SineField{1.0, Vec3Param(1e4, 0, 0), 0}}; },
-                       "field.k");
+        return refused(
+            [](Scene& s) {
+              s.quantity = Gradient{SineField{1.0, Vec3Param(1e4, 0, 0), 0}};
+            },
+            "field.k");
       });
   add("R_over_dx_1e5_refused", "refusal", K::refusal,
-      "R/dx = 1e5: InvalidScene \"particles.R_over_dx\" (above the particle limit)", [] {
-        return refused([](Scene& s) { s.particles.R_over_dx = 1e5; }, "particles.R_over_dx");
-      });
+      "R/dx = 1e5: InvalidScene \"particles.R_over_dx\" (above the particle limit)",
+      [] { return refused([](Scene& s) { s.particles.R_over_dx = 1e5; }, "particles.R_over_dx"); });
   add("probe_beyond_support_refused", "refusal", K::refusal,
       "d/R = 1 + 1e-14: InvalidScene \"probes.d_over_R\"", [] {
         return refused([](Scene& s) { s.probes = NormalProbes{{1.0 + 1e-14}}; }, "probes.d_over_R");
@@ -759,8 +775,11 @@ std::vector<StabilityCase> make_catalogue() {
                        "particles.disorder.sigma");
       });
   add("nan_field_refused", "refusal", K::refusal, "field.c = NaN: InvalidScene \"field.c\"", [] {
-    return refused([](Scene& s) { s.quantity = Gradient{AffineField{std::nan(""), Vec3Param(1, 0, 0)}}; },
-                   "field.c");
+    return refused(
+        [](Scene& s) {
+          s.quantity = Gradient{AffineField{std::nan(""), Vec3Param(1, 0, 0)}};
+        },
+        "field.c");
   });
   add("R_1e-301_refused", "refusal", K::refusal,
       "R = 1e-301: InvalidScene \"kernel.R\" (outside [1e-300, 1e300], where R and 1/R are "

@@ -11,8 +11,8 @@ namespace sphbim {
 
 /// e ~ C n^-p over refinements n (R/dx, R/dl, 1/R, ... increasing).
 struct ObservedOrders {
-  Scalar fitted = 0;         ///< p, the least-squares slope of log|e| against -log n
-  Scalar log_C = 0;          ///< ln C of that line
+  Scalar fitted = 0;          ///< p, the least-squares slope of log|e| against -log n
+  Scalar log_C = 0;           ///< ln C of that line
   std::vector<Scalar> local;  ///< p between each refinement and the next
 };
 

@@ -12,12 +12,12 @@ void add_line_face_points(const LineFaces& faces, const FaceLayout& layout, cons
   const Vec2 v = x - faces.origin;
   const Scalar d = v.dot(-faces.normal_out), foot = v.dot(faces.tangent);
   // Faces reaching into [s_lo, s_hi]: |c_j - s| < w / 2 for some s in it.
-  const auto j0 = std::max(
-      faces.j_min,
-      static_cast<std::int64_t>(std::floor((s_lo - faces.base - half) / w - faces.phase)));
-  const auto j1 = std::min(
-      faces.j_max,
-      static_cast<std::int64_t>(std::ceil((s_hi - faces.base + half) / w - faces.phase)));
+  const auto j0 =
+      std::max(faces.j_min,
+               static_cast<std::int64_t>(std::floor((s_lo - faces.base - half) / w - faces.phase)));
+  const auto j1 =
+      std::min(faces.j_max,
+               static_cast<std::int64_t>(std::ceil((s_hi - faces.base + half) / w - faces.phase)));
   const Vec3 normal(faces.normal_out.x(), faces.normal_out.y(), 0.0);
   for (std::int64_t j = j0; j <= j1; ++j) {
     const Scalar centre = faces.base + (static_cast<Scalar>(j) + faces.phase) * w;

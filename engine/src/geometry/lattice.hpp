@@ -181,5 +181,4 @@ void runs_in_balls(const Lattice& lattice, std::span<const Ball> balls, const Fl
   out.clear();
 }
 
-
 }  // namespace sphbim::detail

@@ -42,8 +42,8 @@ using FaceSink = FunctionRef<void(std::span<const FacePoint>)>;
 
 struct WallFactorAt {
   Scalar gamma = 1;
-  Scalar one_minus_gamma = 0;        ///< accurate in relative terms as the wall leaves the support
-  Vec3 grad_gamma = Vec3::Zero();    ///< in units of 1/R
+  Scalar one_minus_gamma = 0;      ///< accurate in relative terms as the wall leaves the support
+  Vec3 grad_gamma = Vec3::Zero();  ///< in units of 1/R
 };
 
 /// A straight piece of a wall's 2D section reaching into the unit support of a probe: the
@@ -81,8 +81,9 @@ class WallGeometry {
   void site_runs(const Lattice& lattice, std::span<const Ball> balls,
                  std::vector<SiteRun>& runs) const {
     runs.clear();
-    visit_site_runs(lattice, balls,
-                    [&](std::span<const SiteRun> chunk) { runs.insert(runs.end(), chunk.begin(), chunk.end()); });
+    visit_site_runs(lattice, balls, [&](std::span<const SiteRun> chunk) {
+      runs.insert(runs.end(), chunk.begin(), chunk.end());
+    });
   }
   /// The face points strictly inside the unit support of x, handed to `sink` in chunks.
   virtual void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const = 0;

@@ -94,7 +94,6 @@ class SiteRandom {
   std::uint64_t state_;
 };
 
-
 /// Multiple of sigma beyond which a site is not generated: P(|N(0,1)| > 8) = 1.2e-15.
 inline constexpr Scalar kDisorderReachInSigmas = 8.0;
 inline constexpr int kMaxDraws = 64;

@@ -20,12 +20,13 @@ Scalar wrap_angle(Scalar theta, Scalar from) {
 
 std::string sci(Scalar x) {
   char buffer[32];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, x,
-                                          std::chars_format::scientific, 2);
+  const auto [end, error] =
+      std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::scientific, 2);
   return error == std::errc{} ? std::string(buffer, end) : std::string("?");
 }
 
-void add_line_panels(Scalar a, Scalar b, Scalar rate, bool oscillates, std::vector<Scalar>& breaks) {
+void add_line_panels(Scalar a, Scalar b, Scalar rate, bool oscillates,
+                     std::vector<Scalar>& breaks) {
   breaks.push_back(a);
   const Scalar span = b - a, scale = std::abs(rate) * span;
   if (oscillates && scale > kPhasePerPanel) {

@@ -134,7 +134,8 @@ auto integrate_adaptive_panels(const F& f, const std::vector<Scalar>& breaks, Sc
   std::vector<Segment> heap;  // max-heap on the error estimate
   heap.reserve(breaks.size() + static_cast<std::size_t>(max_intervals));
   for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
-    if (breaks[i + 1] > breaks[i]) heap.push_back(detail::gk15_segment<T>(f, breaks[i], breaks[i + 1]));
+    if (breaks[i + 1] > breaks[i])
+      heap.push_back(detail::gk15_segment<T>(f, breaks[i], breaks[i + 1]));
   }
   std::make_heap(heap.begin(), heap.end(), worse);
   const int limit = static_cast<int>(heap.size()) + max_intervals;
@@ -152,7 +153,9 @@ auto integrate_adaptive_panels(const F& f, const std::vector<Scalar>& breaks, Sc
     result = {value.value(), error.value(), l1.value(), static_cast<int>(heap.size()), false};
   };
   // Round-off floor: the estimate cannot meaningfully go below ~50 eps of the scale.
-  auto target = [&] { return std::max({rel_tol * result.l1, abs_tol, 50.0 * 2.22e-16 * result.l1}); };
+  auto target = [&] {
+    return std::max({rel_tol * result.l1, abs_tol, 50.0 * 2.22e-16 * result.l1});
+  };
   if (heap.empty()) {
     result.value = detail::zero_like<T>();
     result.converged = true;

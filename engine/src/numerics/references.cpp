@@ -34,11 +34,12 @@ FieldVariation variation_meridian(const F& f) {
 // ---------------------------------------------------------------------------------------------
 // 3D: means about the wall normal through the probe (the x axis). A point y = (X, s cos psi,
 // s sin psi); b = |k_perp|, psi_k its direction; J and I the Bessel functions.
-//   mean of phi:           affine c + g_x X; quadratic c + g_x X + H_xx X^2/2 + (H_yy + H_zz) s^2/4;
+//   mean of phi:           affine c + g_x X; quadratic c + g_x X + H_xx X^2/2 + (H_yy + H_zz)
+//   s^2/4;
 //                          sine A sin(k_x X + p) J0(b s); exponential A exp(k_x X) I0(b s)
 //   mean of phi cos psi:   affine g_y s/2; quadratic (g_y + H_xy X) s/2;
-//   (sin psi: y -> z)      sine A cos(k_x X + p) J1(b s) k_y/b; exponential A exp(k_x X) I1(b s) k_y/b
-//   mean of grad phi:      quadratic (g_x + H_xx X, g_y + H_xy X, g_z + H_xz X);
+//   (sin psi: y -> z)      sine A cos(k_x X + p) J1(b s) k_y/b; exponential A exp(k_x X) I1(b s)
+//   k_y/b mean of grad phi:      quadratic (g_x + H_xx X, g_y + H_xy X, g_z + H_xz X);
 //                          sine A cos(k_x X + p) J0(b s) k; exponential A exp(k_x X) I0(b s) k
 
 Scalar bessel_j(int n, Scalar x) {
@@ -192,8 +193,7 @@ ReferenceValue smoothed(const Section& sec, const K& kernel, const F& field) {
     auto g = [&](Scalar r, const Vec2& e) -> Vec2 {
       return (kernel.W(r) * r) * field.gradient(Vec2(sec.x + r * e));
     };
-    const auto q =
-        integrate_over_fluid<Vec2>(sec, variation_2d(field), g, {}, "smoothed gradient");
+    const auto q = integrate_over_fluid<Vec2>(sec, variation_2d(field), g, {}, "smoothed gradient");
     return {as_vec3(q.value), q.error_estimate};
   }
   auto g = [&](Scalar r, const Vec2& e) -> Vec3 {
@@ -225,18 +225,18 @@ ReferenceSet references(const Section& section, const Kernel& unit_kernel, const
   ReferenceSet out;
   std::visit(
       [&](const auto& k, const auto& f) {
-    using F = std::decay_t<decltype(f)>;
-    if (request.fluid) out.fluid = fluid(section, k, f, op, x);
-    if (request.boundary) out.boundary = boundary(section, k, f, op, x);
-    if (request.smoothed) {
-      if constexpr (F::is_affine) {
-        // grad phi is constant: int W grad phi = g gamma.
-        const Vec3 g = section.axial ? f.g : Vec3(f.g[0], f.g[1], 0.0);
-        out.smoothed = ReferenceValue{g * gamma, 0.0};
-      } else {
-        out.smoothed = smoothed(section, k, f);
-      }
-    }
+        using F = std::decay_t<decltype(f)>;
+        if (request.fluid) out.fluid = fluid(section, k, f, op, x);
+        if (request.boundary) out.boundary = boundary(section, k, f, op, x);
+        if (request.smoothed) {
+          if constexpr (F::is_affine) {
+            // grad phi is constant: int W grad phi = g gamma.
+            const Vec3 g = section.axial ? f.g : Vec3(f.g[0], f.g[1], 0.0);
+            out.smoothed = ReferenceValue{g * gamma, 0.0};
+          } else {
+            out.smoothed = smoothed(section, k, f);
+          }
+        }
       },
       unit_kernel, unit_field);
   return out;
@@ -252,7 +252,8 @@ WallFactorAt wall_factor_by_quadrature(const Kernel& unit_kernel, const Section&
         auto w = [&](const PieceFromProbe& p, Scalar, Scalar, Scalar gap) -> Vec2 {
           return (kernel.norm() * K::w_of_gap(gap)) * p.normal;
         };
-        const auto grad = integrate_along_wall<Vec2>(section, FieldVariation{}, w, {}, "grad gamma");
+        const auto grad =
+            integrate_along_wall<Vec2>(section, FieldVariation{}, w, {}, "grad gamma");
         const Scalar g = std::clamp(gamma.value, 0.0, 1.0);
         return WallFactorAt{g, 1.0 - g, as_vec3(grad.value)};
       },

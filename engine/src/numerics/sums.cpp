@@ -55,8 +55,8 @@ VecD<D> sum_lattice_run(const K& kernel, const F& field, Scalar phi_i, const Vec
 /// phi loaded, summed in SIMD lanes; counts the particles with r < 1.
 template <int D, class K, class C>
 VecD<D> sum_cloud_stretch(const K& kernel, Scalar phi_i, const Vec3& x, const Scalar* px,
-                          const Scalar* py, const Scalar* pz, const Scalar* phi,
-                          std::int64_t count, std::int64_t& inside) {
+                          const Scalar* py, const Scalar* pz, const Scalar* phi, std::int64_t count,
+                          std::int64_t& inside) {
   const Scalar x0 = x[0], x1 = x[1], x2 = x[2];
   Scalar s0 = 0, s1 = 0, s2 = 0;
   std::int64_t n_inside = 0;
@@ -133,10 +133,10 @@ VectorSample disordered(const K& kernel, const F& field, const Lattice& lattice,
   for (const Stretch& s : stretches) {
     for (std::int64_t b = 0; b < s.count; b += kBlock) {
       const std::size_t o = s.offset + static_cast<std::size_t>(b);
-      total.add(sum_cloud_stretch<D, K, C>(
-          kernel, phi_i, x, cloud.x.data() + o, cloud.y.data() + o,
-          D == 3 ? cloud.z.data() + o : nullptr, cloud.phi[c].data() + o,
-          std::min(kBlock, s.count - b), count));
+      total.add(sum_cloud_stretch<D, K, C>(kernel, phi_i, x, cloud.x.data() + o, cloud.y.data() + o,
+                                           D == 3 ? cloud.z.data() + o : nullptr,
+                                           cloud.phi[c].data() + o, std::min(kBlock, s.count - b),
+                                           count));
     }
   }
   return {as_vec3<D>(total.value() * lattice.volume()), count};
@@ -178,7 +178,8 @@ VectorSample fluid_sum(const Kernel& unit_kernel, const Field& unit_field, Opera
     using K = std::decay_t<decltype(k)>;
     using F = std::decay_t<decltype(f)>;
     using C = decltype(combine);
-    if (lattice.dimension == 3) return disordered<3, K, F, C>(k, f, lattice, cloud, c, stretches, x);
+    if (lattice.dimension == 3)
+      return disordered<3, K, F, C>(k, f, lattice, cloud, c, stretches, x);
     return disordered<2, K, F, C>(k, f, lattice, cloud, c, stretches, x);
   });
 }

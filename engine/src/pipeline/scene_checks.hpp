@@ -13,8 +13,7 @@ void check_values(const Scene& scene, const Limits& limits);
 
 /// What needs the wall: probes outside the fluid, the particle and face caps, a field that
 /// overflows or oscillates too fast within the supports, terms beyond kMaxTermMagnitude.
-void check_against_geometry(const Scene& scene, const WallGeometry& geometry,
-                            const Limits& limits);
+void check_against_geometry(const Scene& scene, const WallGeometry& geometry, const Limits& limits);
 
 /// The standard deviation of the disorder in units of R.
 Scalar disorder_sigma_over_R(const Scene& scene);

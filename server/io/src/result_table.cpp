@@ -12,8 +12,8 @@ constexpr std::array<std::pair<const char*, const char*>, 5> kStats = {
     {{"std", "_std"}, {"rms", "_rms"}, {"min", "_min"}, {"max", "_max"}, {"stderr", "_stderr"}}};
 
 std::vector<std::string> make_columns() {
-  std::vector<std::string> columns = {"d_over_R",       "position_x",     "position_y",
-                                      "gamma",          "fluid_exact",    "fluid_discrete",
+  std::vector<std::string> columns = {"d_over_R",       "position_x",       "position_y",
+                                      "gamma",          "fluid_exact",      "fluid_discrete",
                                       "boundary_exact", "boundary_discrete"};
   for (const char* e : kErrors) columns.emplace_back(e);
   for (const char* e : kErrors) {

@@ -455,9 +455,8 @@ Json field_json(const Field& field, int dim) {
 Json scene_field_json(const Scene& s) {
   if (const auto* g = std::get_if<Gradient>(&s.quantity)) return field_json(g->field, s.dimension);
   const VectorField& u = std::get<Divergence>(s.quantity).field;
-  return {{"type", "vector"},
-          {"x", field_json(u.x, s.dimension)},
-          {"y", field_json(u.y, s.dimension)}};
+  return {
+      {"type", "vector"}, {"x", field_json(u.x, s.dimension)}, {"y", field_json(u.y, s.dimension)}};
 }
 
 Json wall_json(const Scene& s) {

@@ -397,8 +397,7 @@ std::optional<PointTexts> PointTexts::make(const SweepSpec& spec, const Limits& 
     parameters[t.axes_[a].key] = marker_of(a);
   }
   if (!cut_at_markers(marked.dump(), t.axes_.size(), t.scene_pieces_, t.scene_order_) ||
-      !cut_at_markers(parameters.dump(), t.axes_.size(), t.parameter_pieces_,
-                      t.parameter_order_)) {
+      !cut_at_markers(parameters.dump(), t.axes_.size(), t.parameter_pieces_, t.parameter_order_)) {
     return std::nullopt;
   }
   return t;
@@ -439,6 +438,5 @@ bool PointTexts::write(std::int64_t index, std::string& scene, std::string& para
   if (parsed != nullptr) *parsed = std::move(s);
   return true;
 }
-
 
 }  // namespace sphbim::io

@@ -34,8 +34,8 @@ DecodedSubmission decode_submission(std::string_view body, const SubmissionLimit
   for (const io::SweepAxis& axis : spec.axes) sweep.axis_keys.push_back(axis.key);
   sweep.points = store::canonical_points(spec, limits.scene);
   for (std::int64_t i = 0; i < count && decoded.sample.size() < sample_size; ++i) {
-    decoded.sample.push_back({i, sweep.points[static_cast<std::size_t>(i)].hash,
-                              io::point_at(spec, i).parameters});
+    decoded.sample.push_back(
+        {i, sweep.points[static_cast<std::size_t>(i)].hash, io::point_at(spec, i).parameters});
   }
   return decoded;
 }

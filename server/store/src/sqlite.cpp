@@ -49,7 +49,8 @@ Connection::~Connection() {
 
 void Connection::set_durability(Durability durability) {
   if (durability == durability_) return;
-  exec(durability == Durability::full ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
+  exec(durability == Durability::full ? "PRAGMA synchronous = FULL"
+                                      : "PRAGMA synchronous = NORMAL");
   durability_ = durability;
 }
 

@@ -9,9 +9,9 @@
 
 namespace sphbim::io {
 
-/// Fixed result columns, in order: d_over_R, position_x, position_y, gamma, fluid_exact, fluid_discrete,
-/// boundary_exact, boundary_discrete, E_dx, E_dl, E_discr, E_smooth (the mean with disorder),
-/// their _std, _rms, _min, _max, _stderr with disorder, particles, faces, fluid_seconds,
+/// Fixed result columns, in order: d_over_R, position_x, position_y, gamma, fluid_exact,
+/// fluid_discrete, boundary_exact, boundary_discrete, E_dx, E_dl, E_discr, E_smooth (the mean with
+/// disorder), their _std, _rms, _min, _max, _stderr with disorder, particles, faces, fluid_seconds,
 /// boundary_seconds, realizations.
 const std::vector<std::string>& result_columns();
 

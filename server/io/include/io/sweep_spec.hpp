@@ -84,9 +84,9 @@ class PointTexts {
  private:
   struct Axis {
     std::string key;
-    std::vector<Scalar> numbers;             ///< the values as the scene holds them
-    std::vector<std::string> scene_text;     ///< ... as scene_to_json writes them
-    std::vector<std::string> parameter_text; ///< ... as the user wrote them (Json::dump)
+    std::vector<Scalar> numbers;              ///< the values as the scene holds them
+    std::vector<std::string> scene_text;      ///< ... as scene_to_json writes them
+    std::vector<std::string> parameter_text;  ///< ... as the user wrote them (Json::dump)
   };
   PointTexts() = default;
 
