@@ -73,9 +73,9 @@ std::vector<DisorderRow> run_disorder() {
         row.mean_abs_error += p.E_dx->stats->mean * scale;
         std_sum += p.E_dx->stats->std * scale;
       }
-      const auto probes = static_cast<Scalar>(result.probes.size());
-      row.mean_abs_error /= probes;
-      row.standard_error = std_sum / probes / std::sqrt(200.0);
+      const auto probe_count = static_cast<Scalar>(result.probes.size());
+      row.mean_abs_error /= probe_count;
+      row.standard_error = std_sum / probe_count / std::sqrt(200.0);
       rows.push_back(row);
     }
   }

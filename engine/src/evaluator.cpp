@@ -19,7 +19,8 @@
 namespace sphbim {
 namespace {
 
-using detail::TermKey;
+using detail::ProbeKey;
+using detail::SumKey;
 using detail::TermKeyHash;
 
 /// Per field of the quantity, a vector in units of R: the gradient's one field, or the
@@ -66,25 +67,26 @@ void fill_unit_scene(const Scene& s, UnitScene& u) {
 
 /// Kernel, fields, operator and the probe: what every term depends on. The wall is not in the
 /// keys: the caches are emptied whenever it changes.
-TermKey probe_key(const Scene& s, const UnitScene& u, const Vec3& x) {
-  TermKey key;
+void set_probe_key(const Scene& s, const UnitScene& u, const Vec3& x, ProbeKey& key) {
+  key.clear();
   key.add(s.dimension).add(static_cast<int>(s.kernel.type)).add(static_cast<int>(s.op));
   key.add(static_cast<int>(s.quantity.index()));
   for (const Field& f : u.fields) key.add_field(f);
   key.add_all(x);
-  return key;
 }
 
-/// The fluid term also depends on the particles, nothing else.
-TermKey fluid_key(TermKey key, const Scene& s, const UnitScene& u) {
+/// A fluid term depends on its probe's key and on the particles, nothing else.
+SumKey fluid_key(const Scene& s, const UnitScene& u) {
+  SumKey key;
   key.add(s.particles.R_over_dx).add_all(s.particles.offset).add(u.sigma);
   if (u.sigma > 0.0)
     key.add(static_cast<std::uint64_t>(s.particles.disorder.seed)).add(u.realizations);
   return key;
 }
 
-/// The boundary term also depends on the faces, nothing else.
-TermKey boundary_key(TermKey key, const Scene& s) {
+/// A boundary term depends on its probe's key and on the faces, nothing else.
+SumKey boundary_key(const Scene& s) {
+  SumKey key;
   key.add(s.faces.R_over_dl).add(s.faces.offset).add(s.faces.points_per_face);
   return key;
 }
@@ -102,6 +104,7 @@ struct Discrete {
   bool computed = false;         ///< false while (or if) computing it threw
   std::vector<PerField> values;  ///< per realization of the disorder (one when ordered)
   Scalar points = 0;             ///< mean over the realizations
+  Scalar runs = 0;               ///< SIMD loops of the sum, mean over the realizations
   Scalar seconds = 0;
   int repetitions = 1;
 };
@@ -110,6 +113,14 @@ struct Discrete {
 struct Found {
   Discrete* entry = nullptr;
   bool reused = false;
+};
+
+/// Everything known at one probe key: its references, and its discrete terms by what they add
+/// to the key. A cached point of a sweep hashes its probe once, then two keys of a few words.
+struct ProbeTerms {
+  Reference reference;
+  std::unordered_map<SumKey, Discrete, TermKeyHash> fluid;
+  std::unordered_map<SumKey, Discrete, TermKeyHash> boundary;
 };
 
 }  // namespace
@@ -121,13 +132,13 @@ struct Evaluator::Impl {
   std::unique_ptr<detail::WallGeometry> geometry;
   std::optional<detail::WallIdentity> wall;
   // Node-based maps: pointers to entries stay valid while others are inserted.
-  std::unordered_map<TermKey, Reference, TermKeyHash> references;
-  std::unordered_map<TermKey, Discrete, TermKeyHash> fluid;
-  std::unordered_map<TermKey, Discrete, TermKeyHash> boundary;
+  std::unordered_map<ProbeKey, ProbeTerms, TermKeyHash> terms;
+  std::size_t entries = 0;  ///< probe keys and discrete terms in `terms`
   // Scratch, reused across probes and scenes: a sweep calls evaluate per point, and allocation
   // would be most of its cost.
   UnitScene unit;
-  std::vector<TermKey> keys;
+  std::vector<ProbeKey> keys;
+  std::vector<ProbeTerms*> at;  ///< the terms of each probe of the scene
   std::vector<Found> fluid_found;
   std::vector<std::size_t> missing;
   std::vector<detail::Ball> balls;
@@ -139,9 +150,8 @@ struct Evaluator::Impl {
   static constexpr std::size_t kMaxEntries = 1'000'000;
 
   void forget_terms() {
-    references.clear();
-    fluid.clear();
-    boundary.clear();
+    terms.clear();
+    entries = 0;
   }
 
   /// 1. The scene's wall, validated once while scenes keep it, and the scene's other values.
@@ -154,12 +164,12 @@ struct Evaluator::Impl {
       wall = detail::WallIdentity::of(s);
     }
     detail::check_against_geometry(s, *geometry, options.limits);
-    if (references.size() + fluid.size() + boundary.size() > kMaxEntries) forget_terms();
+    if (entries > kMaxEntries) forget_terms();
   }
 
   /// 2. The references of probe p.
   const Reference& reference(const Scene& s, std::size_t p) {
-    Reference& ref = references[keys[p]];
+    Reference& ref = at[p]->reference;
     const Vec3& x = unit.probes[p];
     if (!ref.initialized) {
       ref.wall = geometry->wall_factor(unit.kernel, x);
@@ -213,8 +223,11 @@ struct Evaluator::Impl {
   void fluid_terms(const Scene& s) {
     fluid_found.assign(keys.size(), {});
     missing.clear();
+    const SumKey key = fluid_key(s, unit);
     for (std::size_t p = 0; p < keys.size(); ++p) {
-      Discrete& entry = fluid[fluid_key(keys[p], s, unit)];
+      const auto [it, inserted] = at[p]->fluid.try_emplace(key);
+      entries += inserted;
+      Discrete& entry = it->second;
       fluid_found[p] = {&entry, entry.computed};
       if (entry.computed) {
         ++counters.cache_hits;
@@ -244,15 +257,17 @@ struct Evaluator::Impl {
   Discrete timed_term(Sum&& sum) {
     Discrete d;
     d.values.assign(1, PerField{});
-    std::int64_t points = 0;
+    std::int64_t points = 0, runs = 0;
     const detail::Timed t = detail::time_repeated(options.timing, [&] {
       for (std::size_t c = 0; c < unit.fields.size(); ++c) {
         const detail::VectorSample v = sum(c);
         d.values[0][c] = v.value;
         points = v.points;
+        runs = v.runs;
       }
     });
     d.points = static_cast<Scalar>(points);
+    d.runs = static_cast<Scalar>(runs);
     d.seconds = t.seconds;
     d.repetitions = t.repetitions;
     d.computed = true;
@@ -264,12 +279,13 @@ struct Evaluator::Impl {
     const int realizations = unit.realizations;
     std::vector<Discrete> computed(missing.size());
     for (Discrete& d : computed) d.values.assign(realizations, PerField{});
-    std::vector<Scalar> points(missing.size(), 0.0);
+    std::vector<Scalar> points(missing.size(), 0.0), runs(missing.size(), 0.0);
     stretches.resize(missing.size());
     std::int64_t generated = 0;
     const detail::Timed t = detail::time_repeated(options.timing, [&] {
       generated = 0;
       std::fill(points.begin(), points.end(), 0.0);
+      std::fill(runs.begin(), runs.end(), 0.0);
       // The sites, and which of them each probe sums, are the same for every realization.
       balls.clear();
       for (const std::size_t p : missing) balls.push_back({unit.probes[p], reach});
@@ -287,7 +303,10 @@ struct Evaluator::Impl {
                 detail::fluid_sum(unit.kernel, unit.fields[c], s.op, unit.lattice, cloud, c,
                                   stretches[m], unit.probes[missing[m]]);
             computed[m].values[r][c] = v.value;
-            if (c == 0) points[m] += static_cast<Scalar>(v.points);
+            if (c == 0) {
+              points[m] += static_cast<Scalar>(v.points);
+              runs[m] += static_cast<Scalar>(v.runs);
+            }
           }
         }
       }
@@ -297,6 +316,7 @@ struct Evaluator::Impl {
     for (std::size_t m = 0; m < missing.size(); ++m) {
       Discrete& d = computed[m];
       d.points = points[m] / realizations;
+      d.runs = runs[m] / realizations;
       d.seconds = t.seconds / static_cast<Scalar>(missing.size());
       d.repetitions = t.repetitions;
       d.computed = true;
@@ -307,7 +327,9 @@ struct Evaluator::Impl {
 
   /// 4. The boundary sum of probe p.
   Found boundary_term(const Scene& s, std::size_t p) {
-    Discrete& entry = boundary[boundary_key(keys[p], s)];
+    const auto [it, inserted] = at[p]->boundary.try_emplace(boundary_key(s));
+    entries += inserted;
+    Discrete& entry = it->second;
     if (entry.computed) {
       ++counters.cache_hits;
       return {&entry, true};
@@ -358,6 +380,7 @@ struct Evaluator::Impl {
       for (const PerField& v : fl->values) mean.add(scalar(v) / g);
       out.fluid.discrete = mean.value() / static_cast<Scalar>(fl->values.size());
       out.cost.particles = std::llround(fl->points);
+      out.cost.runs = std::llround(fl->runs);
       out.cost.fluid_seconds = fl->seconds;
       out.cost.timing_repetitions = fl->repetitions;
       out.cost.fluid_reused = fluid_found_p.reused;
@@ -418,8 +441,14 @@ struct Evaluator::Impl {
   SceneResult evaluate(const Scene& s) {
     prepare(s);
     fill_unit_scene(s, unit);
-    keys.clear();
-    for (const Vec3& x : unit.probes) keys.push_back(probe_key(s, unit, x));
+    keys.resize(unit.probes.size());
+    at.resize(unit.probes.size());
+    for (std::size_t p = 0; p < keys.size(); ++p) {
+      set_probe_key(s, unit, unit.probes[p], keys[p]);
+      const auto [it, inserted] = terms.try_emplace(keys[p]);
+      entries += inserted;
+      at[p] = &it->second;
+    }
     const auto& want = s.outputs;
     if (want.needs_fluid_discrete()) {
       fluid_terms(s);

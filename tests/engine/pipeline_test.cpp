@@ -150,5 +150,36 @@ TEST(Pipeline, ScalesFrom1eMinus150To1e150InUnitsOfR) {
   }
 }
 
+TEST(Pipeline, ARunIsOneLatticeLineOfTheSupportsFluidAndTheCostCountsThem) {
+  // The plane's lines x = (i + 1/2) dx: one run each where the line meets fluid and support,
+  // whatever geometry gives them (the plane's, or the polygon's). Counted here by brute force
+  // over the sites inside the support.
+  EvaluatorOptions as_polygon;
+  as_polygon.plane_as_polygon = true;
+  for (const double u : {2.5, 4.0, 10.0}) {
+    for (const double d : {0.0, 0.3, 1.0}) {
+      Scene s;
+      s.particles.R_over_dx = u;
+      s.probes = NormalProbes{{d}};
+      std::int64_t lines = 0, sites = 0;
+      const double dx = 1.0 / u;
+      for (int i = 0; (i + 0.5) * dx < d + 1; ++i) {
+        const double x = (i + 0.5) * dx - d;
+        bool any = false;
+        for (int k = -static_cast<int>(u) - 2; k <= static_cast<int>(u) + 2; ++k) {
+          const double y = k * dx;
+          if (x * x + y * y < 1.0) any = true, ++sites;
+        }
+        lines += any;
+      }
+      SCOPED_TRACE("R/dx " + std::to_string(u) + ", d/R " + std::to_string(d));
+      const Cost plane = evaluate(s).probes[0].cost;
+      EXPECT_EQ(plane.particles, sites);
+      EXPECT_EQ(plane.runs, lines);
+      EXPECT_EQ(Evaluator(as_polygon).evaluate(s).probes[0].cost.runs, lines);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sphbim::test

@@ -56,6 +56,10 @@ struct GradientVectors {
 struct Cost {
   std::int64_t particles = 0;  ///< particles inside the support (mean over realizations)
   std::int64_t faces = 0;      ///< face quadrature points inside the support
+  /// Loops of the fluid sum (mean over realizations): each contiguous run of lattice sites, or
+  /// block of a disordered cloud, is one SIMD loop with a fixed cost of its own (the report's
+  /// cost model has a term for it).
+  std::int64_t runs = 0;
   /// Measured time of the discrete fluid sum of this probe (all realizations; a disordered
   /// realization shared by several probes is split evenly), minimum over repetitions.
   Scalar fluid_seconds = 0;

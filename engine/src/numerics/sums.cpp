@@ -108,17 +108,18 @@ VectorSample ordered(const K& kernel, const F& field, const WallGeometry& geomet
   // Each run summed plainly (at most 2 R/dx terms, in SIMD lanes), the runs with compensation:
   // the error stays near eps however many runs (R/dx = 4096: 10^7 particles).
   CompensatedSum<VecD<D>> total;
-  std::int64_t count = 0;
+  std::int64_t count = 0, loops = 0;
   const Ball support{x, 1.0};
   geometry.visit_site_runs(lattice, {&support, 1}, [&](std::span<const SiteRun> runs) {
     for (const SiteRun& run : runs) {
       total.add(sum_lattice_run<D, K, C>(kernel, field, phi_i, x, lattice, run));
       count += run.count;
     }
+    loops += static_cast<std::int64_t>(runs.size());
   });
   const Scalar h = lattice.h;
-  return {D == 2 ? as_vec3<D>(total.value() * h * h) : as_vec3<D>(total.value() * h * h * h),
-          count};
+  return {D == 2 ? as_vec3<D>(total.value() * h * h) : as_vec3<D>(total.value() * h * h * h), count,
+          loops};
 }
 
 template <int D, class K, class F, class C>
@@ -127,11 +128,11 @@ VectorSample disordered(const K& kernel, const F& field, const Lattice& lattice,
                         const std::vector<Stretch>& stretches, const Vec3& x) {
   const Scalar phi_i = value_at<D>(field, x);
   CompensatedSum<VecD<D>> total;
-  std::int64_t count = 0;
+  std::int64_t count = 0, loops = 0;
   // Blocks of a stretch summed plainly in SIMD lanes, the blocks with compensation.
   constexpr std::int64_t kBlock = 2048;
   for (const Stretch& s : stretches) {
-    for (std::int64_t b = 0; b < s.count; b += kBlock) {
+    for (std::int64_t b = 0; b < s.count; b += kBlock, ++loops) {
       const std::size_t o = s.offset + static_cast<std::size_t>(b);
       total.add(sum_cloud_stretch<D, K, C>(kernel, phi_i, x, cloud.x.data() + o, cloud.y.data() + o,
                                            D == 3 ? cloud.z.data() + o : nullptr,
@@ -139,7 +140,7 @@ VectorSample disordered(const K& kernel, const F& field, const Lattice& lattice,
                                            count));
     }
   }
-  return {as_vec3<D>(total.value() * lattice.volume()), count};
+  return {as_vec3<D>(total.value() * lattice.volume()), count, loops};
 }
 
 template <int D, class K, class F, class C>

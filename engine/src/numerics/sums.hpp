@@ -22,6 +22,7 @@ namespace sphbim::detail {
 struct VectorSample {
   Vec3 value = Vec3::Zero();
   std::int64_t points = 0;  ///< particles or face points inside the support
+  std::int64_t runs = 0;    ///< SIMD loops of a fluid sum: lattice runs or cloud blocks
 };
 
 /// The ordered lattice: the sites strictly inside the fluid and the support of x, streamed

@@ -13,15 +13,19 @@
 
 namespace sphbim::detail {
 
+/// Up to `Capacity` words. The hash runs four independent lanes: a probe's key is some thirty
+/// words, and one multiply chain over them would be most of a cached point's cost.
+template <std::size_t Capacity>
 class TermKey {
  public:
+  void clear() { size_ = 0; }
   TermKey& add(Scalar v) {
     std::uint64_t bits = 0;
     std::memcpy(&bits, &v, sizeof v);
     return add(bits);
   }
   TermKey& add(std::uint64_t v) {
-    if (size_ == words_.size()) throw std::logic_error("TermKey: too many words");
+    if (size_ == Capacity) throw std::logic_error("TermKey: too many words");
     words_[size_++] = v;
     return *this;
   }
@@ -49,21 +53,32 @@ class TermKey {
     return size_ == o.size_ && std::equal(words_.begin(), words_.begin() + size_, o.words_.begin());
   }
   std::size_t hash() const {
-    std::uint64_t h = 0x9e3779b97f4a7c15ULL ^ size_;
-    for (std::size_t i = 0; i < size_; ++i) {
-      h ^= words_[i] + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-      h *= 0xff51afd7ed558ccdULL;
-    }
+    constexpr std::uint64_t kOdd = 0x9e3779b97f4a7c15ULL;
+    std::array<std::uint64_t, 4> lane{size_, 0x243f6a8885a308d3ULL, 0x13198a2e03707344ULL,
+                                      0xa4093822299f31d0ULL};
+    for (std::size_t i = 0; i < size_; ++i) lane[i % 4] = (lane[i % 4] ^ words_[i]) * kOdd;
+    std::uint64_t h = lane[0] ^ rotate(lane[1], 17) ^ rotate(lane[2], 31) ^ rotate(lane[3], 47);
+    h = (h ^ (h >> 33)) * 0xff51afd7ed558ccdULL;  // a final mix: every word reaches every bit
     return static_cast<std::size_t>(h ^ (h >> 33));
   }
 
  private:
-  std::array<std::uint64_t, 56> words_{};  // the largest key (two quadratic fields) has 45
+  static std::uint64_t rotate(std::uint64_t x, int r) { return (x << r) | (x >> (64 - r)); }
+  std::array<std::uint64_t, Capacity> words_{};
   std::size_t size_ = 0;
 };
 
 struct TermKeyHash {
-  std::size_t operator()(const TermKey& k) const { return k.hash(); }
+  template <std::size_t Capacity>
+  std::size_t operator()(const TermKey<Capacity>& k) const {
+    return k.hash();
+  }
 };
+
+/// Kernel, operator, fields and the probe: the largest (the divergence of two quadratic fields)
+/// has 35 words.
+using ProbeKey = TermKey<40>;
+/// What a discrete term adds to its probe's key: the particles (7 words) or the faces (3).
+using SumKey = TermKey<8>;
 
 }  // namespace sphbim::detail
