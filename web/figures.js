@@ -148,8 +148,9 @@
     const c = report.cost_model;
     if (!c.model) return null;
     const t = report.point_table, m = c.model;
+    const runs = (i) => (m.seconds_per_run === null || !t.runs ? 0 : m.seconds_per_run * t.runs[i]);
     const predicted = t.particles.map((p, i) =>
-      m.seconds_per_particle * p + m.seconds_per_face * t.faces[i] + m.seconds_constant);
+      m.seconds_per_particle * p + runs(i) + m.seconds_per_face * t.faces[i] + m.seconds_constant);
     const traces = [{ type: 'scatter', mode: 'markers', name: 'all points (model fitted on all)',
                       x: t.seconds, y: predicted, marker: { size: 5, opacity: 0.5 } }];
     const v = c.validation;
@@ -185,6 +186,7 @@
     if (c.model) {
       const m = c.model;
       lines.push('Cost model: t = ' + fmt(m.seconds_per_particle * 1e9) + ' ns × particles + ' +
+                 (m.seconds_per_run === null ? '' : fmt(m.seconds_per_run * 1e9) + ' ns × runs + ') +
                  fmt(m.seconds_per_face * 1e9) + ' ns × faces + ' + fmt(m.seconds_constant * 1e9) + ' ns');
       if (c.validation && c.validation.max_relative_error !== undefined) {
         lines.push('Held out: ' + c.validation.held_out_points + ' points, max relative error ' +

@@ -19,7 +19,7 @@ TEST(ResultColumns, FixedOrderAndUnique) {
   EXPECT_EQ(std::set<std::string>(c.begin(), c.end()).size(), c.size());
   for (const char* name : {"gamma", "fluid_exact", "boundary_discrete", "E_dx", "E_smooth",
                            "E_dx_std", "E_dl_rms", "E_discr_min", "E_smooth_max", "E_dx_stderr",
-                           "particles", "faces", "fluid_seconds", "boundary_seconds"}) {
+                           "particles", "runs", "faces", "fluid_seconds", "boundary_seconds"}) {
     EXPECT_NE(std::find(c.begin(), c.end(), name), c.end()) << name;
   }
 }
@@ -60,14 +60,14 @@ TEST(FlattenResult, NumbersStatisticsAndNulls) {
 TEST(ResultColumns, WithPositionAddsTheCoordinatesAfterDOverR) {
   // Every probe has a position, so every table has its coordinates, right after d_over_R.
   const std::vector<std::string> expected = {
-      "d_over_R",         "position_x",      "position_y",        "gamma",        "fluid_exact",
-      "fluid_discrete",   "boundary_exact",  "boundary_discrete", "E_dx",         "E_dl",
-      "E_discr",          "E_smooth",        "E_dx_std",          "E_dx_rms",     "E_dx_min",
-      "E_dx_max",         "E_dx_stderr",     "E_dl_std",          "E_dl_rms",     "E_dl_min",
-      "E_dl_max",         "E_dl_stderr",     "E_discr_std",       "E_discr_rms",  "E_discr_min",
-      "E_discr_max",      "E_discr_stderr",  "E_smooth_std",      "E_smooth_rms", "E_smooth_min",
-      "E_smooth_max",     "E_smooth_stderr", "particles",         "faces",        "fluid_seconds",
-      "boundary_seconds", "realizations"};
+      "d_over_R",       "position_x",       "position_y",        "gamma",        "fluid_exact",
+      "fluid_discrete", "boundary_exact",   "boundary_discrete", "E_dx",         "E_dl",
+      "E_discr",        "E_smooth",         "E_dx_std",          "E_dx_rms",     "E_dx_min",
+      "E_dx_max",       "E_dx_stderr",      "E_dl_std",          "E_dl_rms",     "E_dl_min",
+      "E_dl_max",       "E_dl_stderr",      "E_discr_std",       "E_discr_rms",  "E_discr_min",
+      "E_discr_max",    "E_discr_stderr",   "E_smooth_std",      "E_smooth_rms", "E_smooth_min",
+      "E_smooth_max",   "E_smooth_stderr",  "particles",         "runs",         "faces",
+      "fluid_seconds",  "boundary_seconds", "realizations"};
   EXPECT_EQ(result_columns(), expected);
 }
 

@@ -719,7 +719,8 @@ TEST(ResultJson, OnlyTheRequestedOutputsAppear) {
 constexpr const char* kPlaneResultText =
     R"({"engine_version":"0.2.0","probes":[{"boundary":{"discrete":null,"exact":null,)"
     R"("exact_error_estimate":null},"cost":{"boundary_reused":false,"boundary_seconds":0.0,)"
-    R"("faces":0,"fluid_reused":false,"fluid_seconds":0.0,"particles":0,"realizations":1},)"
+    R"("faces":0,"fluid_reused":false,"fluid_seconds":0.0,"particles":0,"realizations":1,)"
+    R"("runs":0},)"
     R"("d_over_R":0.25,"errors":{"E_discr":null,"E_dl":null,"E_dx":null,"E_smooth":null},)"
     R"("exact_gradient":0.0,"fluid":{"discrete":0.91,"exact":0.9,"exact_error_estimate":1e-15},)"
     R"("gamma":0.5,"position":[0.25,0.0],"vectors":{"boundary":{"discrete":null,"exact":null},)"

@@ -84,18 +84,24 @@ TEST(Pareto, AgreesWithTheDefinitionOnRandomSweeps) {
 
 // --- a synthetic sweep through the whole report -------------------------------------------------
 
-constexpr double kA = 3e-9, kB = 7e-9, kC = 2e-7;  // the cost model the sweep is built from
+// The cost model the sweep is built from: per particle, face, sum, and run of lattice sites.
+constexpr double kA = 3e-9, kB = 7e-9, kC = 2e-7, kR = 3e-8;
 
 /// A flat row as io::flatten_result gives it, with a known error and a known time.
 Json flat_row(double rdx, double rdl, double d, double noise) {
   const double particles = std::round(1.5 * rdx * rdx * (1 + d));
   const double faces = std::round(2 * rdl * std::sqrt(1 - d * d)) + 1;
+  const double runs = std::round(rdx * (1 + d));
   const double E = std::pow(rdx, -2) + 0.5 * std::pow(rdl, -4);  // wall error, known
-  Json row = {
-      {"d_over_R", d},           {"E_dx", std::pow(rdx, -2)}, {"E_dl", 0.5 * std::pow(rdl, -4)},
-      {"E_discr", -E * (1 + d)}, {"particles", particles},    {"faces", faces},
-      {"realizations", 1}};
-  const double t = (kA * particles + kB * faces + kC) * (1 + noise);
+  Json row = {{"d_over_R", d},
+              {"E_dx", std::pow(rdx, -2)},
+              {"E_dl", 0.5 * std::pow(rdl, -4)},
+              {"E_discr", -E * (1 + d)},
+              {"particles", particles},
+              {"faces", faces},
+              {"runs", runs},
+              {"realizations", 1}};
+  const double t = (kA * particles + kR * runs + kB * faces + kC) * (1 + noise);
   row["fluid_seconds"] = 0.6 * t;
   row["boundary_seconds"] = 0.4 * t;
   return row;
@@ -189,10 +195,32 @@ TEST(CostModel, RecoversExactCoefficients) {
     for (double f : {2.0, 20.0, 200.0}) samples.push_back({p, f, kA * p + kB * f + kC});
   }
   const CostModel m = fit_cost_model(samples);
+  EXPECT_FALSE(m.with_runs);  // the samples do not count their runs
   EXPECT_TRUE(near(m.seconds_per_particle, kA, 0, 1e-10));
   EXPECT_TRUE(near(m.seconds_per_face, kB, 0, 1e-10));
   EXPECT_TRUE(near(m.seconds_constant, kC, 0, 1e-10));
   EXPECT_EQ(m.samples, samples.size());
+}
+
+TEST(CostModel, RecoversTheRunsTermWhenEverySampleCountsRuns) {
+  // Runs of a 2D support grow as sqrt(particles): not proportional, so r is identifiable.
+  std::vector<CostSample> samples;
+  for (double p : {10.0, 100.0, 1000.0, 5000.0}) {
+    for (double f : {2.0, 20.0, 200.0}) {
+      const double n = std::round(std::sqrt(p) + f / 50);
+      samples.push_back({p, f, kA * p + kR * n + kB * f + kC, n});
+    }
+  }
+  const CostModel m = fit_cost_model(samples);
+  ASSERT_TRUE(m.with_runs);
+  EXPECT_TRUE(near(m.seconds_per_particle, kA, 0, 1e-9));
+  EXPECT_TRUE(near(m.seconds_per_run, kR, 0, 1e-9));
+  EXPECT_TRUE(near(m.seconds_per_face, kB, 0, 1e-9));
+  EXPECT_TRUE(near(m.seconds_constant, kC, 0, 1e-9));
+  EXPECT_TRUE(near(m.predict(samples[5]), samples[5].seconds, 0, 1e-12));
+  // One sample without its runs: the model is fitted without that term, from the rest.
+  samples[0].runs = std::nan("");
+  EXPECT_FALSE(fit_cost_model(samples).with_runs);
 }
 
 TEST(CostModel, RefusesWhatCannotBeFitted) {
@@ -200,6 +228,11 @@ TEST(CostModel, RefusesWhatCannotBeFitted) {
   // Faces proportional to particles: a and b cannot be told apart.
   EXPECT_THROW(fit_cost_model({{1, 2, 1e-6}, {2, 4, 2e-6}, {3, 6, 3e-6}, {4, 8, 4e-6}}),
                std::invalid_argument);
+  // Runs proportional to particles: a and r cannot be told apart.
+  EXPECT_THROW(
+      fit_cost_model(
+          {{1, 1, 1e-6, 2}, {2, 5, 2e-6, 4}, {3, 2, 3e-6, 6}, {4, 7, 5e-6, 8}, {5, 3, 4e-6, 10}}),
+      std::invalid_argument);
 }
 
 TEST(CostModel, PredictsHeldOutPointsOfANoisySweep) {
@@ -214,6 +247,7 @@ TEST(CostModel, PredictsHeldOutPointsOfANoisySweep) {
   EXPECT_TRUE(v["within_bound"].get<bool>());
   EXPECT_TRUE(near(cost["model"]["seconds_per_particle"].get<double>(), kA, 0, 0.05));
   EXPECT_TRUE(near(cost["model"]["seconds_per_face"].get<double>(), kB, 0, 0.10));
+  EXPECT_TRUE(near(cost["model"]["seconds_per_run"].get<double>(), kR, 0, 0.15));
 }
 
 // --- orders --------------------------------------------------------------------------------------

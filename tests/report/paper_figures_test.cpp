@@ -103,10 +103,12 @@ TEST_F(PaperFigures, CostModelPredictsHeldOutPointsWithin30Percent) {
   const Json& c = report()["cost_model"];
   ASSERT_TRUE(c["model"].is_object()) << c.dump();
   const Json& v = c["validation"];
+  ASSERT_TRUE(c["model"]["seconds_per_run"].is_number()) << "the engine counts its runs";
   std::printf(
-      "cost model: %.3g ns/particle, %.3g ns/face, %.3g ns; held out %d points: max %.1f %%,"
-      " median %.1f %%\n",
+      "cost model: %.3g ns/particle, %.3g ns/run, %.3g ns/face, %.3g ns; held out %d points: max "
+      "%.1f %%, median %.1f %%\n",
       1e9 * c["model"]["seconds_per_particle"].get<double>(),
+      1e9 * c["model"]["seconds_per_run"].get<double>(),
       1e9 * c["model"]["seconds_per_face"].get<double>(),
       1e9 * c["model"]["seconds_constant"].get<double>(), v["held_out_points"].get<int>(),
       100 * v["max_relative_error"].get<double>(), 100 * v["median_relative_error"].get<double>());
@@ -114,6 +116,7 @@ TEST_F(PaperFigures, CostModelPredictsHeldOutPointsWithin30Percent) {
   EXPECT_LE(v["max_relative_error"].get<double>(), 0.30);
   EXPECT_GT(c["model"]["seconds_per_particle"].get<double>(), 0);
   EXPECT_GT(c["model"]["seconds_per_face"].get<double>(), 0);
+  EXPECT_GT(c["model"]["seconds_per_run"].get<double>(), 0);
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ std::vector<std::string> make_columns() {
     for (const auto& stat : kStats) columns.push_back(std::string(e) + stat.second);
   }
   for (const char* c :
-       {"particles", "faces", "fluid_seconds", "boundary_seconds", "realizations"}) {
+       {"particles", "runs", "faces", "fluid_seconds", "boundary_seconds", "realizations"}) {
     columns.emplace_back(c);
   }
   return columns;
@@ -58,7 +58,7 @@ Json flatten_probe(const Json& parameters, const Json& probe) {
   flatten_errors(member(probe, "errors"), row);
   const Json cost = member(probe, "cost");
   for (const char* c :
-       {"particles", "faces", "fluid_seconds", "boundary_seconds", "realizations"}) {
+       {"particles", "runs", "faces", "fluid_seconds", "boundary_seconds", "realizations"}) {
     row[c] = member(cost, c);
   }
   return row;

@@ -521,6 +521,7 @@ Json term_json(const Term& t) {
 Json cost_json(const Cost& c) {
   return {{"particles", c.particles},
           {"faces", c.faces},
+          {"runs", c.runs},
           {"fluid_seconds", c.fluid_seconds},
           {"boundary_seconds", c.boundary_seconds},
           {"realizations", c.realizations},

@@ -66,26 +66,44 @@ CostModel fit_cost_model(const std::vector<CostSample>& samples) {
   for (const CostSample& s : samples) {
     if (s.seconds > 0 && std::isfinite(s.seconds)) usable.push_back(&s);
   }
-  if (usable.size() < 3) {
-    throw std::invalid_argument("the cost model needs at least 3 timed evaluations, found " +
-                                std::to_string(usable.size()));
+  const bool with_runs =
+      !usable.empty() && std::all_of(usable.begin(), usable.end(),
+                                     [](const CostSample* s) { return std::isfinite(s->runs); });
+  const Eigen::Index unknowns = with_runs ? 4 : 3;
+  if (static_cast<Eigen::Index>(usable.size()) < unknowns) {
+    throw std::invalid_argument("the cost model needs at least " + std::to_string(unknowns) +
+                                " timed evaluations, found " + std::to_string(usable.size()));
   }
-  // Each row of the system divided by its own time: residuals are relative.
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(usable.size()), 3);
+  // Each row of the system divided by its own time: residuals are relative. Columns: particles,
+  // faces, constant, then runs.
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(usable.size()), unknowns);
   Eigen::VectorXd y = Eigen::VectorXd::Ones(A.rows());
   for (Eigen::Index i = 0; i < A.rows(); ++i) {
     const CostSample& s = *usable[static_cast<std::size_t>(i)];
-    A.row(i) << s.particles / s.seconds, s.faces / s.seconds, 1.0 / s.seconds;
+    A(i, 0) = s.particles / s.seconds;
+    A(i, 1) = s.faces / s.seconds;
+    A(i, 2) = 1.0 / s.seconds;
+    if (with_runs) A(i, 3) = s.runs / s.seconds;
   }
   // Columns scaled to unit norm, so that the rank test compares like with like.
-  const Eigen::Vector3d scale = A.colwise().norm().transpose().cwiseMax(1e-300);
+  const Eigen::VectorXd scale = A.colwise().norm().transpose().cwiseMax(1e-300);
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A * scale.cwiseInverse().asDiagonal());
-  if (qr.rank() < 3) {
+  if (qr.rank() < unknowns) {
     throw std::invalid_argument(
-        "the cost model needs particles and faces that vary independently across the sweep");
+        with_runs ? "the cost model needs particles, runs and faces that vary independently "
+                    "across the sweep"
+                  : "the cost model needs particles and faces that vary independently across "
+                    "the sweep");
   }
-  const Eigen::Vector3d x = qr.solve(y).cwiseQuotient(scale);
-  return {x[0], x[1], x[2], usable.size()};
+  const Eigen::VectorXd x = qr.solve(y).cwiseQuotient(scale);
+  CostModel m;
+  m.seconds_per_particle = x[0];
+  m.seconds_per_face = x[1];
+  m.seconds_constant = x[2];
+  m.seconds_per_run = with_runs ? x[3] : 0.0;
+  m.with_runs = with_runs;
+  m.samples = usable.size();
+  return m;
 }
 
 CostValidation validate_cost_model(const std::vector<CostSample>& samples,
@@ -108,7 +126,7 @@ CostValidation validate_cost_model(const std::vector<CostSample>& samples,
     const std::size_t p = sample_point[i];
     if (roles[p] != Role::held_out || !(samples[i].seconds > 0)) continue;
     measured[p] += samples[i].seconds;
-    predicted[p] += v.model.predict(samples[i].particles, samples[i].faces);
+    predicted[p] += v.model.predict(samples[i]);
     ++probes[p];
   }
   std::vector<double> errors;

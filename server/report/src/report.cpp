@@ -26,6 +26,7 @@ struct PointSummary {
   double seconds = kMissing;       ///< mean over probes, one realization
   double interactions = kMissing;  ///< mean over probes of particles + faces
   double particles = kMissing, faces = kMissing;
+  double runs = kMissing;       ///< mean over probes, when every probe counts them
   double wall = kMissing;       ///< |E_discr| at d/R = 0
   double max_probe = kMissing;  ///< max over probes of |E_discr|
   double disorder_rms = kMissing;
@@ -62,7 +63,7 @@ double row_seconds(const Row& r) {
 std::vector<PointSummary> summarize(const SweepRows& sweep) {
   std::vector<PointSummary> out(sweep.points.size());
   std::vector<double> seconds(out.size(), 0), work(out.size(), 0), particles(out.size(), 0),
-      faces(out.size(), 0);
+      faces(out.size(), 0), runs(out.size(), 0);
   std::vector<int> timed(out.size(), 0), counted(out.size(), 0);
   for (std::size_t i = 0; i < sweep.rows.size(); ++i) {
     const Row& r = sweep.rows[i];
@@ -74,6 +75,7 @@ std::vector<PointSummary> summarize(const SweepRows& sweep) {
       work[r.point] += r.particles + r.faces;
       particles[r.point] += r.particles;
       faces[r.point] += r.faces;
+      runs[r.point] += r.runs;  // NaN for the whole point if one probe lacks them
       ++counted[r.point];
     }
     const double e = std::abs(r.E_discr);
@@ -91,6 +93,7 @@ std::vector<PointSummary> summarize(const SweepRows& sweep) {
       out[p].interactions = work[p] / counted[p];
       out[p].particles = particles[p] / counted[p];
       out[p].faces = faces[p] / counted[p];
+      out[p].runs = runs[p] / counted[p];
     }
   }
   return out;
@@ -140,6 +143,7 @@ Json point_ref(const SweepRows& sweep, const std::vector<PointSummary>& s, std::
 
 Json model_json(const CostModel& m) {
   return {{"seconds_per_particle", m.seconds_per_particle},
+          {"seconds_per_run", m.with_runs ? Json(m.seconds_per_run) : Json(nullptr)},
           {"seconds_per_face", m.seconds_per_face},
           {"seconds_constant", m.seconds_constant},
           {"samples", m.samples}};
@@ -151,12 +155,13 @@ Json cost_model_section(const SweepRows& sweep) {
   for (const Row& r : sweep.rows) {
     const double t = row_seconds(r);
     if (!std::isfinite(t) || !std::isfinite(r.particles + r.faces)) continue;
-    samples.push_back({r.particles, r.faces, t});
+    samples.push_back({r.particles, r.faces, t, r.runs});
     sample_point.push_back(r.point);
   }
   Json out = {{"formula",
-               "seconds = seconds_per_particle * particles + seconds_per_face * faces "
-               "+ seconds_constant (one probe, one realization)"},
+               "seconds = seconds_per_particle * particles + seconds_per_run * runs + "
+               "seconds_per_face * faces + seconds_constant (one probe, one realization; "
+               "without the runs term when the results do not count them)"},
               {"fit", "least squares on relative residuals"}};
   try {
     out["model"] = model_json(fit_cost_model(samples));
@@ -441,7 +446,8 @@ Json point_table(const SweepRows& sweep, const std::vector<PointSummary>& s) {
               {"R_over_dx", column(sweep.points, &Point::R_over_dx)},
               {"R_over_dl", column(sweep.points, &Point::R_over_dl)},
               {"particles", column(s, &PointSummary::particles)},
-              {"faces", column(s, &PointSummary::faces)}};
+              {"faces", column(s, &PointSummary::faces)},
+              {"runs", column(s, &PointSummary::runs)}};
   for (const CostKind& c : kCosts) out[c.key] = column(s, c.member);
   for (const Measure& m : kMeasures) {
     if (any_known(s, m.member)) out[m.key] = column(s, m.member);

@@ -28,10 +28,13 @@ double number(const Json& j, const char* key) {
 std::string cost_lines(const Json& cost) {
   if (cost["model"].is_null()) return "cost model: " + cost.value("error", std::string()) + "\n";
   const Json& m = cost["model"];
+  const std::string runs = m["seconds_per_run"].is_number()
+                               ? format("%.3g ns/run * N + ", 1e9 * number(m, "seconds_per_run"))
+                               : std::string();
   std::string text = format(
-      "cost model: t = %.3g ns/particle * P + %.3g ns/face * F + %.3g ns  (%lld probe "
+      "cost model: t = %.3g ns/particle * P + %s%.3g ns/face * F + %.3g ns  (%lld probe "
       "evaluations)\n",
-      1e9 * number(m, "seconds_per_particle"), 1e9 * number(m, "seconds_per_face"),
+      1e9 * number(m, "seconds_per_particle"), runs.c_str(), 1e9 * number(m, "seconds_per_face"),
       1e9 * number(m, "seconds_constant"), static_cast<long long>(number(m, "samples")));
   const Json& v = cost["validation"];
   if (v.contains("error"))

@@ -44,6 +44,7 @@ const std::vector<RowColumn>& row_columns() {
       {"E_discr", &Row::E_discr},
       {"E_discr_rms", &Row::E_discr_rms},
       {"particles", &Row::particles},
+      {"runs", &Row::runs},
       {"faces", &Row::faces},
       {"realizations", &Row::realizations},
       {"fluid_seconds", &Row::fluid_seconds},

@@ -1,11 +1,16 @@
 #pragma once
 // The cost of a discretization: a linear model of the measured time of one evaluation of the
 // gradient at a probe,
-//   t = a * particles + b * faces + c,
-// with `a` the time per particle interaction, `b` per face interaction and `c` the fixed cost
-// of a sum, fitted from the sweep's measurements, and checked on points held out of the fit.
+//   t = a * particles + r * runs + b * faces + c,
+// with `a` the time per particle interaction, `r` the fixed cost of one loop of the fluid sum
+// (a run of lattice sites: some R/dx of them in 2D, so at small R/dx they cost as much as the
+// particles), `b` per face interaction and `c` the fixed cost of a sum, fitted from the sweep's
+// measurements, and checked on points held out of the fit. Results that do not count the runs
+// (engine versions before 0.2) are fitted without that term.
 
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -16,22 +21,27 @@ struct CostSample {
   double particles = 0;
   double faces = 0;
   double seconds = 0;
+  double runs = std::numeric_limits<double>::quiet_NaN();  ///< NaN when the result has none
 };
 
 struct CostModel {
   double seconds_per_particle = 0;  ///< a
+  double seconds_per_run = 0;       ///< r (0 when fitted without runs)
   double seconds_per_face = 0;      ///< b
   double seconds_constant = 0;      ///< c
+  bool with_runs = false;           ///< whether r was fitted
   std::size_t samples = 0;          ///< samples behind the fit
-  double predict(double particles, double faces) const {
-    return seconds_per_particle * particles + seconds_per_face * faces + seconds_constant;
+  double predict(const CostSample& s) const {
+    return seconds_per_particle * s.particles + (with_runs ? seconds_per_run * s.runs : 0.0) +
+           seconds_per_face * s.faces + seconds_constant;
   }
 };
 
-/// Least squares on relative residuals, min sum ((a P + b F + c) / t - 1)^2, so that cheap and
-/// dear evaluations count alike (the validation judges relative errors). Samples with a time
-/// that is not positive are left out. Throws std::invalid_argument with fewer than 3 samples
-/// left, or when particles and faces do not vary enough to tell a, b and c apart.
+/// Least squares on relative residuals, min sum ((a P + r N + b F + c) / t - 1)^2, so that
+/// cheap and dear evaluations count alike (the validation judges relative errors); with the
+/// runs term only when every sample counts its runs. Samples with a time that is not positive
+/// are left out. Throws std::invalid_argument with fewer samples left than coefficients, or
+/// when the work does not vary enough to tell the coefficients apart.
 CostModel fit_cost_model(const std::vector<CostSample>& samples);
 
 /// The model fitted on some points and judged on the others. A point's time is the mean over

@@ -28,6 +28,7 @@ struct Row {
   double E_discr = kMissing;      ///< signed; the mean over realizations with disorder
   double E_discr_rms = kMissing;  ///< RMS over realizations (disorder only)
   double particles = kMissing;    ///< inside the support, mean over realizations
+  double runs = kMissing;         ///< loops of the fluid sum (files before engine 0.2: missing)
   double faces = kMissing;
   double realizations = 1;
   double fluid_seconds = kMissing;  ///< all realizations; minimum over timing repetitions
