@@ -29,8 +29,6 @@ if(SPHBIM_SANITIZE)
   add_link_options(-fsanitize=${SPHBIM_SANITIZE})
 endif()
 
-# Where the shared material (paper, NumPy reference) sits beside a checkout.
-set(SPHBIM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the checkout")
 
 # The engine needs Eigen. engine/ finds it itself, since it also builds alone (cmake -S engine);
 # found here as well because targets in server/ and tests/ name Eigen3::Eigen directly.

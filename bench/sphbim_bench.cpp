@@ -1,4 +1,4 @@
-// sphbim-bench: runs the workloads of shared/bench/numpy_reference.py on the engine and, when
+// sphbim-bench: runs the workloads of bench/numpy_reference.py on the engine and, when
 // python3 with NumPy and SciPy is installed, the NumPy reference on the same workload in the
 // same invocation; prints both times, their ratio and whether the numbers agree. The 3D
 // workload has no NumPy counterpart: its time is ours alone, with its peak memory.
@@ -230,7 +230,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> workloads{"map", "disorder", "highres", "plane3d", "corner"};
   int repetitions = 5;
   std::string reference = SPHBIM_NUMPY_REFERENCE, python;
-  bool no_reference = false, json = false;
+  bool no_reference = false, json = false, require_reference = false;
   app.add_option("--workload", workloads, "map, disorder, highres, plane3d, corner (default: all)")
       ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d", "corner"}));
   app.add_option("--repetitions", repetitions, "runs of each workload; the median is reported")
@@ -238,12 +238,19 @@ int main(int argc, char** argv) {
   app.add_option("--reference", reference, "path of numpy_reference.py");
   app.add_option("--python", python, "python3 with numpy and scipy");
   app.add_flag("--no-reference", no_reference, "do not run the NumPy reference");
+  app.add_flag("--require-reference", require_reference,
+               "fail (exit 1) when no python3 with numpy and scipy is found")
+      ->excludes("--no-reference");
   app.add_flag("--json", json, "print the results as JSON");
   CLI11_PARSE(app, argc, argv);
 
   std::optional<std::string> py;
   if (!no_reference) {
     py = find_python(python);
+    if (!py && require_reference) {
+      std::cerr << "sphbim-bench: no python3 with numpy and scipy (--require-reference)\n";
+      return 1;
+    }
     if (!py)
       std::cerr << "sphbim-bench: no python3 with numpy and scipy: reporting our times only\n";
   }

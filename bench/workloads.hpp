@@ -1,5 +1,5 @@
 #pragma once
-// The three workloads of shared/bench/numpy_reference.py, on the engine, and a 3D one it lacks.
+// The three workloads of bench/numpy_reference.py, on the engine, and a 3D one it lacks.
 
 #include <string>
 #include <vector>
