@@ -7,7 +7,11 @@ if(NOT TARGET sphbim_warnings)
   target_compile_options(sphbim_warnings INTERFACE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
     -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
-    # GCC 12 reports std::variant members as maybe-uninitialized at -O3 (a known false positive).
-    -Wno-maybe-uninitialized)
+    # GCC 12's known false positives at -O3, on std::variant members (maybe-uninitialized) and
+    # inside std::string's replace (restrict, GCC bug 105329). Clang has neither option, and
+    # reports each `omp simd` loop it leaves scalar (the sanitizer and fuzzer builds): a request
+    # not met there, not a defect; the release build is GCC's.
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>
+    $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>)
   add_library(sphbim::warnings ALIAS sphbim_warnings)
 endif()

@@ -13,6 +13,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -121,7 +122,7 @@ void runs_in_balls(const Lattice& lattice, std::span<const Ball> balls, const Fl
     const LineSide side = fluid.side(X, Y);
     if (side == LineSide::solid) return;
     wanted.clear();
-    Scalar lo = INFINITY, hi = -INFINITY;
+    Scalar lo = std::numeric_limits<Scalar>::infinity(), hi = -lo;
     for (const Ball& b : balls) {
       const Scalar u = X - b.centre.x();
       Scalar across2 = u * u;

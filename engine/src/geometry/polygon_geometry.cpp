@@ -2,17 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "numerics/references.hpp"
 #include "sphbim/wall.hpp"
 
 namespace sphbim::detail {
-namespace {
-
-constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
-
-}  // namespace
 
 PolygonGeometry PolygonGeometry::plane() {
   PolygonGeometry g(PolygonWall::open({Vec2(0.0, 1.0), Vec2(0.0, -1.0)}, "wall"));
