@@ -2,6 +2,8 @@
 // parseable outputs, files written in a temporary folder.
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -322,6 +324,11 @@ TEST_F(Cli, SweepWritesOneCsvRowPerPointAndProbe) {
       << lines[0];
   EXPECT_EQ(lines[1].rfind("2,2,0,0,0,", 0), 0u) << lines[1];
   EXPECT_EQ(lines[2].rfind("2,2,0.5,0.5,0,", 0), 0u) << lines[2];
+  // No disorder: the header has no statistics column, every row as many cells as it.
+  EXPECT_EQ(lines[0].find("_std"), std::string::npos) << lines[0];
+  for (const std::string& line : lines)
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','),
+              std::count(lines[0].begin(), lines[0].end(), ','));
   EXPECT_EQ(lines[3].rfind("2,4,0,0,0,", 0), 0u) << lines[3];  // the last axis varies fastest
   EXPECT_EQ(files_in(out.parent_path()), 1u);                  // no temporary file left behind
   EXPECT_NE(run.err.find("6 points"), std::string::npos) << run.err;

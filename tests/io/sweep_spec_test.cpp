@@ -226,6 +226,46 @@ TEST(SweepSpec, BadPointNamesThePointAndItsParameters) {
   EXPECT_NE(std::string(e.what()).find("faces.R_over_dl"), std::string::npos) << e.what();
 }
 
+/// The shape of a spec's results: statistics columns exactly when some point draws several
+/// disordered realizations, checked against the points themselves.
+bool shape_of_points(const SweepSpec& spec) {
+  bool any = false;
+  for (const SweepPoint& p : expand_points(spec))
+    any = any || result_shape(scene_of_point(p)).statistics;
+  return any;
+}
+
+TEST(ResultShapeOfASweep, StatisticsWhereSomePointHasSeveralDisorderedRealizations) {
+  const char* sigma = R"({"key": "particles.disorder.sigma", "list": [0, 0.02]})";
+  const char* realizations = R"({"key": "particles.disorder.realizations", "list": [10, 1]})";
+  const char* refine = R"({"key": "particles.R_over_dx", "list": [2, 3]})";
+  struct Case {
+    std::string spec;
+    bool statistics;
+  };
+  const std::vector<Case> cases = {
+      {R"({"axes": [)" + std::string(refine) + "]}", false},
+      {R"({"base": {"particles": {"disorder": {"sigma": 0.02, "realizations": 5}}}, "axes": [)" +
+           std::string(refine) + "]}",
+       true},
+      {R"({"base": {"particles": {"disorder": {"realizations": 5}}}, "axes": [)" +
+           std::string(refine) + "]}",
+       false},  // sigma = 0: one realization
+      // sigma from one axis, realizations from another: the product meets (0.02, 10) ...
+      {R"({"axes": [)" + std::string(sigma) + "," + realizations + "," + refine + "]}", true},
+      // ... the zip pairs (0, 10) and (0.02, 1) only.
+      {R"({"combine": "zip", "axes": [)" + std::string(sigma) + "," + realizations + "]}", false},
+      {R"({"axes": [{"key": "particles.disorder", "list": [{"sigma": 0.02}, {"sigma": 0.01,
+          "realizations": 3}]}]})",
+       true},
+  };
+  for (const Case& c : cases) {
+    const SweepSpec spec = sweep_from_json(Json::parse(c.spec));
+    EXPECT_EQ(result_shape(spec).statistics, c.statistics) << c.spec;
+    EXPECT_EQ(shape_of_points(spec), c.statistics) << c.spec;
+  }
+}
+
 TEST(PointHash, IsStableAndHex) {
   const Scene a = scene_from_json(Json::object());
   const Scene b = scene_from_json(scene_to_json(Scene{}));

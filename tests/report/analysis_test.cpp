@@ -273,7 +273,7 @@ TEST(Readers, JsonAndCsvOfOneSweepGiveTheSameReport) {
   const SweepRows synthetic = synthetic_sweep(0.02);
   Json points = Json::array();
   std::vector<std::string> columns = synthetic.axis_keys;
-  for (const auto& c : io::result_columns()) columns.push_back(c);
+  for (const auto& c : io::result_columns({})) columns.push_back(c);
   std::string csv = io::csv_header(columns);
   for (const Point& p : synthetic.points) {
     Json probes = Json::array();
@@ -291,7 +291,7 @@ TEST(Readers, JsonAndCsvOfOneSweepGiveTheSameReport) {
                           {"realizations", 1}}}});
     }
     const Json result = {{"probes", probes}};
-    for (const Json& flat : io::flatten_result(p.parameters, result))
+    for (const Json& flat : io::flatten_result(p.parameters, result, {}))
       csv += io::csv_row(columns, flat);
     points.push_back({{"index", p.index}, {"parameters", p.parameters}, {"result", result}});
   }

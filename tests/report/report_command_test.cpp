@@ -54,11 +54,12 @@ class ReportCommand : public ::testing::Test {
     const io::SweepSpec parsed = io::sweep_from_json(spec);
     std::vector<std::string> columns;
     for (const auto& axis : parsed.axes) columns.push_back(axis.key);
-    for (const auto& c : io::result_columns()) columns.push_back(c);
+    const io::ResultShape shape = io::result_shape(parsed);
+    for (const auto& c : io::result_columns(shape)) columns.push_back(c);
     std::string csv = io::csv_header(columns);
     std::vector<Json> results;
     for (const Json& p : document["points"]) {
-      for (const Json& row : io::flatten_result(p["parameters"], p["result"])) {
+      for (const Json& row : io::flatten_result(p["parameters"], p["result"], shape)) {
         csv += io::csv_row(columns, row);
       }
       results.push_back(p["result"]);

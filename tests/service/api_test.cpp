@@ -3,6 +3,8 @@
 
 #include "service/api.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <set>
 
 #include "server_harness.hpp"
@@ -113,6 +115,64 @@ TEST_F(Api, ResultsAsJsonAndCsvWithFiltersAndCursorPagination) {
   const auto csv2 = c.Get((base + "?format=csv").c_str());
   ASSERT_TRUE(csv2);
   EXPECT_EQ(std::count(csv2->body.begin(), csv2->body.end(), '\n'), 17);
+}
+
+TEST_F(Api, ResultsCarryStatisticsColumnsOnlyWhereRealizationsDrawThem) {
+  const auto columns_of = [&](const Json& spec) {
+    const std::int64_t id = h().submit(spec);
+    EXPECT_TRUE(eventually([&] { return h().terminal(id); }));
+    const Json page = h().get("/v1/sweeps/" + std::to_string(id) + "/results");
+    for (const Json& row : page.at("items")) EXPECT_EQ(row.size(), page.at("columns").size());
+    return page.at("columns").get<std::vector<std::string>>();
+  };
+  const auto has = [](const std::vector<std::string>& c, const char* name) {
+    return std::find(c.begin(), c.end(), name) != c.end();
+  };
+  const auto plain = columns_of(grid_spec(2));
+  EXPECT_FALSE(has(plain, "E_dx_std"));
+  EXPECT_FALSE(has(plain, "E_discr_rms"));
+  Json disordered = grid_spec(2);
+  disordered["base"] = {{"particles", {{"disorder", {{"sigma", 0.02}, {"realizations", 4}}}}}};
+  const auto statistics = columns_of(disordered);
+  EXPECT_TRUE(has(statistics, "E_dx_std"));
+  EXPECT_TRUE(has(statistics, "E_discr_rms"));
+  // E_dl and E_smooth do not depend on the particles: never a statistics column.
+  for (const auto* c : {&plain, &statistics}) {
+    EXPECT_FALSE(has(*c, "E_dl_std"));
+    EXPECT_FALSE(has(*c, "E_smooth_rms"));
+  }
+}
+
+TEST_F(Api, WhereFiltersOnResultColumnsToo) {
+  const std::int64_t id = h().submit(grid_spec(3, 2, 8));
+  ASSERT_TRUE(eventually([&] { return h().terminal(id); }));
+  const std::string base = "/v1/sweeps/" + std::to_string(id) + "/results";
+  const Json all = h().get(base);
+  std::vector<double> errors;
+  for (const Json& row : all.at("items")) errors.push_back(row.at("E_discr").get<double>());
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2];
+  char threshold[32];
+  std::snprintf(threshold, sizeof threshold, "%.17g", median);
+  // A result column and an axis together: the rows meeting both, and only those.
+  const Json below =
+      h().get(base + "?where=E_discr%3C" + threshold + "&where=particles.R_over_dx%3E%3D5");
+  std::size_t expected = 0;
+  for (const Json& row : all.at("items")) {
+    if (row.at("E_discr").get<double>() < median && row.at("particles.R_over_dx") >= 5) ++expected;
+  }
+  ASSERT_GT(expected, 0u);
+  ASSERT_EQ(below.at("items").size(), expected);
+  for (const Json& row : below.at("items")) {
+    EXPECT_LT(row.at("E_discr").get<double>(), median);
+    EXPECT_GE(row.at("particles.R_over_dx").get<double>(), 5.0);
+  }
+  const Json at_or_above = h().get(base + "?where=E_discr%3E%3D" + threshold);
+  EXPECT_EQ(at_or_above.at("items").size(), all.at("items").size() - (errors.size() / 2));
+  auto c = h().client();
+  const auto csv = c.Get((base + "?format=csv&where=gamma%3C0.75").c_str());
+  ASSERT_TRUE(csv);
+  EXPECT_EQ(std::count(csv->body.begin(), csv->body.end(), '\n'), 10);  // every probe at the wall
 }
 
 TEST_F(Api, PointsListStateAttemptsAndFilterByState) {

@@ -139,6 +139,11 @@ TEST_F(Hostile, QueryAndHeaderAbuse) {
   expect_refused(c.Get((base + "/results?format=xml").c_str()), 400, "format", "format");
   expect_refused(c.Get((base + "/results?where=nokey=1").c_str()), 400, "filter key", "where");
   expect_refused(c.Get((base + "/results?where=garbage").c_str()), 400, "filter", "where");
+  // A result column the sweep has not (no disorder: no statistics) and a text value.
+  expect_refused(c.Get((base + "/results?where=E_dx_std%3C1").c_str()), 400, "absent column",
+                 "where");
+  expect_refused(c.Get((base + "/results?where=E_discr%3Csmall").c_str()), 400, "text value",
+                 "where");
   expect_refused(c.Get((base + "/results?bogus=1").c_str()), 400, "unknown param", "bogus");
   expect_refused(c.Get((base + "/points?state=sleeping").c_str()), 400, "state", "state");
   expect_refused(c.Get("/v1/sweeps?limit=0"), 400, "limit 0", "limit");

@@ -50,18 +50,19 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-/// One row per (point, probe): the axis keys, then io::result_columns().
+/// One row per (point, probe): the axis keys, then the sweep's io::result_columns.
 class CsvWriter final : public SweepWriter {
  public:
-  CsvWriter(const fs::path& target, const SweepOutputContext& context) : file_(target) {
+  CsvWriter(const fs::path& target, const SweepOutputContext& context)
+      : file_(target), shape_(io::result_shape(context.spec)) {
     for (const io::SweepAxis& axis : context.spec.axes) columns_.push_back(axis.key);
-    const auto& results = io::result_columns();
+    const auto& results = io::result_columns(shape_);
     columns_.insert(columns_.end(), results.begin(), results.end());
     file_.out() << io::csv_header(columns_);
   }
   void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) override {
     for (const io::Json& row :
-         io::flatten_result(point.parameters, io::result_to_json(scene, result))) {
+         io::flatten_result(point.parameters, io::result_to_json(scene, result), shape_)) {
       file_.out() << io::csv_row(columns_, row);
     }
   }
@@ -69,6 +70,7 @@ class CsvWriter final : public SweepWriter {
 
  private:
   AtomicFile file_;
+  io::ResultShape shape_;
   std::vector<std::string> columns_;
 };
 

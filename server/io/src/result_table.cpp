@@ -7,17 +7,21 @@ namespace sphbim::io {
 namespace {
 
 constexpr std::array<const char*, 4> kErrors = {"E_dx", "E_dl", "E_discr", "E_smooth"};
+/// The errors whose value changes from one realization of the disorder to the next.
+constexpr std::array<const char*, 2> kRandomErrors = {"E_dx", "E_discr"};
 /// Statistic keys of result_to_json and the column suffix each one fills.
 constexpr std::array<std::pair<const char*, const char*>, 5> kStats = {
     {{"std", "_std"}, {"rms", "_rms"}, {"min", "_min"}, {"max", "_max"}, {"stderr", "_stderr"}}};
 
-std::vector<std::string> make_columns() {
+std::vector<std::string> make_columns(ResultShape shape) {
   std::vector<std::string> columns = {"d_over_R",       "position_x",       "position_y",
                                       "gamma",          "fluid_exact",      "fluid_discrete",
                                       "boundary_exact", "boundary_discrete"};
   for (const char* e : kErrors) columns.emplace_back(e);
-  for (const char* e : kErrors) {
-    for (const auto& stat : kStats) columns.push_back(std::string(e) + stat.second);
+  if (shape.statistics) {
+    for (const char* e : kRandomErrors) {
+      for (const auto& stat : kStats) columns.push_back(std::string(e) + stat.second);
+    }
   }
   for (const char* c :
        {"particles", "runs", "faces", "fluid_seconds", "boundary_seconds", "realizations"}) {
@@ -33,16 +37,20 @@ Json member(const Json& j, const char* key) {
   return it == j.end() ? Json(nullptr) : *it;
 }
 
-void flatten_errors(const Json& errors, Json& row) {
+void flatten_errors(const Json& errors, ResultShape shape, Json& row) {
   for (const char* e : kErrors) {
     const Json value = member(errors, e);
     // One realization: a number. Several: the mean in the main column, the rest beside it.
     row[e] = value.is_object() ? member(value, "mean") : value;
+  }
+  if (!shape.statistics) return;
+  for (const char* e : kRandomErrors) {
+    const Json value = member(errors, e);
     for (const auto& [stat, suffix] : kStats) row[std::string(e) + suffix] = member(value, stat);
   }
 }
 
-Json flatten_probe(const Json& parameters, const Json& probe) {
+Json flatten_probe(const Json& parameters, const Json& probe, ResultShape shape) {
   Json row = parameters.is_object() ? parameters : Json::object();
   row["d_over_R"] = member(probe, "d_over_R");
   // The probes of this engine version lie in the plane z = 0: x and y give their position.
@@ -55,7 +63,7 @@ Json flatten_probe(const Json& parameters, const Json& probe) {
     row[std::string(term) + "_exact"] = member(t, "exact");
     row[std::string(term) + "_discrete"] = member(t, "discrete");
   }
-  flatten_errors(member(probe, "errors"), row);
+  flatten_errors(member(probe, "errors"), shape, row);
   const Json cost = member(probe, "cost");
   for (const char* c :
        {"particles", "runs", "faces", "fluid_seconds", "boundary_seconds", "realizations"}) {
@@ -92,16 +100,22 @@ std::string quoted(const std::string& text) {
 
 }  // namespace
 
-const std::vector<std::string>& result_columns() {
-  static const std::vector<std::string> columns = make_columns();
-  return columns;
+const std::vector<std::string>& result_columns(ResultShape shape) {
+  static const std::vector<std::string> plain = make_columns({.statistics = false});
+  static const std::vector<std::string> with_statistics = make_columns({.statistics = true});
+  return shape.statistics ? with_statistics : plain;
 }
 
-std::vector<Json> flatten_result(const Json& parameters, const Json& result) {
+ResultShape result_shape(const Scene& scene) {
+  const DisorderSpec& d = scene.particles.disorder;
+  return {.statistics = d.sigma > 0 && d.realizations > 1};
+}
+
+std::vector<Json> flatten_result(const Json& parameters, const Json& result, ResultShape shape) {
   std::vector<Json> rows;
   const Json probes = member(result, "probes");
   if (!probes.is_array()) return rows;
-  for (const Json& probe : probes) rows.push_back(flatten_probe(parameters, probe));
+  for (const Json& probe : probes) rows.push_back(flatten_probe(parameters, probe, shape));
   return rows;
 }
 

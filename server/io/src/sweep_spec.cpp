@@ -285,6 +285,32 @@ SweepPoint point_at(const SweepSpec& spec, std::int64_t index) {
   return point;
 }
 
+ResultShape result_shape(const SweepSpec& spec) {
+  // A point's disorder comes from the base and the axes whose key leads to it: the sweep of
+  // those axes alone meets every combination of sigma and realizations the whole one does.
+  SweepSpec disorder_axes{.base = spec.base, .axes = {}, .combine = spec.combine};
+  for (const SweepAxis& axis : spec.axes) {
+    if (is_prefix_key(axis.key, "particles.disorder.sigma") ||
+        is_prefix_key(axis.key, "particles.disorder.realizations"))
+      disorder_axes.axes.push_back(axis);
+  }
+  auto number_at = [](const Json& scene, const char* key, double fallback) {
+    const Json* node = &scene;
+    for (const char* part : {"particles", "disorder", key}) {
+      if (!node->is_object() || !node->contains(part)) return fallback;
+      node = &(*node)[part];
+    }
+    return node->is_number() ? node->get<double>() : fallback;
+  };
+  const std::int64_t count = point_count(disorder_axes);
+  for (std::int64_t i = 0; i < count; ++i) {
+    const Json scene = point_at(disorder_axes, i).scene;
+    if (number_at(scene, "sigma", 0) > 0 && number_at(scene, "realizations", 1) > 1)
+      return {.statistics = true};
+  }
+  return {.statistics = false};
+}
+
 std::vector<SweepPoint> expand_points(const SweepSpec& spec) {
   std::vector<SweepPoint> points;
   const std::int64_t count = point_count(spec);

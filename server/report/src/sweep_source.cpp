@@ -40,7 +40,9 @@ void take_spec(SweepRows& sweep, const Json& spec) {
 /// io::stored_result_to_json) and its scene (null if unknown).
 void add_result(SweepRows& sweep, std::int64_t index, const Json& parameters, const Json& result,
                 const Json& scene) {
-  add_point(sweep, index, parameters, io::flatten_result(parameters, result), scene);
+  // Every column the report reads, statistics included: they are null where a point has none.
+  add_point(sweep, index, parameters, io::flatten_result(parameters, result, {.statistics = true}),
+            scene);
 }
 
 /// ... a result of `sphbim sweep --out FILE.json`, which carries its scene.
@@ -117,7 +119,8 @@ struct CsvLayout {
 };
 
 CsvLayout csv_layout(const std::vector<std::string>& header, SweepRows& sweep) {
-  const auto& results = io::result_columns();  // position_x, _y are not axes
+  // Any column a result can have is not an axis (position_x, _y among them).
+  const auto& results = io::result_columns({.statistics = true});
   std::unordered_map<std::string, double Row::*> members;
   for (const RowColumn& c : row_columns()) members.emplace(c.name, c.member);
   CsvLayout layout;

@@ -1,5 +1,6 @@
 #include "service/api.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <condition_variable>
@@ -190,7 +191,10 @@ std::int64_t cursor_param(const Request& req) {
 }
 
 /// `where=KEY OP VALUE`, OP one of = != < <= > >=, KEY one of the sweep's axis keys.
-ParameterFilter parse_filter(const std::string& text, const std::vector<std::string>& axes) {
+/// A filter on `key OP value`: an axis (a parameter, filtered in SQLite) or a result column
+/// of the sweep (a probe's row, filtered as the rows stream out).
+ParameterFilter parse_filter(const std::string& text, const std::vector<std::string>& axes,
+                             const std::vector<std::string>& result_columns) {
   const std::size_t at = text.find_first_of("=!<>");
   if (at == std::string::npos || at == 0) {
     throw BadRequest("where",
@@ -204,9 +208,13 @@ ParameterFilter parse_filter(const std::string& text, const std::vector<std::str
     throw BadRequest("where", "unknown operator in \"" + text + "\"");
   }
   filter.text = text.substr(at + filter.op.size());
-  bool known = false;
-  for (const auto& a : axes) known = known || a == filter.key;
-  if (!known) throw BadRequest("where", "\"" + filter.key + "\" is not an axis of this sweep");
+  const bool axis = std::find(axes.begin(), axes.end(), filter.key) != axes.end();
+  const bool column =
+      std::find(result_columns.begin(), result_columns.end(), filter.key) != result_columns.end();
+  if (!axis && !column) {
+    throw BadRequest("where",
+                     "\"" + filter.key + "\" is neither an axis nor a result column of this sweep");
+  }
   double number = 0;
   const char* begin = filter.text.data();
   const char* end = begin + filter.text.size();
@@ -214,17 +222,57 @@ ParameterFilter parse_filter(const std::string& text, const std::vector<std::str
   if (!filter.text.empty() && error == std::errc() && stop == end && std::isfinite(number)) {
     filter.number = number;
   }
+  if (!axis && !filter.number) {
+    throw BadRequest("where", "result column \"" + filter.key +
+                                  "\" compares with a number, got \"" + filter.text + "\"");
+  }
   return filter;
 }
 
-std::vector<ParameterFilter> filters_param(const Request& req,
-                                           const std::vector<std::string>& axes) {
-  std::vector<ParameterFilter> filters;
+struct Filters {
+  std::vector<ParameterFilter> parameters;  ///< on axes: the store selects the points
+  std::vector<ParameterFilter> rows;        ///< on result columns: each probe's row
+};
+
+Filters filters_param(const Request& req, const std::vector<std::string>& axes,
+                      const std::vector<std::string>& result_columns) {
+  Filters filters;
   const std::size_t n = req.get_param_value_count("where");
   if (n > kMaxFilters) throw BadRequest("where", "at most 16 filters");
-  for (std::size_t i = 0; i < n; ++i)
-    filters.push_back(parse_filter(req.get_param_value("where", i), axes));
+  for (std::size_t i = 0; i < n; ++i) {
+    ParameterFilter f = parse_filter(req.get_param_value("where", i), axes, result_columns);
+    const bool axis = std::find(axes.begin(), axes.end(), f.key) != axes.end();
+    (axis ? filters.parameters : filters.rows).push_back(std::move(f));
+  }
   return filters;
+}
+
+/// Whether a flat row passes every row filter. A null value (an undefined error, a term the
+/// scene left out) passes none, as NULL compares in SQL.
+bool row_passes(const Json& row, const std::vector<ParameterFilter>& filters) {
+  for (const ParameterFilter& f : filters) {
+    const auto it = row.find(f.key);
+    if (it == row.end() || !it->is_number()) return false;
+    const double v = it->get<double>();
+    const double x = *f.number;
+    const bool pass = f.op == "="    ? v == x
+                      : f.op == "!=" ? v != x
+                      : f.op == "<"  ? v < x
+                      : f.op == "<=" ? v <= x
+                      : f.op == ">"  ? v > x
+                                     : v >= x;
+    if (!pass) return false;
+  }
+  return true;
+}
+
+/// The shape of a sweep's results, from the spec it was stored with.
+io::ResultShape stored_result_shape(store::Store& store, std::int64_t id) {
+  const std::optional<std::string> spec = store.spec(id);
+  if (!spec) throw NotFound("no sweep " + std::to_string(id));
+  // The spec was accepted when it was submitted; the point limit of today must not refuse it.
+  return io::result_shape(io::sweep_from_json(
+      Json::parse(*spec), io::SweepLimits{.max_points = std::numeric_limits<std::int64_t>::max()}));
 }
 
 void require_json_body(const Request& req) {
@@ -552,13 +600,15 @@ void Api::points(const Request& req, Response& res) {
 }
 
 void Api::results(const Request& req, Response& res) {
-  // 1. Decode: the sweep must exist, filters must name its axes.
+  // 1. Decode: the sweep must exist, filters must name its axes or its result columns.
   only_params(req, {"format", "cursor", "limit", "where"});
   const std::int64_t id = path_id(req);
   const SweepStatus status = status_or_throw(id);
   const auto axes = Json::parse(status.axis_keys).get<std::vector<std::string>>();
+  const io::ResultShape shape = stored_result_shape(store_, id);
+  const std::vector<std::string>& result_columns = io::result_columns(shape);
   const bool csv = wants_csv(req);
-  auto filters = filters_param(req, axes);
+  auto [filters, row_filters] = filters_param(req, axes, result_columns);
   const std::int64_t cursor = cursor_param(req);
   std::optional<std::int64_t> limit;
   if (req.has_param("limit")) limit = integer_param(req, "limit", 0, 1, INT64_MAX);
@@ -577,6 +627,8 @@ void Api::results(const Request& req, Response& res) {
     bool started = false;
     std::vector<std::string> columns;
     std::vector<ParameterFilter> filters;
+    std::vector<ParameterFilter> row_filters;
+    io::ResultShape shape;
     std::optional<std::int64_t> next;
     bool first_row = true;
   };
@@ -584,55 +636,57 @@ void Api::results(const Request& req, Response& res) {
   stream->cursor = cursor;
   stream->remaining = limit;
   stream->filters = std::move(filters);
+  stream->row_filters = std::move(row_filters);
+  stream->shape = shape;
   stream->next = next;
   stream->columns = {"index", "hash"};
   stream->columns.insert(stream->columns.end(), axes.begin(), axes.end());
-  for (const auto& c : io::result_columns()) stream->columns.push_back(c);
+  for (const auto& c : result_columns) stream->columns.push_back(c);
   const std::int64_t page_size = options_.stream_page_size;
-  res.set_chunked_content_provider(
-      csv ? kCsvType : kJsonType,
-      [this, stream, csv, id, page_size](std::size_t, httplib::DataSink& sink) {
-        try {
-          std::string chunk;
-          if (!stream->started) {
-            stream->started = true;
-            chunk = csv ? io::csv_header(stream->columns)
-                        : "{\"columns\":" + Json(stream->columns).dump() + ",\"items\":[";
-          }
-          const std::int64_t want =
-              stream->remaining ? std::min(page_size, *stream->remaining) : page_size;
-          const auto page = store_.results(id, stream->filters, stream->cursor, want);
-          for (const ResultRow& row : page.rows) {
-            const Json parameters = Json::parse(row.parameters);
-            for (Json flat : io::flatten_result(parameters, Json::parse(row.result))) {
-              flat["index"] = row.index;
-              flat["hash"] = row.hash;
-              if (csv) {
-                chunk += io::csv_row(stream->columns, flat);
-              } else {
-                chunk += stream->first_row ? "" : ",";
-                chunk += flat.dump();
-                stream->first_row = false;
-              }
-            }
-          }
-          if (stream->remaining) *stream->remaining -= static_cast<std::int64_t>(page.rows.size());
-          const bool finished = !page.next_cursor || (stream->remaining && *stream->remaining <= 0);
-          if (finished && !csv)
-            chunk += "],\"next_cursor\":" + cursor_json(stream->next).dump() + "}";
-          if (!chunk.empty() && !sink.write(chunk.data(), chunk.size())) return false;
-          if (finished) {
-            sink.done();
+  res.set_chunked_content_provider(csv ? kCsvType : kJsonType, [this, stream, csv, id, page_size](
+                                                                   std::size_t,
+                                                                   httplib::DataSink& sink) {
+    try {
+      std::string chunk;
+      if (!stream->started) {
+        stream->started = true;
+        chunk = csv ? io::csv_header(stream->columns)
+                    : "{\"columns\":" + Json(stream->columns).dump() + ",\"items\":[";
+      }
+      const std::int64_t want =
+          stream->remaining ? std::min(page_size, *stream->remaining) : page_size;
+      const auto page = store_.results(id, stream->filters, stream->cursor, want);
+      for (const ResultRow& row : page.rows) {
+        const Json parameters = Json::parse(row.parameters);
+        for (Json flat : io::flatten_result(parameters, Json::parse(row.result), stream->shape)) {
+          if (!row_passes(flat, stream->row_filters)) continue;
+          flat["index"] = row.index;
+          flat["hash"] = row.hash;
+          if (csv) {
+            chunk += io::csv_row(stream->columns, flat);
           } else {
-            stream->cursor = *page.next_cursor;
+            chunk += stream->first_row ? "" : ",";
+            chunk += flat.dump();
+            stream->first_row = false;
           }
-          return true;
-        } catch (const std::exception& e) {
-          // The status line is already sent: all that is left is to cut the stream short.
-          std::cerr << "results stream of sweep " << id << " failed: " << e.what() << '\n';
-          return false;
         }
-      });
+      }
+      if (stream->remaining) *stream->remaining -= static_cast<std::int64_t>(page.rows.size());
+      const bool finished = !page.next_cursor || (stream->remaining && *stream->remaining <= 0);
+      if (finished && !csv) chunk += "],\"next_cursor\":" + cursor_json(stream->next).dump() + "}";
+      if (!chunk.empty() && !sink.write(chunk.data(), chunk.size())) return false;
+      if (finished) {
+        sink.done();
+      } else {
+        stream->cursor = *page.next_cursor;
+      }
+      return true;
+    } catch (const std::exception& e) {
+      // The status line is already sent: all that is left is to cut the stream short.
+      std::cerr << "results stream of sweep " << id << " failed: " << e.what() << '\n';
+      return false;
+    }
+  });
 }
 
 void Api::cancel(const Request& req, Response& res) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "io/json_input.hpp"
+#include "io/result_table.hpp"
 #include "sphbim/scene.hpp"
 
 namespace sphbim::io {
@@ -49,6 +50,10 @@ struct SweepPoint {
 SweepSpec sweep_from_json(const Json& j, const SweepLimits& limits = {});
 
 std::int64_t point_count(const SweepSpec& spec);
+
+/// The shape of the sweep's results: statistics columns when some point draws several
+/// realizations of a disordered lattice. Only the axes that set the disorder are walked.
+ResultShape result_shape(const SweepSpec& spec);
 
 /// The points in a fixed order (the last axis varies fastest for a product).
 std::vector<SweepPoint> expand_points(const SweepSpec& spec);
