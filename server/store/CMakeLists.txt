@@ -6,6 +6,7 @@ pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 
 add_library(sphbim_store
   src/sqlite.cpp
+  src/file_lock.cpp
   src/schema.cpp
   src/store.cpp
   src/points.cpp

@@ -1,6 +1,11 @@
 // The CLI's database output served: write_sweep_database produces a file of the service
 // schema, and the real server serves it, computing the points left uncomputed.
 
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+
 #include "io/scene_json.hpp"
 #include "server_harness.hpp"
 #include "sphbim/evaluator.hpp"
@@ -35,6 +40,50 @@ TEST(SweepDatabase, TheServerServesAFileWrittenInProcess) {
   EXPECT_EQ(h.points(id, "&state=failed")[0].at("reason"), "out of memory");
   EXPECT_EQ(h.results(id).at("items").size(), 3u);
   EXPECT_EQ(status.at("axis_keys"), Json({"particles.R_over_dx", "faces.R_over_dl"}));
+}
+
+struct ProcessRun {
+  int status = -1;
+  std::string output;  ///< standard output and error
+};
+
+ProcessRun run(const std::string& command) {
+  ProcessRun r;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe))
+    r.output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(SweepDatabase, OneProcessAtATimeOnADatabaseFile) {
+  ServerHarness h("held.db");
+  h.start();
+  const std::int64_t id = h.submit(grid_spec(2));
+  ASSERT_TRUE(eventually([&] { return h.terminal(id); }));
+  // A second server on the same file refuses to start, and says why.
+  const ProcessRun second =
+      run(std::string(SPHBIM_SERVER_BINARY) + " --port 0 --db '" + h.db() + "'");
+  EXPECT_EQ(second.status, 2) << second.output;
+  EXPECT_NE(second.output.find("--db"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("in use by another process"), std::string::npos) << second.output;
+  // So does the CLI writing a sweep into it; the file keeps its one sweep.
+  const std::string spec = h.dir().file("spec.json");
+  std::ofstream(spec) << grid_spec(2).dump();
+  const std::string sweep =
+      std::string(SPHBIM_CLI_BINARY) + " sweep '" + spec + "' --out '" + h.db() + "'";
+  const ProcessRun refused = run(sweep);
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--out"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("in use by another process"), std::string::npos) << refused.output;
+  EXPECT_EQ(h.get("/v1/sweeps").at("items").size(), 1u);
+  // The hold ends with the server: then the CLI adds its sweep.
+  ASSERT_EQ(h.process().stop(SIGTERM, std::chrono::seconds(10)), 0);
+  const ProcessRun after = run(sweep);
+  EXPECT_EQ(after.status, 0) << after.output;
 }
 
 }  // namespace

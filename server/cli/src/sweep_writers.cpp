@@ -9,6 +9,7 @@
 
 #include "io/result_table.hpp"
 #include "io/scene_json.hpp"
+#include "store/file_lock.hpp"
 #include "store/sweep_database.hpp"
 
 namespace sphbim::cli {
@@ -106,14 +107,24 @@ class JsonWriter final : public SweepWriter {
 class DatabaseWriter final : public SweepWriter {
  public:
   DatabaseWriter(const fs::path& target, const SweepOutputContext& context)
-      : writer_(target.string(), context.spec_json, context.spec) {}
+      : writer_(open(target, context)) {}
   void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) override {
-    writer_.add(point, scene, result);
+    writer_->add(point, scene, result);
   }
-  void commit() override { writer_.finish(); }
+  void commit() override { writer_->finish(); }
 
  private:
-  store::SweepDatabaseWriter writer_;
+  static std::unique_ptr<store::SweepDatabaseWriter> open(const fs::path& target,
+                                                          const SweepOutputContext& context) {
+    try {
+      return std::make_unique<store::SweepDatabaseWriter>(target.string(), context.spec_json,
+                                                          context.spec);
+    } catch (const store::DatabaseInUse& e) {
+      throw io::InputError("--out", e.what());
+    }
+  }
+
+  std::unique_ptr<store::SweepDatabaseWriter> writer_;
 };
 
 template <class W>

@@ -65,7 +65,7 @@ TestFaults test_faults_from_environment() {
 
 int serve(const Options& o) {
   // 1. The database: migrations, then recovery, before any worker exists.
-  sphbim::store::Store store(o.db);
+  sphbim::store::Store store(o.db, {.exclusive = true});
   if (const auto requeued = store.recover(); requeued > 0) {
     std::cerr << "sphbim-server: recovered " << requeued << " interrupted point(s)\n";
   }
@@ -183,6 +183,9 @@ int main(int argc, char** argv) {
   }
   try {
     return serve(o);
+  } catch (const sphbim::store::DatabaseInUse& e) {
+    std::cerr << "sphbim-server: --db: " << e.what() << '\n';
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "sphbim-server: " << e.what() << '\n';
     return 1;

@@ -52,7 +52,8 @@ struct SweepDatabaseWriter::Pending {
 
 SweepDatabaseWriter::SweepDatabaseWriter(const std::string& path, const io::Json& spec_json,
                                          const io::SweepSpec& spec, const Limits& limits)
-    : store_(std::make_unique<Store>(path)), pending_(std::make_unique<Pending>()) {
+    : store_(std::make_unique<Store>(path, StoreOptions{.exclusive = true})),
+      pending_(std::make_unique<Pending>()) {
   std::vector<std::string> axis_keys;
   for (const io::SweepAxis& axis : spec.axes) axis_keys.push_back(axis.key);
   sweep_id_ = store_->create_sweep(new_sweep(spec_json, io::expand_points(spec), axis_keys, limits))
