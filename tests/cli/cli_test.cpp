@@ -2,10 +2,9 @@
 // parseable outputs, files written in a temporary folder.
 
 #include <gtest/gtest.h>
-
-#include <algorithm>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>

@@ -6,17 +6,21 @@ target_link_libraries(service_queue_test
   PRIVATE sphbim::service_queue GTest::gtest_main sphbim::warnings)
 gtest_discover_tests(service_queue_test DISCOVERY_MODE PRE_TEST)
 
-if(TARGET sphbim-server)
+if(TARGET sphbim-server AND TARGET sphbim)
   add_executable(service_api_test
     api_test.cpp
     engine_compute_test.cpp
     reliability_test.cpp
     hostile_input_test.cpp
-    cli_database_test.cpp)
+    cli_database_test.cpp
+    disk_full_test.cpp
+    readme_examples_test.cpp)
   target_link_libraries(service_api_test
     PRIVATE sphbim::service sphbim::service_tools GTest::gtest_main sphbim::warnings)
   target_compile_definitions(service_api_test
-    PRIVATE SPHBIM_SERVER_BINARY="$<TARGET_FILE:sphbim-server>")
-  add_dependencies(service_api_test sphbim-server)
+    PRIVATE SPHBIM_SERVER_BINARY="$<TARGET_FILE:sphbim-server>"
+            SPHBIM_CLI_BINARY="$<TARGET_FILE:sphbim>"
+            SPHBIM_README="${PROJECT_SOURCE_DIR}/README.md")
+  add_dependencies(service_api_test sphbim-server sphbim)
   gtest_discover_tests(service_api_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 60)
 endif()

@@ -72,6 +72,8 @@ const char* status_title(int status) {
       return "Request Header Fields Too Large";
     case 503:
       return "Service Unavailable";
+    case 507:
+      return "Insufficient Storage";
     default:
       return status >= 500 ? "Internal Server Error" : "Client Error";
   }
@@ -398,6 +400,12 @@ void write_exception(Response& res, std::exception_ptr error) {
     if (e.busy()) {
       res.set_header("Retry-After", "1");
       write_problem(res, 503, "busy", "the database is busy; retry shortly");
+    } else if (e.full()) {
+      res.set_header("Retry-After", "30");
+      write_problem(res, 507, "insufficient-storage",
+                    "the database is full (its disk, or its size limit): nothing of this "
+                    "request was stored; what was stored before is intact. Retry once space is "
+                    "freed");
     } else {
       write_problem(res, 500, "internal", "internal error");
     }
@@ -408,6 +416,34 @@ void write_exception(Response& res, std::exception_ptr error) {
     std::cerr << "internal error: unknown exception\n";
     write_problem(res, 500, "internal", "internal error");
   }
+}
+
+/// Calls `handler` with the request's body. A request with neither Content-Length nor chunked
+/// Transfer-Encoding has no body (RFC 9112, section 6.3): `curl -X POST` without data sends
+/// such a request, and httplib would otherwise wait for the connection to close to find its end.
+void with_body(const Request& req, Response& res, const httplib::ContentReader& read,
+               const httplib::Server::Handler& handler) {
+  const bool chunked =
+      req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos;
+  if (!req.has_header("Content-Length") && !chunked) {
+    handler(req, res);
+    return;
+  }
+  Request complete = req;
+  const bool whole = read([&](const char* data, std::size_t size) {
+    complete.body.append(data, size);
+    return true;
+  });
+  if (!whole) {
+    // httplib has set 413 when the body exceeds the payload limit.
+    if (res.status == 413) {
+      write_problem(res, 413, "payload-too-large", "the request body exceeds the server's limit");
+    } else {
+      write_problem(res, 400, "bad-request", "the request body could not be read");
+    }
+    return;
+  }
+  handler(complete, res);
 }
 
 bool constant_time_equal(const std::string& a, const std::string& b) {
@@ -458,7 +494,10 @@ void Api::install(httplib::Server& server) {
     if (route.method == "GET") {
       server.Get(route.pattern, handler);
     } else if (route.method == "POST") {
-      server.Post(route.pattern, handler);
+      server.Post(route.pattern,
+                  [handler](const Request& req, Response& res, const httplib::ContentReader& read) {
+                    with_body(req, res, read, handler);
+                  });
     } else {
       server.Delete(route.pattern, handler);
     }

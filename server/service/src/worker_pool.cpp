@@ -172,17 +172,31 @@ std::vector<Completion> WorkerPool::compute_batch(const ComputeFn& compute,
 
 void WorkerPool::complete(const std::vector<Completion>& completions) {
   // A database error is retried a few times; if it persists the points stay running, and
-  // recovery at the next start requeues them.
+  // recovery at the next start requeues them. A full database is waited out instead: the
+  // results are held here until space returns, unless the server stops first.
+  bool reported_full = false;
   for (int attempt = 1;; ++attempt) {
     try {
       store_.complete_batch(completions);
       for (const Completion& c : completions) ++(c.result ? computed_ : failed_);
+      if (reported_full) std::cerr << "the database has space again: results stored\n";
       return;
+    } catch (const store::SqliteError& e) {
+      if (!e.full()) {
+        std::cerr << "completing " << completions.size() << " point(s) failed: " << e.what()
+                  << '\n';
+        if (attempt >= kCompletionAttempts) return;
+      } else if (!reported_full) {
+        std::cerr << "the database is full: " << completions.size() << " result(s) wait for space ("
+                  << e.what() << ")\n";
+        reported_full = true;
+      }
     } catch (const std::exception& e) {
       std::cerr << "completing " << completions.size() << " point(s) failed: " << e.what() << '\n';
-      if (attempt == kCompletionAttempts) return;
-      std::this_thread::sleep_for(kErrorBackoff);
+      if (attempt >= kCompletionAttempts) return;
     }
+    std::unique_lock lock(mutex_);
+    if (wake_.wait_for(lock, kErrorBackoff, [this] { return stopping_; })) return;
   }
 }
 

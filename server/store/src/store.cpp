@@ -171,6 +171,7 @@ double unix_now() {
 }
 
 Store::Store(std::string path, StoreOptions options) : path_(std::move(path)), options_(options) {
+  if (options_.exclusive) lock_ = std::make_unique<FileLock>(path_);
   writer_ =
       std::make_unique<Connection>(path_, OpenMode::read_write_create, options_.busy_timeout_ms);
   // A submission of 10^5 points changes tens of MB of pages in one transaction: with the
@@ -271,6 +272,11 @@ int Store::schema_version() {
     version.step();
     return static_cast<int>(version.int64(0));
   });
+}
+
+void Store::set_max_pages(std::int64_t pages) {
+  std::lock_guard lock(writer_mutex_);
+  writer_->exec("PRAGMA max_page_count = " + std::to_string(std::max<std::int64_t>(pages, 1)));
 }
 
 CreateOutcome Store::create_sweep(const NewSweep& sweep) {

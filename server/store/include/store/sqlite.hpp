@@ -26,6 +26,9 @@ class SqliteError : public std::runtime_error {
   const std::string& detail() const { return detail_; }
   /// The file could not be opened at all (a directory, no permission, missing).
   bool cannot_open() const { return (code_ & 0xff) == SQLITE_CANTOPEN; }
+  /// SQLITE_FULL: the disk is full, or the database reached its max_page_count. Nothing of
+  /// the failed transaction was written; retrying once space returns may succeed.
+  bool full() const { return (code_ & 0xff) == SQLITE_FULL; }
   /// SQLITE_BUSY or SQLITE_LOCKED: another connection holds the lock; retrying may succeed.
   bool busy() const {
     const int primary = code_ & 0xff;

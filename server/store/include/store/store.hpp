@@ -19,6 +19,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "store/file_lock.hpp"
 #include "store/sqlite.hpp"
 
 namespace sphbim::store {
@@ -181,6 +182,9 @@ struct StoreOptions {
   /// once it holds this many pages, instead of by whichever commit crosses the threshold
   /// while holding the writer lock.
   int checkpoint_pages = 1000;
+  /// Hold the file for this process alone (store::FileLock) while the store is open: the
+  /// server and the CLI's .db writer do; readers of a finished file need not.
+  bool exclusive = false;
 };
 
 class Store {
@@ -193,6 +197,9 @@ class Store {
   const std::string& path() const { return path_; }
   /// Schema version after the migrations ran.
   int schema_version();
+  /// A quota: the database file may hold at most `pages` pages (SQLite's max_page_count, never
+  /// below its present size). Past it every write fails as on a full disk (SqliteError::full).
+  void set_max_pages(std::int64_t pages);
 
   // --- writes (writer connection, BEGIN IMMEDIATE) ---
 
@@ -284,6 +291,8 @@ class Store {
 
   std::string path_;
   StoreOptions options_;
+  /// Declared before the connections: taken before they open, dropped after they close.
+  std::unique_ptr<FileLock> lock_;
   std::mutex checkpoint_mutex_;
   std::condition_variable checkpoint_wanted_;
   bool checkpoint_pending_ = false;
