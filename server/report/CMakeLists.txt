@@ -23,6 +23,12 @@ foreach(file IN LISTS web_files)
   list(APPEND staged_files "${SPHBIM_WEB_ROOT}/${file}")
 endforeach()
 if(SPHBIM_NPM)
+  # The devDependencies (@redocly/cli and ajv, for the OpenAPI lint and contract tests) only
+  # when the tests are built.
+  set(npm_omit)
+  if(NOT SPHBIM_BUILD_TESTS)
+    set(npm_omit --omit=dev)
+  endif()
   set(npm_dir "${CMAKE_BINARY_DIR}/web-npm")
   set(plotly_installed "${npm_dir}/node_modules/plotly.js-dist-min/plotly.min.js")
   add_custom_command(
@@ -30,11 +36,11 @@ if(SPHBIM_NPM)
     COMMAND ${CMAKE_COMMAND} -E make_directory "${npm_dir}"
     COMMAND ${CMAKE_COMMAND} -E copy "${SPHBIM_WEB_SOURCE}/package.json"
             "${SPHBIM_WEB_SOURCE}/package-lock.json" "${npm_dir}/"
-    COMMAND ${SPHBIM_NPM} ci --no-audit --no-fund --loglevel=error
+    COMMAND ${SPHBIM_NPM} ci --no-audit --no-fund --loglevel=error ${npm_omit}
     COMMAND ${CMAKE_COMMAND} -E touch "${plotly_installed}"
     WORKING_DIRECTORY "${npm_dir}"
     DEPENDS "${SPHBIM_WEB_SOURCE}/package.json" "${SPHBIM_WEB_SOURCE}/package-lock.json"
-    COMMENT "npm ci: Plotly.js as pinned by web/package-lock.json")
+    COMMENT "npm ci: Plotly.js (and the test tools) as pinned by web/package-lock.json")
   add_custom_command(
     OUTPUT "${SPHBIM_WEB_ROOT}/vendor/plotly.min.js"
     COMMAND ${CMAKE_COMMAND} -E copy_if_different "${plotly_installed}"
