@@ -12,11 +12,30 @@ if(TARGET sphbim-server)
     engine_compute_test.cpp
     reliability_test.cpp
     hostile_input_test.cpp
-    cli_database_test.cpp)
+    cli_database_test.cpp
+    contract_test.cpp)
   target_link_libraries(service_api_test
     PRIVATE sphbim::service sphbim::service_tools GTest::gtest_main sphbim::warnings)
   target_compile_definitions(service_api_test
     PRIVATE SPHBIM_SERVER_BINARY="$<TARGET_FILE:sphbim-server>")
   add_dependencies(service_api_test sphbim-server)
+  # The contract test runs Ajv with node, from the node_modules that the sphbim_web target's
+  # `npm ci` installs (web/package-lock.json pins ajv); without either it fails, saying so.
+  find_program(SPHBIM_NODE node)
+  set(node_program "${SPHBIM_NODE}")
+  if(NOT SPHBIM_NODE)
+    set(node_program "")
+  endif()
+  target_compile_definitions(service_api_test PRIVATE
+    SPHBIM_NODE="${node_program}"
+    SPHBIM_NODE_MODULES="${CMAKE_BINARY_DIR}/web-npm/node_modules"
+    SPHBIM_CONTRACT_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/contract_check.cjs")
+  add_dependencies(service_api_test sphbim_web)
   gtest_discover_tests(service_api_test DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 60)
+
+  # The OpenAPI document as the built server serves it, linted by @redocly/cli (pinned in
+  # web/package-lock.json) with the recommended rules, every warning an error.
+  add_test(NAME openapi_lint
+    COMMAND "${PROJECT_SOURCE_DIR}/scripts/check-openapi" "${CMAKE_BINARY_DIR}")
+  set_tests_properties(openapi_lint PROPERTIES TIMEOUT 120)
 endif()
