@@ -26,7 +26,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # --- the source list: one block, the only place the engine's files are named ---------------
 # sphbim::engine — pure numerics. Links Eigen only; no I/O, no JSON, no HTTP, no SQL.
 add_library(sphbim_engine
-  # the public interface: scenes, kernels, fields, walls, the evaluator, Table I
+  # the public interface: scenes, kernels, fields, walls, the evaluator, Table I, the
+  # discretized scene about a probe (Fig. 1)
   src/kernel.cpp
   src/field.cpp
   src/scene.cpp
@@ -35,6 +36,7 @@ add_library(sphbim_engine
   src/evaluator.cpp
   src/table1.cpp
   src/convergence.cpp
+  src/discretization.cpp
   # the pipeline's parts
   src/pipeline/statistics.cpp
   src/geometry/lattice.cpp

@@ -1,6 +1,7 @@
 #pragma once
 // The engine's public interface in one include.
 #include "sphbim/convergence.hpp"
+#include "sphbim/discretization.hpp"
 #include "sphbim/evaluator.hpp"
 #include "sphbim/field.hpp"
 #include "sphbim/kernel.hpp"

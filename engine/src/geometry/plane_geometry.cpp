@@ -63,8 +63,9 @@ void PlaneGeometry::face_points(const FaceLayout& faces, const Vec3& x, FaceSink
   const Scalar L2 = (1.0 - d) * (1.0 + d), L = std::sqrt(L2);  // the wall's chord, exact near d = 1
   if (dimension_ == 2) {
     chunk_.clear();
-    const LineFaces line{Vec2::Zero(), Vec2::UnitY(), -Vec2::UnitX(), 0.0, faces.offset, faces.w};
-    add_line_face_points(line, faces, Vec2(x.x(), x.y()), x.y() - L, x.y() + L, chunk_);
+    face_lines(faces, x, lines_);
+    for (const FaceLine& line : lines_)
+      add_line_face_points(line.faces, faces, Vec2(x.x(), x.y()), line.s_lo, line.s_hi, chunk_);
     sink(chunk_);
     return;
   }
@@ -99,6 +100,17 @@ void PlaneGeometry::face_points(const FaceLayout& faces, const Vec3& x, FaceSink
       sink(chunk_);
     }
   }
+}
+
+void PlaneGeometry::face_lines(const FaceLayout& faces, const Vec3& x,
+                               std::vector<FaceLine>& out) const {
+  out.clear();
+  const Scalar d = x.x();
+  if (dimension_ != 2 || !(d < 1.0)) return;
+  // One line, centres at (0, (k + offset) w); the wall's chord in the support, exact near d = 1.
+  const Scalar L = std::sqrt((1.0 - d) * (1.0 + d));
+  const LineFaces line{Vec2::Zero(), Vec2::UnitY(), -Vec2::UnitX(), 0.0, faces.offset, faces.w};
+  out.push_back({line, x.y() - L, x.y() + L});
 }
 
 Scalar PlaneGeometry::face_points_bound(Scalar w, int points_per_face) const {

@@ -107,15 +107,24 @@ void PolygonGeometry::visit_site_runs(const Lattice& lattice, std::span<const Ba
 void PolygonGeometry::face_points(const FaceLayout& faces, const Vec3& x3, FaceSink sink) const {
   const Vec2 x(x3.x(), x3.y());
   chunk_.clear();
+  face_lines(faces, x3, lines_);
+  for (const FaceLine& line : lines_)
+    add_line_face_points(line.faces, faces, x, line.s_lo, line.s_hi, chunk_);
+  sink(chunk_);
+}
+
+void PolygonGeometry::face_lines(const FaceLayout& faces, const Vec3& x3,
+                                 std::vector<FaceLine>& out) const {
+  const Vec2 x(x3.x(), x3.y());
+  out.clear();
   if (plane_faces_) {
     // The plane's faces: one line, centres at (0, (k + offset) w).
     const Scalar d = x.x();
     if (d < 1.0) {
       const Scalar L = std::sqrt((1.0 - d) * (1.0 + d));
       const LineFaces line{Vec2::Zero(), Vec2::UnitY(), -Vec2::UnitX(), 0.0, faces.offset, faces.w};
-      add_line_face_points(line, faces, x, x.y() - L, x.y() + L, chunk_);
+      out.push_back({line, x.y() - L, x.y() + L});
     }
-    sink(chunk_);
     return;
   }
   pieces_near(x, 1.0, near_);
@@ -136,9 +145,8 @@ void PolygonGeometry::face_points(const FaceLayout& faces, const Vec3& x3, FaceS
     } else {
       line.j_min = 0;  // [0, inf): faces of w from the vertex
     }
-    add_line_face_points(line, faces, x, p.s_lo, p.s_hi, chunk_);
+    out.push_back({line, p.s_lo, p.s_hi});
   }
-  sink(chunk_);
 }
 
 Scalar PolygonGeometry::face_points_bound(Scalar w, int points_per_face) const {

@@ -23,6 +23,8 @@ class PolygonGeometry final : public WallGeometry {
   void visit_site_runs(const Lattice& lattice, std::span<const Ball> balls,
                        RunSink sink) const override;
   void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const override;
+  void face_lines(const FaceLayout& faces, const Vec3& x,
+                  std::vector<FaceLine>& out) const override;
   Scalar face_points_bound(Scalar w, int points_per_face) const override;
   WallFactorAt wall_factor(const Kernel& unit_kernel, const Vec3& x) const override;
   void section(const Vec3& x, Section& out) const override;
@@ -54,6 +56,7 @@ class PolygonGeometry final : public WallGeometry {
   mutable std::vector<SiteRun> runs_;
   mutable std::vector<std::int64_t> wanted_, allowed_;
   mutable std::vector<FacePoint> chunk_;
+  mutable std::vector<FaceLine> lines_;
 };
 
 }  // namespace sphbim::detail

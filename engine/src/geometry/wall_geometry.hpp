@@ -40,6 +40,8 @@ struct FaceLayout {
 
 using FaceSink = FunctionRef<void(std::span<const FacePoint>)>;
 
+struct FaceLine;  // geometry/faces.hpp
+
 struct WallFactorAt {
   Scalar gamma = 1;
   Scalar one_minus_gamma = 0;      ///< accurate in relative terms as the wall leaves the support
@@ -87,6 +89,10 @@ class WallGeometry {
   }
   /// The face points strictly inside the unit support of x, handed to `sink` in chunks.
   virtual void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const = 0;
+  /// A 2D wall's lines of faces reaching into the unit support of x, each with its chord there:
+  /// its face_points are theirs. A 3D wall has none (`out` empty).
+  virtual void face_lines(const FaceLayout& faces, const Vec3& x,
+                          std::vector<FaceLine>& out) const = 0;
   /// Upper bound of the face points in the support of one probe (refused above the limit), for
   /// faces of side w = dl / R with k Gauss points per direction.
   virtual Scalar face_points_bound(Scalar w, int points_per_face) const = 0;
