@@ -57,7 +57,8 @@ add_library(sphbim_report
   src/report.cpp
   src/web_assets.cpp
   src/html.cpp
-  src/summary.cpp)
+  src/summary.cpp
+  src/scene_svg.cpp)
 add_library(sphbim::report ALIAS sphbim_report)
 target_include_directories(sphbim_report PUBLIC include)
 target_link_libraries(sphbim_report

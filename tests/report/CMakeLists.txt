@@ -13,6 +13,17 @@ target_include_directories(test_report_paper PRIVATE ${PROJECT_SOURCE_DIR}/tests
 target_link_libraries(test_report_paper PRIVATE sphbim::report GTest::gtest_main sphbim::warnings)
 gtest_discover_tests(test_report_paper PROPERTIES LABELS timing)
 
+# The picture of a discretized scene: its counts, and well-formed XML by Python's parser.
+find_program(SPHBIM_PYTHON3 NAMES python3)
+if(NOT SPHBIM_PYTHON3)
+  set(SPHBIM_PYTHON3 "")
+endif()
+add_executable(test_report_scene scene_svg_test.cpp)
+target_include_directories(test_report_scene PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+target_link_libraries(test_report_scene PRIVATE sphbim::report GTest::gtest_main sphbim::warnings)
+target_compile_definitions(test_report_scene PRIVATE SPHBIM_PYTHON3="${SPHBIM_PYTHON3}")
+gtest_discover_tests(test_report_scene)
+
 # The `sphbim report` binary on a sweep's .json, .csv and .db (written through the store).
 add_executable(test_report_command report_command_test.cpp)
 target_include_directories(test_report_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
