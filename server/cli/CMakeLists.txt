@@ -17,7 +17,8 @@ add_executable(sphbim
   src/eval_command.cpp
   src/sweep_command.cpp
   src/report_command.cpp
-  src/stability_command.cpp)
+  src/stability_command.cpp
+  src/scene_command.cpp)
 target_link_libraries(sphbim
   PRIVATE sphbim::cli_core sphbim::report sphbim::io sphbim::engine sphbim::verification
           sphbim::warnings)

@@ -1,4 +1,5 @@
-// sphbim: the paper's Table I, single scene evaluation, parameter sweeps and their report.
+// sphbim: the paper's Table I, single scene evaluation, parameter sweeps and their report, and
+// the picture of a discretized scene.
 
 #include <array>
 
@@ -10,9 +11,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   // 1. Every subcommand registers its options; add new ones (bench) to this list.
-  const std::array commands = {add_table1_command(app), add_eval_command(app),
-                               add_sweep_command(app), add_report_command(app),
-                               add_stability_command(app)};
+  const std::array commands = {add_table1_command(app),    add_eval_command(app),
+                               add_sweep_command(app),     add_report_command(app),
+                               add_stability_command(app), add_scene_command(app)};
 
   // 2. A usage error is bad input too: status 2, after CLI11's message (help is status 0).
   try {

@@ -11,5 +11,6 @@ Command add_eval_command(CLI::App& app);       ///< eval_command.cpp
 Command add_sweep_command(CLI::App& app);      ///< sweep_command.cpp
 Command add_report_command(CLI::App& app);     ///< report_command.cpp
 Command add_stability_command(CLI::App& app);  ///< stability_command.cpp
+Command add_scene_command(CLI::App& app);      ///< scene_command.cpp
 
 }  // namespace sphbim::cli
