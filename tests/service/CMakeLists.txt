@@ -12,7 +12,8 @@ if(TARGET sphbim-server)
     engine_compute_test.cpp
     reliability_test.cpp
     hostile_input_test.cpp
-    cli_database_test.cpp)
+    cli_database_test.cpp
+    scene_route_test.cpp)
   target_link_libraries(service_api_test
     PRIVATE sphbim::service sphbim::service_tools GTest::gtest_main sphbim::warnings)
   target_compile_definitions(service_api_test

@@ -251,6 +251,9 @@ TEST_F(Api, OpenApiDocumentMatchesTheRegisteredRoutes) {
     if (const auto at = concrete.find("{id}"); at != std::string::npos) {
       concrete.replace(at, 4, "999999");
     }
+    if (const auto at = concrete.find("{index}"); at != std::string::npos) {
+      concrete.replace(at, 7, "0");
+    }
     httplib::Result res = method == "GET"    ? c.Get(concrete.c_str())
                           : method == "POST" ? c.Post(concrete.c_str(), "{}", "application/json")
                                              : c.Delete(concrete.c_str());

@@ -15,8 +15,10 @@
 #include "io/scene_json.hpp"
 #include "io/sweep_spec.hpp"
 #include "report/report.hpp"
+#include "report/scene_svg.hpp"
 #include "report/sweep_source.hpp"
 #include "service/report_routes.hpp"
+#include "sphbim/discretization.hpp"
 #include "sphbim/evaluator.hpp"
 
 namespace sphbim::service {
@@ -154,6 +156,17 @@ std::int64_t path_id(const Request& req) {
     throw BadRequest("id", "the sweep id must be a positive integer");
   }
   return id;
+}
+
+/// The point index of /v1/sweeps/{id}/points/{index}/...
+std::int64_t path_index(const Request& req) {
+  std::int64_t index = 0;
+  const std::string text = req.matches[2].str();
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), index);
+  if (error != std::errc() || end != text.data() + text.size()) {
+    throw BadRequest("index", "the point index must be a non-negative integer");
+  }
+  return index;
 }
 
 /// Refuses query parameters an endpoint does not know: a misspelled filter is an error.
@@ -379,7 +392,7 @@ bool constant_time_equal(const std::string& a, const std::string& b) {
 
 Api::Api(store::Store& store, WorkerPool* pool, ApiOptions options)
     : store_(store), pool_(pool), options_(std::move(options)) {
-  const std::string id = R"((\d{1,18}))";
+  const std::string id = R"((\d{1,18}))", index = R"((\d{1,18}))";
   routes_ = {
       {"GET", "/healthz", "/healthz"},
       {"GET", "/v1/openapi.json", "/v1/openapi.json"},
@@ -393,14 +406,17 @@ Api::Api(store::Store& store, WorkerPool* pool, ApiOptions options)
       {"POST", "/v1/sweeps/" + id + ":retry", "/v1/sweeps/{id}:retry"},
       {"DELETE", "/v1/sweeps/" + id, "/v1/sweeps/{id}"},
       {"GET", "/v1/sweeps/" + id + "/report", "/v1/sweeps/{id}/report"},
+      {"GET", "/v1/sweeps/" + id + "/points/" + index + "/scene\\.svg",
+       "/v1/sweeps/{id}/points/{index}/scene.svg"},
   };
 }
 
 void Api::install(httplib::Server& server) {
   using Method = void (Api::*)(const Request&, Response&);
-  const Method handlers[] = {&Api::healthz, &Api::openapi, &Api::submit, &Api::validate,
-                             &Api::list,    &Api::get,     &Api::points, &Api::results,
-                             &Api::cancel,  &Api::retry,   &Api::remove, &Api::report};
+  const Method handlers[] = {&Api::healthz,      &Api::openapi, &Api::submit, &Api::validate,
+                             &Api::list,         &Api::get,     &Api::points, &Api::results,
+                             &Api::cancel,       &Api::retry,   &Api::remove, &Api::report,
+                             &Api::scene_picture};
   for (std::size_t i = 0; i < routes_.size(); ++i) {
     const Route& route = routes_[i];
     httplib::Server::Handler handler = [this, method = handlers[i]](const Request& req,
@@ -689,6 +705,51 @@ void Api::report(const Request& req, Response& res) {
   // 3. Encode; a running sweep's report changes, so nothing caches it.
   res.set_header("Cache-Control", "no-store");
   send_json(res, 200, body);
+}
+
+void Api::scene_picture(const Request& req, Response& res) {
+  // 1. Decode: the sweep, its point, the probe and the realization of the picture.
+  only_params(req, {"probe", "realization"});
+  const std::int64_t id = path_id(req);
+  const std::int64_t index = path_index(req);
+  status_or_throw(id);
+  const auto page = store_.points(id, std::nullopt, index, 1);
+  if (page.rows.empty() || page.rows.front().index != index)
+    throw NotFound("sweep " + std::to_string(id) + " has no point " + std::to_string(index));
+  const auto text = store_.scene(page.rows.front().hash);
+  if (!text) throw NotFound("the scene of point " + std::to_string(index) + " is not stored");
+  // 2. The point's scene as the engine discretizes it. A scene the picture cannot show (3D, or
+  // more particles than a picture draws) is a 422 naming its key.
+  Limits limits;
+  limits.max_particles = report::kMaxDrawnParticles;
+  std::string svg;
+  try {
+    const Scene scene = io::scene_from_json(io::parse_json_text(*text), limits);
+    const auto probes = static_cast<std::int64_t>(probe_count(scene));
+    const std::int64_t probe = integer_param(req, "probe", 0, 0, INT64_MAX);
+    if (probe >= probes)
+      throw BadRequest("probe", "probe must be an integer in [0, " + std::to_string(probes - 1) +
+                                    "]: the point has " + std::to_string(probes) + " probes");
+    const std::int64_t realizations = realization_count(scene);
+    const std::int64_t realization = integer_param(req, "realization", 0, 0, INT64_MAX);
+    if (realization >= realizations)
+      throw BadRequest("realization", "realization must be an integer in [0, " +
+                                          std::to_string(realizations - 1) +
+                                          "]: the point evaluates " + std::to_string(realizations));
+    const SceneDiscretization d =
+        discretize(scene, static_cast<std::size_t>(probe), static_cast<int>(realization), limits);
+    svg = report::scene_svg(scene, d);
+  } catch (const io::InputError& e) {
+    write_problem(res, 422, "scene-not-drawable", e.what(), e.key());
+    return;
+  } catch (const InvalidScene& e) {
+    write_problem(res, 422, "scene-not-drawable", e.what(), e.key());
+    return;
+  }
+  // 3. Encode: an image with no script; the policy keeps it so even opened on its own.
+  res.set_header("Content-Security-Policy", "default-src 'none'; style-src 'unsafe-inline'");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_content(svg, "image/svg+xml");
 }
 
 }  // namespace sphbim::service

@@ -116,6 +116,16 @@ constexpr const char* kOpenApi = R"json({
           {"name": "fig2_point", "in": "query", "schema": {"type": "integer", "minimum": 0}, "description": "Point index drawn in Fig. 2."}],
         "responses": {"200": {"description": "The report JSON", "content": {"application/json": {}}},
           "400": {"$ref": "#/components/responses/Problem"}, "404": {"$ref": "#/components/responses/Problem"}}}},
+    "/v1/sweeps/{id}/points/{index}/scene.svg": {
+      "get": {"operationId": "getPointScene", "summary": "The discretized scene of one point about one probe, as the engine generates it (the paper's Fig. 1): wall, faces and their quadrature points, the particles in the support (one realization under disorder), the support circle, the probes. 2D scenes.",
+        "parameters": [{"name": "id", "in": "path", "required": true, "schema": {"type": "integer", "minimum": 1}},
+          {"name": "index", "in": "path", "required": true, "schema": {"type": "integer", "minimum": 0}, "description": "The point's index in its sweep."},
+          {"name": "probe", "in": "query", "schema": {"type": "integer", "minimum": 0, "default": 0}, "description": "The probe whose support is drawn."},
+          {"name": "realization", "in": "query", "schema": {"type": "integer", "minimum": 0, "default": 0}, "description": "The realization of the disorder drawn."}],
+        "responses": {"200": {"description": "A self-contained SVG image", "content": {"image/svg+xml": {}}},
+          "400": {"description": "A bad probe, realization or query parameter", "content": {"application/problem+json": {}}},
+          "404": {"description": "No such sweep or point", "content": {"application/problem+json": {}}},
+          "422": {"description": "A scene the picture cannot show (3D, or more than 200000 particles in the support)", "content": {"application/problem+json": {}}}}}},
     "/v1/sweeps/{id}:cancel": {
       "parameters": [{"$ref": "#/components/parameters/id"}],
       "post": {"operationId": "cancelSweep", "summary": "Queued points are cancelled at once; running ones finish.",

@@ -70,6 +70,7 @@ class Api {
   void retry(const httplib::Request& req, httplib::Response& res);
   void remove(const httplib::Request& req, httplib::Response& res);
   void report(const httplib::Request& req, httplib::Response& res);
+  void scene_picture(const httplib::Request& req, httplib::Response& res);
 
   bool authorized(const httplib::Request& req) const;
   store::SweepStatus status_or_throw(std::int64_t id);
