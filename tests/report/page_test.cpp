@@ -1,6 +1,7 @@
 // The page in headless Chromium against the real sphbim-server (SPHBIM_SERVER_BINARY) computing a
 // real sweep: every figure drew its data, with the expected number of traces and no error on
-// the page; the report route answers JSON and problem+json; a screenshot is saved
+// the page, and the scene of Fig. 2's point shows the picture its route draws; the report
+// route answers JSON and problem+json; a screenshot is saved
 // (SPHBIM_SCREENSHOT_DIR/page.png) for a human to look at.
 //
 // Needs Debian's `chromium` (CHROMIUM_BINARY, found at configure time); without it the test
@@ -17,6 +18,7 @@
 
 #include "service/http.hpp"
 #include "service/tools/server_process.hpp"
+#include "svg_counts.hpp"
 #include "test_support.hpp"
 
 namespace sphbim::report {
@@ -53,9 +55,10 @@ std::string run_capture(const std::string& command) {
   return out;
 }
 
-/// The JSON the page wrote into <pre id="figure-status"> (text, HTML-escaped in the DOM dump).
-Json figure_status(const std::string& dom) {
-  const std::string open = "<pre id=\"figure-status\"";
+/// The JSON the page wrote into <pre id="figure-status"> (or another such <pre>: text,
+/// HTML-escaped in the DOM dump).
+Json figure_status(const std::string& dom, const std::string& id = "figure-status") {
+  const std::string open = "<pre id=\"" + id + "\"";
   const auto start = dom.find('>', dom.find(open));
   const auto end = dom.find("</pre>", start);
   if (dom.find(open) == std::string::npos || end == std::string::npos) return nullptr;
@@ -110,8 +113,9 @@ TEST(Page, DrawsEveryFigureOfARealSweep) {
   // 3. The page in Chromium: the DOM after the figures drew, then a screenshot.
   const std::string url =
       "http://127.0.0.1:" + std::to_string(server.port()) + "/?sweep=" + std::to_string(id);
-  const Json status = figure_status(
-      run_capture(chromium((dir.path() / "chromium-dom").string(), "--dump-dom", url)));
+  const std::string dom =
+      run_capture(chromium((dir.path() / "chromium-dom").string(), "--dump-dom", url));
+  const Json status = figure_status(dom);
   ASSERT_TRUE(status.is_object()) << "the page wrote no figure status";
   EXPECT_EQ(status["state"], "drawn") << status.dump();
   EXPECT_EQ(status["errors"], Json::array()) << status.dump();
@@ -135,6 +139,22 @@ TEST(Page, DrawsEveryFigureOfARealSweep) {
   }
   EXPECT_EQ(status["figures"]["fig4"]["points"][0].get<int>(), 36);  // every cell of the grid
   EXPECT_EQ(status["figures"]["error_vs_time"]["points"][0].get<int>(), 36);
+
+  // The discretized scene of Fig. 2's point about its wall probe: the route's picture, shown.
+  const Json scene = figure_status(dom, "scene-status");
+  ASSERT_TRUE(scene.is_object()) << "the page wrote no scene status";
+  EXPECT_EQ(scene["state"], "drawn") << scene.dump();
+  const std::int64_t point = report["figures"]["fig2"]["index"];
+  EXPECT_EQ(scene["point"].get<std::int64_t>(), point);
+  EXPECT_EQ(scene["probe"], 0);
+  const auto svg = client.Get((sweep + "/points/" + std::to_string(point) + "/scene.svg").c_str());
+  ASSERT_TRUE(svg);
+  ASSERT_EQ(svg->status, 200) << svg->body;
+  const auto particles = test_support::count_elements(svg->body, "circle", "particle");
+  EXPECT_GT(particles, 0u);
+  EXPECT_EQ(scene["particles"].get<std::size_t>(), particles);
+  EXPECT_EQ(scene["faces"].get<std::size_t>(),
+            test_support::count_elements(svg->body, "line", "face"));
 
   const std::filesystem::path shots = SPHBIM_SCREENSHOT_DIR;
   std::filesystem::create_directories(shots);
