@@ -36,6 +36,10 @@ struct Case {
   Scene scene;
 };
 
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.name;
+}
+
 std::vector<Case> cases() {
   std::vector<Case> out;
   out.push_back({"fig1", fig1_scene()});
