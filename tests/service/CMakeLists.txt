@@ -15,7 +15,8 @@ if(TARGET sphbim-server AND TARGET sphbim)
     cli_database_test.cpp
     disk_full_test.cpp
     readme_examples_test.cpp
-    contract_test.cpp)
+    contract_test.cpp
+    scene_route_test.cpp)
   target_link_libraries(service_api_test
     PRIVATE sphbim::service sphbim::service_tools GTest::gtest_main sphbim::warnings)
   target_compile_definitions(service_api_test

@@ -567,7 +567,7 @@ constexpr const char* kOpenApi = R"json({
       "NotFound": {"description": "No sweep with this id.", "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}},
       "ContentTooLarge": {"description": "The body is larger than the server takes.", "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}},
       "InvalidSweep": {"description": "A JSON body whose value is not a valid sweep; `field` is the dotted key.", "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}},
-      "ServerError": {"description": "500: an internal error (no details); 503: the database is busy, retry after Retry-After seconds.", "headers": {"Retry-After": {"$ref": "#/components/headers/Retry-After"}}, "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}},
+      "ServerError": {"description": "500: an internal error (no details); 503: the database is busy, retry after Retry-After seconds; 507: the database is full (its disk or its size limit), nothing of the request was stored, retry once space is freed.", "headers": {"Retry-After": {"$ref": "#/components/headers/Retry-After"}}, "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}},
       "Status": {"description": "The sweep's status.", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/SweepStatus"}}}}
     }
   },
@@ -650,7 +650,7 @@ constexpr const char* kOpenApi = R"json({
       "get": {"operationId": "getResults", "tags": ["results"], "summary": "Results of the done points, one row per probe; streamed.",
         "parameters": [{"name": "format", "in": "query", "schema": {"type": "string", "enum": ["json", "csv"]}, "description": "Or Accept: text/csv."},
           {"name": "where", "in": "query", "schema": {"type": "array", "maxItems": 16, "items": {"type": "string"}}, "style": "form", "explode": true,
-           "description": "KEY OP VALUE on an axis key, OP one of = != < <= > >=, e.g. particles.R_over_dx>=3."},
+           "description": "KEY OP VALUE, OP one of = != < <= > >=: KEY an axis key (it selects points, e.g. particles.R_over_dx>=3) or a result column of the sweep (it selects probe rows; VALUE a number, e.g. E_discr<0.001). All must hold."},
           {"$ref": "#/components/parameters/cursor"},
           {"name": "limit", "in": "query", "schema": {"type": "integer", "minimum": 1}, "description": "Points per page; without it every matching point is streamed."}],
         "responses": {
@@ -676,6 +676,19 @@ constexpr const char* kOpenApi = R"json({
           "400": {"$ref": "#/components/responses/BadRequest"},
           "401": {"$ref": "#/components/responses/Unauthorized"},
           "404": {"$ref": "#/components/responses/NotFound"},
+          "5XX": {"$ref": "#/components/responses/ServerError"}}}},
+    "/v1/sweeps/{id}/points/{index}/scene.svg": {
+      "parameters": [{"$ref": "#/components/parameters/id"},
+        {"name": "index", "in": "path", "required": true, "schema": {"type": "integer", "minimum": 0}, "description": "The point's index in its sweep."}],
+      "get": {"operationId": "getPointScene", "tags": ["results"], "summary": "The discretized scene of one point about one probe, as the engine generates it (the paper's Fig. 1): wall, faces and their quadrature points, the particles in the support (one realization under disorder), the support circle, the probes. 2D scenes.",
+        "parameters": [{"name": "probe", "in": "query", "schema": {"type": "integer", "minimum": 0, "default": 0}, "description": "The probe whose support is drawn."},
+          {"name": "realization", "in": "query", "schema": {"type": "integer", "minimum": 0, "default": 0}, "description": "The realization of the disorder drawn."}],
+        "responses": {
+          "200": {"description": "A self-contained SVG image.", "content": {"image/svg+xml": {"schema": {"type": "string"}}}},
+          "400": {"$ref": "#/components/responses/BadRequest"},
+          "401": {"$ref": "#/components/responses/Unauthorized"},
+          "404": {"description": "No such sweep, or no such point in it.", "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}},
+          "422": {"description": "A scene the picture cannot show (3D, or more than 200000 particles in the support); `field` names the key.", "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}},
           "5XX": {"$ref": "#/components/responses/ServerError"}}}},
     "/v1/sweeps/{id}:cancel": {
       "parameters": [{"$ref": "#/components/parameters/id"}],
