@@ -21,7 +21,7 @@
   };
 
   const COLORS = { fluid: '#1f77b4', boundary: '#d62728', total: '#2ca02c' };
-  const MEASURE_COLORS = { wall: '#1f77b4', max_probe: '#ff7f0e', disorder_rms: '#9467bd' };
+  const MEASURE_COLORS = { bound: '#2ca02c', wall: '#1f77b4', max_probe: '#ff7f0e', disorder_rms: '#9467bd' };
   const LOG = { type: 'log', exponentformat: 'power' };
 
   // --- helpers ------------------------------------------------------------------------------
@@ -72,9 +72,10 @@
 
   function fig3(report) {
     const f = report.figures.fig3;
+    const at = report.wall_probe.name;
     const traces = [];
     const series = (s, key, name, color) => {
-      traces.push({ type: 'scatter', mode: 'markers', name: name + ' at the wall', x: s[key], y: s.E,
+      traces.push({ type: 'scatter', mode: 'markers', name: name + ' ' + at, x: s[key], y: s.E,
                     marker: { color: color } });
       if (s.fit_line) {
         traces.push({ type: 'scatter', mode: 'lines', name: name + ' fit: order ' + fmt(s.order, 3),
@@ -84,7 +85,7 @@
     series(f.E_dx, 'R_over_dx', 'E_dx vs R/dx', COLORS.fluid);
     series(f.E_dl, 'R_over_dl', 'E_dl vs R/dl', COLORS.boundary);
     return { traces: traces,
-             layout: layout('Fig. 3 — convergence of E_dx and E_dl at the wall',
+             layout: layout('Fig. 3 — convergence of E_dx and E_dl ' + at,
                             axis('R/dx, R/dl', LOG), axis('relative error', LOG)) };
   }
 
@@ -95,6 +96,11 @@
     z.forEach((row) => row.forEach((v) => { if (v !== null) { lo = Math.min(lo, v); hi = Math.max(hi, v); } }));
     const ticks = [];
     for (let k = Math.ceil(lo); k <= Math.floor(hi); ++k) ticks.push(k);
+    // The paper's Table I holds for the paper's scene only: elsewhere the report gives none.
+    const paper = f.paper_table1
+      ? [{ type: 'scatter', mode: 'markers', name: 'Table I (paper)', x: f.paper_table1.R_over_dx,
+           y: f.paper_table1.R_over_dl, marker: { color: 'red', symbol: 'x', size: 9 } }]
+      : [];
     return {
       traces: [
         { type: 'heatmap', name: '|E_discr|', x: f.R_over_dx, y: f.R_over_dl, z: z, colorscale: 'Viridis',
@@ -102,10 +108,8 @@
           hovertemplate: 'R/dx %{x}<br>R/dl %{y}<br>log10|E_discr| %{z:.2f}<extra></extra>' },
         { type: 'scatter', mode: 'lines', name: 'Table I match (this engine)', x: f.table1_curve.R_over_dx,
           y: f.table1_curve.R_over_dl, line: { color: 'white', width: 3 } },
-        { type: 'scatter', mode: 'markers', name: 'Table I (paper)', x: f.paper_table1.R_over_dx,
-          y: f.paper_table1.R_over_dl, marker: { color: 'red', symbol: 'x', size: 9 } },
-      ],
-      layout: layout('Fig. 4 — E_discr at the wall over (R/dx, R/dl), log colour scale',
+      ].concat(paper),
+      layout: layout('Fig. 4 — E_discr ' + report.wall_probe.name + ' over (R/dx, R/dl), log colour scale',
                      axis('R/dx', LOG), axis('R/dl', LOG)),
     };
   }
@@ -113,15 +117,25 @@
   function table1(report) {
     const rows = report.table1;
     const col = (key, digits) => rows.map((r) => fmt(r[key], digits));
+    // A polygon's faces change only in steps: what the solver found is the faces of a step.
+    const used = rows.map((r) => (r.faces_used
+      ? r.faces_used.map((f) => f.faces + ' on segment ' + f.segment + ' (R/dl ' + fmt(f.R_over_dl_used, 4) + ')').join('; ')
+      : ''));
+    const headers = ['R/dx'];
+    const values = [col('R_over_dx')];
+    if (report.paper_scene) headers.push('R/dl (paper)'), values.push(col('paper_R_over_dl'));
+    headers.push('R/dl (this engine)'), values.push(col('R_over_dl', 4));
+    if (report.paper_scene) headers.push('dl/dx (paper)'), values.push(col('paper_dl_over_dx'));
+    headers.push('dl/dx (this engine)'), values.push(col('dl_over_dx', 4));
+    if (used.some((u) => u)) headers.push('faces used'), values.push(used);
     return {
       traces: [{
         type: 'table',
-        header: { values: ['R/dx', 'R/dl (paper)', 'R/dl (this engine)', 'dl/dx (paper)', 'dl/dx (this engine)'],
-                  fill: { color: '#e8eef7' } },
-        cells: { values: [col('R_over_dx'), col('paper_R_over_dl'), col('R_over_dl', 4),
-                          col('paper_dl_over_dx'), col('dl_over_dx', 4)] },
+        header: { values: headers, fill: { color: '#e8eef7' } },
+        cells: { values: values },
       }],
-      layout: { title: { text: 'Table I — R/dl making the two quadrature errors equal' },
+      layout: { title: { text: 'Table I — R/dl making the two quadrature errors equal ' + report.wall_probe.name +
+                               (report.paper_scene ? '' : ' (not the paper\'s scene: no paper values)') },
                 margin: { t: 50, r: 20, b: 10, l: 20 }, height: 300 },
     };
   }
@@ -192,12 +206,14 @@
         lines.push('Held out: ' + c.validation.held_out_points + ' points, max relative error ' +
                    fmt(100 * c.validation.max_relative_error, 2) + ' %, median ' +
                    fmt(100 * c.validation.median_relative_error, 2) + ' %');
+      } else if (c.validation && c.validation.error) {
+        lines.push('Cost model not checked: ' + c.validation.error);
       }
     } else {
       lines.push('Cost model: ' + c.error);
     }
     const f3 = report.figures.fig3;
-    lines.push('Observed orders at the wall: E_dx ' + fmt(f3.E_dx.order) + ', E_dl ' + fmt(f3.E_dl.order));
+    lines.push('Observed orders ' + report.wall_probe.name + ': E_dx ' + fmt(f3.E_dx.order) + ', E_dl ' + fmt(f3.E_dl.order));
     lines.push('Timing: ' + report.method.timing);
     lines.forEach((text) => box.appendChild(el('p', {}, text)));
     if (report.cheapest) box.appendChild(cheapestTable(report.cheapest));
@@ -221,20 +237,28 @@
 
   function cheapestTable(cheapest) {
     const rows = [];
-    Object.entries(cheapest.by_measure).forEach(([measure, e]) => {
-      if (!e.met) { rows.push([measure, e.message, '', '']); return; }
+    // The answer's measure first, then the others for comparison.
+    const entries = Object.entries(cheapest.by_measure)
+      .sort(([a], [b]) => (b === cheapest.measure) - (a === cheapest.measure));
+    entries.forEach(([measure, e]) => {
+      const name = measure === cheapest.measure ? measure + ' (the answer)' : measure;
+      if (!e.met) { rows.push([name, e.message, '', '']); return; }
       const d = (p) => 'R/dx ' + fmt(p.R_over_dx) + ', R/dl ' + fmt(p.R_over_dl) + ' (error ' + fmt(p[measure]) + ')';
-      rows.push([measure, d(e.seconds) + ', ' + us(e.seconds.seconds), d(e.interactions) + ', ' +
+      rows.push([name, d(e.seconds) + ', ' + us(e.seconds.seconds), d(e.interactions) + ', ' +
                  fmt(e.interactions.interactions, 4) + ' interactions']);
     });
     return table(['error measure', 'cheapest by time', 'cheapest by interactions'], rows,
-                 'Cheapest discretization with error ≤ ' + cheapest.target);
+                 'Cheapest discretization with error ≤ ' + cheapest.target + ', by ' + cheapest.measure +
+                 ': ' + cheapest.measure_label);
   }
 
   function matchesTable(matches) {
+    // Differences the timings cannot resolve are counted apart, never as negative times.
+    const unresolved = (g) => g.wasted.filter((w) => w.below_resolution).length;
     const rows = matches.map((g) => [fmt(g.R_over_dx, 4), fmt(g.R_over_dl_match, 4), fmt(g.dl_over_dx_match, 3),
                                      g.at_match ? fmt(g.at_match.R_over_dl, 4) : (g.note || '—'),
-                                     String(g.wasted.length), us(g.wasted_seconds)]);
+                                     String(g.wasted.length),
+                                     us(g.wasted_seconds) + (unresolved(g) ? ' (' + unresolved(g) + ' below the timing resolution)' : '')]);
     return table(['R/dx', 'R/dl* (Table I match)', 'dl/dx', 'reached at R/dl', 'finer R/dl (wasted)',
                   'their extra time, summed'], rows, 'Faces beyond the Table I match buy no accuracy');
   }

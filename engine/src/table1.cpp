@@ -38,7 +38,12 @@ std::vector<Table1Row> solve_table1(const Scene& base, const std::vector<Scalar>
       !(options.R_over_dl_min > 0.0))
     throw InvalidScene("table1", "the R/dl search interval must be positive and increasing");
   Scene scene = base;
-  scene.probes = NormalProbes{{0.0}};
+  if (std::holds_alternative<PlaneWall>(base.wall)) {
+    scene.probes = NormalProbes{{0.0}};
+  } else if (const auto* points = std::get_if<PointProbes>(&base.probes);
+             points != nullptr && !points->points.empty()) {
+    scene.probes = PointProbes{{points->points.front()}};  // a wall has no one normal line
+  }
   Evaluator evaluator;  // the wall references are computed once for every R/dx and R/dl
   std::vector<Table1Row> rows;
   for (const Scalar u : R_over_dx) {

@@ -187,6 +187,121 @@ TEST(Report, WastedFacesBeyondTheTableIMatch) {
   FAIL() << "no group with R/dx = 4";
 }
 
+TEST(Report, TheCheapestPointIsAnsweredByABoundNoCancellationCanHide) {
+  // One probe at the wall. Point 0 is cheap, and its E_dx and E_dl (each 6e-3) cancel there
+  // to |E_discr| = 5.4e-4; point 1 costs more and has no such luck: each error is small.
+  SweepRows sweep;
+  sweep.source = "cancellation";
+  sweep.axis_keys = {"particles.R_over_dx"};
+  const auto row = [](double E_dx, double E_dl, double E_discr, double particles) {
+    return Json{{"d_over_R", 0.0},
+                {"position_x", 0.0},
+                {"position_y", 0.0},
+                {"E_dx", E_dx},
+                {"E_dl", E_dl},
+                {"E_discr", E_discr},
+                {"particles", particles},
+                {"faces", 3},
+                {"runs", 3},
+                {"fluid_seconds", 1e-6 * particles},
+                {"boundary_seconds", 1e-6},
+                {"realizations", 1}};
+  };
+  add_point(sweep, 0, {{"particles.R_over_dx", 10}}, {row(6e-3, -6e-3, 5.4e-4, 100)});
+  add_point(sweep, 1, {{"particles.R_over_dx", 40}}, {row(5e-4, 4e-4, 9e-4, 1600)});
+  sweep.total_points = 2;
+  const Json cheapest = build_report(sweep, with_target(1e-3))["cheapest"];
+  EXPECT_EQ(cheapest["measure"], "bound");
+  EXPECT_NE(cheapest["measure_label"].get<std::string>().find("|E_dx| + |E_dl|"),
+            std::string::npos);
+  // |E_discr| at the wall is fooled by the cancellation; the bound is not.
+  EXPECT_EQ(cheapest["by_measure"]["wall"]["seconds"]["index"], 0);
+  EXPECT_EQ(cheapest["by_measure"]["bound"]["seconds"]["index"], 1);
+  EXPECT_EQ(cheapest["by_measure"]["bound"]["interactions"]["index"], 1);
+  EXPECT_DOUBLE_EQ(cheapest["by_measure"]["bound"]["seconds"]["bound"].get<double>(), 9e-4);
+}
+
+TEST(Report, TimeDifferencesBelowTheResolutionAreNeverNegativeCosts) {
+  // +-30 % noise on every time: some finer R/dl measure faster than the match.
+  const Json report = build_report(synthetic_sweep(0.3));
+  std::size_t below = 0, resolved = 0;
+  for (const Json& g : report["table1_matches"]) {
+    double sum = 0;
+    for (const Json& w : g["wasted"]) {
+      if (w["below_resolution"].get<bool>()) {
+        EXPECT_TRUE(w["extra_seconds"].is_null()) << w.dump();
+        ++below;
+      } else {
+        ASSERT_TRUE(w["extra_seconds"].is_number()) << w.dump();
+        EXPECT_GT(w["extra_seconds"].get<double>(), 0.0) << w.dump();
+        sum += w["extra_seconds"].get<double>();
+        ++resolved;
+      }
+    }
+    EXPECT_DOUBLE_EQ(g["wasted_seconds"].get<double>(), sum);
+  }
+  EXPECT_GT(below, 0u);
+  EXPECT_GT(resolved, 0u);
+}
+
+TEST(Report, ThePapersScenesAndItsTableIOnlyWhereTheSweepIsThePapers) {
+  const Json plane = build_report(synthetic_sweep(0.0));
+  EXPECT_TRUE(plane["paper_scene"].get<bool>());
+  EXPECT_EQ(plane["wall_probe"]["name"], "at the wall (d/R = 0)");
+  EXPECT_TRUE(plane["figures"]["fig4"]["paper_table1"].is_object());
+  EXPECT_TRUE(plane["table1"][0]["paper_R_over_dl"].is_number());
+  EXPECT_FALSE(plane["table1"][0].contains("faces_used"));
+  // The 90-degree corner of the issue: segments of length 4R, probes on the diagonal.
+  SweepRows corner;
+  corner.source = "corner";
+  corner.axis_keys = {"particles.R_over_dx", "faces.R_over_dl"};
+  corner.base_scene = Json::parse(R"({"wall": {"type": "polygon",
+      "vertices": [[0, 4], [0, 0], [4, 0]]}, "probes": {"segment": {
+      "from": [0, 0], "to": [0.5, 0.5], "count": 2}}})");
+  corner.base_scene_known = true;
+  std::int64_t index = 0;
+  for (const int rdx : {4, 8}) {
+    for (const int rdl : {2, 4, 8}) {
+      Json near_corner = flat_row(rdx, rdl, 0.0, 0.0), inside = flat_row(rdx, rdl, 0.5, 0.0);
+      near_corner["position_x"] = 0.0, near_corner["position_y"] = 0.0;
+      inside["position_x"] = 0.5, inside["position_y"] = 0.5;
+      add_point(corner, index++, {{"particles.R_over_dx", rdx}, {"faces.R_over_dl", rdl}},
+                {near_corner, inside});
+    }
+  }
+  corner.total_points = index;
+  const Json report = build_report(corner);
+  EXPECT_FALSE(report["paper_scene"].get<bool>());
+  EXPECT_EQ(report["wall_probe"]["name"], "at the probe (0, 0), d/R = 0");
+  EXPECT_TRUE(report["figures"]["fig4"]["paper_table1"].is_null());
+  std::size_t solved = 0;
+  for (const Json& row : report["table1"]) {
+    EXPECT_TRUE(row["paper_R_over_dl"].is_null());
+    if (!row["R_over_dl"].is_number()) continue;
+    ++solved;
+    // Each segment of length 4R is tiled with ceil(4 R/dl) equal faces: the faces used.
+    ASSERT_EQ(row["faces_used"].size(), 2u) << row.dump();
+    for (const Json& used : row["faces_used"]) {
+      const double faces = std::max(1.0, std::ceil(4 * row["R_over_dl"].get<double>() - 1e-9));
+      EXPECT_EQ(used["faces"].get<double>(), faces);
+      EXPECT_DOUBLE_EQ(used["R_over_dl_used"].get<double>(), faces / 4);
+    }
+  }
+  // The matches of the sweep's own R/dx carry the faces they were solved on too.
+  for (const Json& g : report["table1_matches"]) {
+    if (!g["R_over_dl_match"].is_number()) continue;
+    ++solved;
+    ASSERT_EQ(g["faces_used"].size(), 2u) << g.dump();
+    const double faces = std::max(1.0, std::ceil(4 * g["R_over_dl_match"].get<double>() - 1e-9));
+    EXPECT_EQ(g["faces_used"][0]["faces"].get<double>(), faces);
+  }
+  EXPECT_GT(solved, 0u) << report["table1"].dump() << report["table1_matches"].dump();
+  // 6 points, one held out: no check is presented as a validation.
+  const Json& validation = report["cost_model"]["validation"];
+  ASSERT_TRUE(validation.contains("error")) << validation.dump();
+  EXPECT_NE(validation["error"].get<std::string>().find("too few"), std::string::npos);
+}
+
 // --- the cost model ---------------------------------------------------------------------------
 
 TEST(CostModel, RecoversExactCoefficients) {

@@ -120,9 +120,10 @@ TEST(Page, DrawsEveryFigureOfARealSweep) {
   EXPECT_EQ(status["state"], "drawn") << status.dump();
   EXPECT_EQ(status["errors"], Json::array()) << status.dump();
   EXPECT_EQ(status["sweep"].get<std::int64_t>(), id);
-  // Expected traces, from the report: measures present without disorder: wall, max_probe.
+  // Expected traces, from the report: measures present without disorder: bound, wall,
+  // max_probe.
   const std::size_t measures = report["measures"].size();
-  ASSERT_EQ(measures, 2u);
+  ASSERT_EQ(measures, 3u);
   const std::map<std::string, std::size_t> expected = {{"fig2", 6},
                                                        {"fig3", 4},
                                                        {"fig4", 3},

@@ -184,6 +184,11 @@ void exercise_done_sweep(Recorder& r, std::int64_t id) {
   r.get(s + "/report", sweep_path(id, "/report"));
   r.get(s + "/report", sweep_path(id, "/report?target=0.05"));
   r.get(s + "/report", sweep_path(id, "/report?target=1e-300&fig2_point=0"));
+  r.get(s + "/results", sweep_path(id, "/results?where=E_discr%3C1"));
+  const std::string scene = s + "/points/{index}/scene.svg";
+  r.get(scene, sweep_path(id, "/points/0/scene.svg"));
+  r.get(scene, sweep_path(id, "/points/0/scene.svg?probe=99"), 400);
+  r.get(scene, sweep_path(id, "/points/99999/scene.svg"), 404);
 }
 
 /// The answers every {id} route gives for a missing sweep and a bad query.

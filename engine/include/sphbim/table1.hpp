@@ -32,7 +32,8 @@ struct PaperTable1Entry {
 const std::vector<PaperTable1Entry>& paper_table1();
 
 /// Solves Table I for `base` (its dimension, kernel, field, lattice placement and disorder; the
-/// probe is the wall, d/R = 0) at each R/dx. A 3D base scene gives the 3D table, for which the
+/// probe is the wall, d/R = 0, on the plane, and the base's first probe on any other wall) at
+/// each R/dx. A 3D base scene gives the 3D table, for which the
 /// paper has no values. Throws NumericalError when no crossing is bracketed.
 std::vector<Table1Row> solve_table1(const Scene& base, const std::vector<Scalar>& R_over_dx,
                                     const Table1Options& options = {});

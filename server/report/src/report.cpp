@@ -20,6 +20,15 @@ constexpr int kReportVersion = 1;
 constexpr double kWallTolerance = 1e-12;
 /// The acceptance bound for the cost model on held-out points.
 constexpr double kCostBound = 0.30;
+/// Fewer held-out points than this check too little to be called a validation: with a grid
+/// split, 4 is two held-out values of each swept axis, the least that tests the model across
+/// both its terms.
+constexpr std::size_t kMinHeldOut = 4;
+/// Two timings of the engine (each the minimum over its repetitions) that differ by less than
+/// this fraction of the larger are not told apart: a difference below it is no cost.
+constexpr double kTimingResolution = 0.05;
+/// The measure --target and the page answer with unless asked otherwise.
+constexpr const char* kDefaultMeasure = "bound";
 
 /// What the report knows of each point, from its rows.
 struct PointSummary {
@@ -29,21 +38,33 @@ struct PointSummary {
   double runs = kMissing;       ///< mean over probes, when every probe counts them
   double wall = kMissing;       ///< |E_discr| at d/R = 0
   double max_probe = kMissing;  ///< max over probes of |E_discr|
+  double bound = kMissing;      ///< max over probes of |E_dx| + |E_dl|
   double disorder_rms = kMissing;
   double wall_E_dx = kMissing, wall_E_dl = kMissing;
   std::size_t first_row = 0, row_count = 0;
 };
 
+/// An error measure; "%s" in the label is where the probe at d/R = 0 is named.
 struct Measure {
   const char* key;
   const char* label;
   double PointSummary::*member;
 };
 constexpr Measure kMeasures[] = {
-    {"wall", "|E_discr| at the wall (d/R = 0)", &PointSummary::wall},
+    {"bound",
+     "max over probes of |E_dx| + |E_dl|: a bound on |E_discr| that no cancellation between "
+     "the two errors can hide",
+     &PointSummary::bound},
+    {"wall", "|E_discr| %s", &PointSummary::wall},
     {"max_probe", "max over probes of |E_discr|", &PointSummary::max_probe},
-    {"disorder_rms", "RMS over realizations of E_discr at the wall", &PointSummary::disorder_rms},
+    {"disorder_rms", "RMS over realizations of E_discr %s", &PointSummary::disorder_rms},
 };
+
+std::string measure_label(const Measure& m, const std::string& probe_name) {
+  std::string label = m.label;
+  if (const auto at = label.find("%s"); at != std::string::npos) label.replace(at, 2, probe_name);
+  return label;
+}
 
 struct CostKind {
   const char* key;
@@ -80,6 +101,8 @@ std::vector<PointSummary> summarize(const SweepRows& sweep) {
     }
     const double e = std::abs(r.E_discr);
     if (std::isfinite(e)) s.max_probe = std::isnan(s.max_probe) ? e : std::max(s.max_probe, e);
+    const double b = std::abs(r.E_dx) + std::abs(r.E_dl);
+    if (std::isfinite(b)) s.bound = std::isnan(s.bound) ? b : std::max(s.bound, b);
     if (std::abs(r.d_over_R) <= kWallTolerance) {
       s.wall = e;
       s.disorder_rms = r.E_discr_rms;
@@ -136,6 +159,7 @@ Json point_ref(const SweepRows& sweep, const std::vector<PointSummary>& s, std::
           {"interactions", s[p].interactions},
           {"wall", s[p].wall},
           {"max_probe", s[p].max_probe},
+          {"bound", s[p].bound},
           {"disorder_rms", s[p].disorder_rms}};
 }
 
@@ -174,6 +198,13 @@ Json cost_model_section(const SweepRows& sweep) {
     const CostValidation v =
         validate_cost_model(samples, sample_point, column(sweep.points, &Point::R_over_dx),
                             column(sweep.points, &Point::R_over_dl));
+    if (v.held_out.size() < kMinHeldOut) {
+      out["validation"] = {
+          {"error", std::to_string(v.held_out.size()) +
+                        " point(s) held out: too few to check the model (at least " +
+                        std::to_string(kMinHeldOut) + "); sweep a finer grid to check it"}};
+      return out;
+    }
     out["validation"] = {{"split", v.split},
                          {"model", model_json(v.model)},
                          {"training_points", v.training_points},
@@ -204,8 +235,16 @@ Json pareto_section(const std::vector<PointSummary>& s) {
   return out;
 }
 
-Json cheapest_section(const SweepRows& sweep, const std::vector<PointSummary>& s, double target) {
-  Json out = {{"target", target}, {"by_measure", Json::object()}};
+Json cheapest_section(const SweepRows& sweep, const std::vector<PointSummary>& s, double target,
+                      const std::string& probe_name) {
+  // The answer is given by the bound: at one probe E_dx and E_dl can cancel, and a point
+  // chosen on |E_discr| there can miss the target a little away from it. Without E_dx and
+  // E_dl (outputs that leave them out) the max over probes is the next most robust.
+  const char* measure = any_known(s, &PointSummary::bound) ? kDefaultMeasure : "max_probe";
+  Json out = {{"target", target}, {"measure", measure}, {"by_measure", Json::object()}};
+  for (const Measure& m : kMeasures) {
+    if (m.key == std::string(measure)) out["measure_label"] = measure_label(m, probe_name);
+  }
   for (const Measure& m : kMeasures) {
     if (!any_known(s, m.member)) continue;
     const std::vector<double> error = column(s, m.member);
@@ -248,8 +287,10 @@ std::map<std::pair<double, std::string>, std::vector<std::size_t>> groups_by_R_o
   return groups;
 }
 
+Json faces_used(const Scene& base, double R_over_dl);
+
 Json waste_of_group(const SweepRows& sweep, const std::vector<PointSummary>& s,
-                    std::vector<std::size_t> group, const Table1Match& match) {
+                    std::vector<std::size_t> group, const Table1Match& match, const Scene& scene) {
   std::sort(group.begin(), group.end(), [&](std::size_t a, std::size_t b) {
     return sweep.points[a].R_over_dl < sweep.points[b].R_over_dl;
   });
@@ -269,6 +310,7 @@ Json waste_of_group(const SweepRows& sweep, const std::vector<PointSummary>& s,
     out["note"] = "no Table I match: " + match.failure;
     return out;
   }
+  if (Json used = faces_used(scene, *match.R_over_dl); !used.is_null()) out["faces_used"] = used;
   // The first swept R/dl at or beyond the match reaches it; every finer one is wasted.
   const auto reach = std::find_if(group.begin(), group.end(), [&](std::size_t p) {
     return sweep.points[p].R_over_dl >= *match.R_over_dl;
@@ -283,39 +325,82 @@ Json waste_of_group(const SweepRows& sweep, const std::vector<PointSummary>& s,
   for (auto it = reach + 1; it != group.end(); ++it) {
     const std::size_t p = *it;
     const double extra = s[p].seconds - s[base].seconds;
+    // Timer noise can make a finer point measure faster: a difference the timings cannot
+    // resolve is reported as such, never as a negative cost.
+    const bool resolved =
+        std::isfinite(extra) && extra > kTimingResolution * std::max(s[p].seconds, s[base].seconds);
     out["wasted"].push_back({{"index", sweep.points[p].index},
                              {"R_over_dl", sweep.points[p].R_over_dl},
-                             {"extra_seconds", extra},
+                             {"extra_seconds", resolved ? Json(extra) : Json(nullptr)},
+                             {"below_resolution", std::isfinite(extra) && !resolved},
                              {"extra_interactions", s[p].interactions - s[base].interactions},
                              {"wall", s[p].wall}});
-    if (std::isfinite(extra)) wasted += extra;
+    if (resolved) wasted += extra;
   }
   out["wasted_seconds"] = wasted;
   return out;
 }
 
 Json matches_section(const SweepRows& sweep, const std::vector<PointSummary>& s,
-                     const std::vector<Table1Match>& matches) {
+                     const std::vector<Table1Match>& matches, const Scene& base) {
   std::map<double, const Table1Match*> by_rdx;
   for (const Table1Match& m : matches) by_rdx[m.R_over_dx] = &m;
   Json out = Json::array();
   for (const auto& [key, group] : groups_by_R_over_dl(sweep)) {
     out.push_back(
-        waste_of_group(sweep, s, group, *by_rdx.at(sweep.points[group.front()].R_over_dx)));
+        waste_of_group(sweep, s, group, *by_rdx.at(sweep.points[group.front()].R_over_dx), base));
   }
   return out;
 }
 
-Json table1_section(const Scene& base) {
+/// Whether the base scene is the paper's: its planar wall, kernel, field and lattice, whatever
+/// the discretization, probes and disorder. Only there do the paper's Table I values apply.
+bool is_paper_scene(const Scene& base) {
+  auto essentials = [](const Scene& scene) {
+    Json j = io::scene_to_json(scene);
+    j["particles"].erase("R_over_dx");
+    j["particles"].erase("disorder");
+    j["faces"].erase("R_over_dl");
+    j.erase("probes");
+    j.erase("outputs");
+    return j;
+  };
+  return essentials(base) == essentials(Scene{});
+}
+
+/// A polygon wall tiles each segment of length L with ceil(L / dl) equal faces: the faces used
+/// at a nominal R/dl, per segment (rays, unbounded, take dl itself).
+Json faces_used(const Scene& base, double R_over_dl) {
+  const auto* polygon = std::get_if<PolygonSpec>(&base.wall);
+  if (polygon == nullptr) return nullptr;
+  Json per_segment = Json::array();
+  const std::size_t n = polygon->vertices.size();
+  const std::size_t segments = polygon->closed ? n : n - 1;
+  for (std::size_t i = 0; i < segments; ++i) {
+    const Vec2 a = polygon->vertices[i], b = polygon->vertices[(i + 1) % n];
+    const double length_over_R = (b - a).norm() / base.kernel.R;
+    const double faces = std::max(1.0, std::ceil(length_over_R * R_over_dl - 1e-9));
+    per_segment.push_back({{"segment", i},
+                           {"length_over_R", length_over_R},
+                           {"faces", faces},
+                           {"R_over_dl_used", faces / length_over_R}});
+  }
+  return per_segment;
+}
+
+Json table1_section(const Scene& base, bool paper_scene) {
   Json rows = Json::array();
   for (const PaperTable1Entry& paper : paper_table1()) {
     Json row = {{"R_over_dx", paper.R_over_dx},
-                {"paper_R_over_dl", paper.R_over_dl},
-                {"paper_dl_over_dx", paper.dl_over_dx}};
+                {"paper_R_over_dl", paper_scene ? Json(paper.R_over_dl) : Json(nullptr)},
+                {"paper_dl_over_dx", paper_scene ? Json(paper.dl_over_dx) : Json(nullptr)}};
     try {
       const Table1Row ours = solve_table1(base, {paper.R_over_dx}).front();
       row["R_over_dl"] = ours.R_over_dl;
       row["dl_over_dx"] = ours.dl_over_dx;
+      // On a polygon the faces used change only in steps: the solver lands on a step, and
+      // what it found is the faces of that step.
+      if (Json used = faces_used(base, ours.R_over_dl); !used.is_null()) row["faces_used"] = used;
     } catch (const std::exception& e) {
       row["R_over_dl"] = nullptr;
       row["dl_over_dx"] = nullptr;
@@ -411,7 +496,7 @@ Json fig2_section(const SweepRows& sweep, const std::vector<PointSummary>& s,
 }
 
 Json fig4_section(const SweepRows& sweep, const std::vector<PointSummary>& s,
-                  const std::vector<Table1Match>& matches) {
+                  const std::vector<Table1Match>& matches, bool paper_scene) {
   const std::vector<double> rdx = distinct_sorted(column(sweep.points, &Point::R_over_dx));
   const std::vector<double> rdl = distinct_sorted(column(sweep.points, &Point::R_over_dl));
   // z[j][i]: R/dl index j (rows, y), R/dx index i (columns, x); the first point of a cell.
@@ -436,7 +521,8 @@ Json fig4_section(const SweepRows& sweep, const std::vector<PointSummary>& s,
           {"R_over_dl", rdl},
           {"log10_abs_E_discr", z},
           {"table1_curve", {{"R_over_dx", curve_x}, {"R_over_dl", curve_y}}},
-          {"paper_table1", {{"R_over_dx", paper_x}, {"R_over_dl", paper_y}}}};
+          {"paper_table1",
+           paper_scene ? Json{{"R_over_dx", paper_x}, {"R_over_dl", paper_y}} : Json(nullptr)}};
 }
 
 Json point_table(const SweepRows& sweep, const std::vector<PointSummary>& s) {
@@ -471,12 +557,31 @@ Json method_section() {
        "costly and more accurate"}};
 }
 
-Json measures_section(const std::vector<PointSummary>& s) {
+Json measures_section(const std::vector<PointSummary>& s, const std::string& probe_name) {
   Json out = Json::array();
   for (const Measure& m : kMeasures) {
-    if (any_known(s, m.member)) out.push_back({{"key", m.key}, {"label", m.label}});
+    if (any_known(s, m.member))
+      out.push_back({{"key", m.key}, {"label", measure_label(m, probe_name)}});
   }
   return out;
+}
+
+/// The probe at d/R = 0, named as it is: on the paper's plane it is on the wall; elsewhere it
+/// is the probe at that position (a corner, a point of a polygon's wall).
+Json wall_probe(const SweepRows& sweep, const Scene& base) {
+  for (const Row& r : sweep.rows) {
+    if (std::abs(r.d_over_R) > kWallTolerance) continue;
+    const bool plane = std::holds_alternative<PlaneWall>(base.wall);
+    char name[160];
+    if (plane) {
+      std::snprintf(name, sizeof name, "at the wall (d/R = 0)");
+    } else {
+      std::snprintf(name, sizeof name, "at the probe (%.4g, %.4g), d/R = 0", r.position_x,
+                    r.position_y);
+    }
+    return {{"name", name}, {"position", {r.position_x, r.position_y}}};
+  }
+  return {{"name", "at d/R = 0 (no such probe in the sweep)"}, {"position", nullptr}};
 }
 
 }  // namespace
@@ -487,10 +592,18 @@ Json build_report(const SweepRows& sweep, const ReportOptions& options) {
   }
   // 1. Per point: cost and errors.
   const std::vector<PointSummary> s = summarize(sweep);
-  const Scene base = base_scene(sweep);
+  Scene base = base_scene(sweep);
+  const Json probe = wall_probe(sweep, base);
+  const std::string probe_name = probe["name"];
+  // Off the plane, Table I is solved at the probe the wall measures read.
+  if (!std::holds_alternative<PlaneWall>(base.wall) && probe["position"].is_array()) {
+    base.probes = PointProbes{
+        {Vec3(probe["position"][0].get<double>(), probe["position"][1].get<double>(), 0.0)}};
+  }
   // 2. Table I matches for every R/dx of the sweep, on the base scene.
   const std::vector<Table1Match> matches =
       table1_matches(base, distinct_sorted(column(sweep.points, &Point::R_over_dx)));
+  const bool paper_scene = is_paper_scene(base);
   // 3. Everything else reads the summaries.
   Json report = {
       {"report_version", kReportVersion},
@@ -502,16 +615,19 @@ Json build_report(const SweepRows& sweep, const ReportOptions& options) {
       {"base_scene", io::scene_to_json(base)},
       {"base_scene_known", sweep.base_scene_known},
       {"method", method_section()},
-      {"measures", measures_section(s)},
+      {"paper_scene", paper_scene},
+      {"wall_probe", probe},
+      {"measures", measures_section(s, probe_name)},
       {"cost_model", cost_model_section(sweep)},
       {"pareto", pareto_section(s)},
-      {"cheapest", options.target ? cheapest_section(sweep, s, *options.target) : Json(nullptr)},
-      {"table1_matches", matches_section(sweep, s, matches)},
-      {"table1", table1_section(base)},
+      {"cheapest",
+       options.target ? cheapest_section(sweep, s, *options.target, probe_name) : Json(nullptr)},
+      {"table1_matches", matches_section(sweep, s, matches, base)},
+      {"table1", table1_section(base, paper_scene)},
       {"point_table", point_table(sweep, s)}};
   report["figures"] = {{"fig2", fig2_section(sweep, s, options)},
                        {"fig3", fig3_section(sweep, s, options)},
-                       {"fig4", fig4_section(sweep, s, matches)}};
+                       {"fig4", fig4_section(sweep, s, matches, paper_scene)}};
   return report;
 }
 

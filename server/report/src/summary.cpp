@@ -3,6 +3,9 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "report/report.hpp"
 
@@ -68,17 +71,30 @@ std::string matches_lines(const Json& matches) {
       text += "; " + g.value("note", std::string()) + "\n";
       continue;
     }
-    text += format("; reached at R/dl %.4g; %zu finer R/dl wasted, %.3g us extra in all\n",
+    std::size_t unresolved = 0;
+    for (const Json& w : g["wasted"]) unresolved += w.value("below_resolution", false) ? 1 : 0;
+    text += format("; reached at R/dl %.4g; %zu finer R/dl wasted, %.3g us extra in all",
                    number(g["at_match"], "R_over_dl"), g["wasted"].size(),
                    1e6 * number(g, "wasted_seconds"));
+    text += unresolved > 0 ? format(" (%zu below the timing resolution)\n", unresolved) : "\n";
   }
   return text;
 }
 
 std::string cheapest_lines(const Json& cheapest) {
   if (cheapest.is_null()) return "";
-  std::string text = format("cheapest point for target %.3g:\n", number(cheapest, "target"));
+  const std::string answer = cheapest["measure"];
+  std::string text = format(
+      "cheapest point for target %.3g, by %s (%s); the other measures "
+      "for comparison:\n",
+      number(cheapest, "target"), answer.c_str(),
+      cheapest["measure_label"].get<std::string>().c_str());
+  // The answer's measure first.
+  std::vector<std::pair<std::string, Json>> entries;
   for (const auto& [measure, entry] : cheapest["by_measure"].items()) {
+    entries.emplace(measure == answer ? entries.begin() : entries.end(), measure, entry);
+  }
+  for (const auto& [measure, entry] : entries) {
     if (!entry["met"].get<bool>()) {
       text += "  " + measure + ": " + entry["message"].get<std::string>() + "\n";
       continue;
@@ -104,7 +120,7 @@ std::string report_summary(const Json& report) {
                             static_cast<long long>(number(report["points"], "total")),
                             static_cast<long long>(number(report, "rows")));
   text += cost_lines(report["cost_model"]);
-  text += "observed orders at the wall (Fig. 3):\n";
+  text += "observed orders " + report["wall_probe"]["name"].get<std::string>() + " (Fig. 3):\n";
   text += order_line(report["figures"]["fig3"]["E_dx"], "E_dx", "R/dx");
   text += order_line(report["figures"]["fig3"]["E_dl"], "E_dl", "R/dl");
   text += matches_lines(report["table1_matches"]);

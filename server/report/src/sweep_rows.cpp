@@ -35,6 +35,8 @@ double first_known(std::initializer_list<double> candidates) {
 const std::vector<RowColumn>& row_columns() {
   static const std::vector<RowColumn> columns = {
       {"d_over_R", &Row::d_over_R},
+      {"position_x", &Row::position_x},
+      {"position_y", &Row::position_y},
       {"fluid_exact", &Row::fluid_exact},
       {"fluid_discrete", &Row::fluid_discrete},
       {"boundary_exact", &Row::boundary_exact},

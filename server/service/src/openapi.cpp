@@ -284,11 +284,11 @@ constexpr const char* kOpenApi = R"json({
           "next_cursor": {"$ref": "#/components/schemas/Cursor"}
         }
       },
-      "Measure": {"type": "string", "enum": ["wall", "max_probe", "disorder_rms"]},
+      "Measure": {"type": "string", "enum": ["bound", "wall", "max_probe", "disorder_rms"]},
       "PointRefFields": {
         "description": "A point of the report: where it is, its discretization, its cost and its errors (SweepRef closes the set).",
         "type": "object",
-        "required": ["position", "index", "parameters", "R_over_dx", "R_over_dl", "seconds", "interactions", "wall", "max_probe", "disorder_rms"],
+        "required": ["position", "index", "parameters", "R_over_dx", "R_over_dl", "seconds", "interactions", "wall", "max_probe", "bound", "disorder_rms"],
         "properties": {
           "position": {"type": "integer", "minimum": 0, "description": "Position into point_table."},
           "index": {"type": "integer", "minimum": 0, "description": "The sweep's point index."},
@@ -299,6 +299,7 @@ constexpr const char* kOpenApi = R"json({
           "interactions": {"$ref": "#/components/schemas/NumberOrNull"},
           "wall": {"$ref": "#/components/schemas/NumberOrNull"},
           "max_probe": {"$ref": "#/components/schemas/NumberOrNull"},
+          "bound": {"$ref": "#/components/schemas/NumberOrNull"},
           "disorder_rms": {"$ref": "#/components/schemas/NumberOrNull"}
         }
       },
@@ -356,10 +357,12 @@ constexpr const char* kOpenApi = R"json({
         }
       },
       "Cheapest": {
-        "description": "The cheapest point meeting the target error, per measure and cost.",
-        "type": "object", "additionalProperties": false, "required": ["target", "by_measure"],
+        "description": "The cheapest point meeting the target error, per measure and cost; `measure` is the one that answers (bound, unless the results lack E_dx or E_dl).",
+        "type": "object", "additionalProperties": false, "required": ["target", "measure", "measure_label", "by_measure"],
         "properties": {
           "target": {"type": "number", "exclusiveMinimum": 0},
+          "measure": {"$ref": "#/components/schemas/Measure"},
+          "measure_label": {"type": "string"},
           "by_measure": {
             "type": "object", "propertyNames": {"$ref": "#/components/schemas/Measure"},
             "additionalProperties": {
@@ -387,11 +390,12 @@ constexpr const char* kOpenApi = R"json({
           "at_match": {"$ref": "#/components/schemas/PointRefOrNull"},
           "wasted": {"type": "array", "items": {
             "type": "object", "additionalProperties": false,
-            "required": ["index", "R_over_dl", "extra_seconds", "extra_interactions", "wall"],
+            "required": ["index", "R_over_dl", "extra_seconds", "below_resolution", "extra_interactions", "wall"],
             "properties": {
               "index": {"type": "integer", "minimum": 0},
               "R_over_dl": {"$ref": "#/components/schemas/NumberOrNull"},
-              "extra_seconds": {"$ref": "#/components/schemas/NumberOrNull"},
+              "extra_seconds": {"$ref": "#/components/schemas/NumberOrNull", "description": "null when the difference is below the timing resolution (or a time is missing)."},
+              "below_resolution": {"type": "boolean", "description": "The two times differ by less than the timings resolve (5 % of the larger)."},
               "extra_interactions": {"$ref": "#/components/schemas/NumberOrNull"},
               "wall": {"$ref": "#/components/schemas/NumberOrNull"}
             }
@@ -405,10 +409,13 @@ constexpr const char* kOpenApi = R"json({
         "required": ["R_over_dx", "paper_R_over_dl", "paper_dl_over_dx", "R_over_dl", "dl_over_dx"],
         "properties": {
           "R_over_dx": {"type": "number"},
-          "paper_R_over_dl": {"type": "number"},
-          "paper_dl_over_dx": {"type": "number"},
+          "paper_R_over_dl": {"type": ["number", "null"], "description": "null when the sweep is not on the paper's scene."},
+          "paper_dl_over_dx": {"type": ["number", "null"]},
           "R_over_dl": {"$ref": "#/components/schemas/NumberOrNull"},
           "dl_over_dx": {"$ref": "#/components/schemas/NumberOrNull"},
+          "faces_used": {"description": "A polygon wall: the faces each segment is tiled with at the solved R/dl.", "type": "array", "items": {
+            "type": "object", "additionalProperties": false, "required": ["segment", "length_over_R", "faces", "R_over_dl_used"],
+            "properties": {"segment": {"type": "integer", "minimum": 0}, "length_over_R": {"type": "number"}, "faces": {"type": "number", "minimum": 1}, "R_over_dl_used": {"type": "number"}}}},
           "failure": {"type": "string"}
         }
       },
@@ -427,6 +434,7 @@ constexpr const char* kOpenApi = R"json({
           "interactions": {"$ref": "#/components/schemas/NumberOrNullArray"},
           "wall": {"$ref": "#/components/schemas/NumberOrNullArray"},
           "max_probe": {"$ref": "#/components/schemas/NumberOrNullArray"},
+          "bound": {"$ref": "#/components/schemas/NumberOrNullArray"},
           "disorder_rms": {"$ref": "#/components/schemas/NumberOrNullArray"}
         }
       },
@@ -501,13 +509,13 @@ constexpr const char* kOpenApi = R"json({
           "R_over_dl": {"type": "array", "items": {"type": "number"}},
           "log10_abs_E_discr": {"description": "Rows by R/dl, columns by R/dx.", "type": "array", "items": {"$ref": "#/components/schemas/NumberOrNullArray"}},
           "table1_curve": {"$ref": "#/components/schemas/Curve"},
-          "paper_table1": {"$ref": "#/components/schemas/Curve"}
+          "paper_table1": {"anyOf": [{"$ref": "#/components/schemas/Curve"}, {"type": "null"}], "description": "The paper's Table I; null when the sweep is not on the paper's scene."}
         }
       },
       "Report": {
         "description": "What each discretization of the sweep costs, and the data of the paper's figures, from the done points so far (README, \"The report\").",
         "type": "object", "additionalProperties": false,
-        "required": ["report_version", "source", "engine_version", "axis_keys", "points", "rows", "base_scene", "base_scene_known", "method", "measures", "cost_model", "pareto", "cheapest", "table1_matches", "table1", "point_table", "figures"],
+        "required": ["report_version", "source", "engine_version", "axis_keys", "points", "rows", "base_scene", "base_scene_known", "paper_scene", "wall_probe", "method", "measures", "cost_model", "pareto", "cheapest", "table1_matches", "table1", "point_table", "figures"],
         "properties": {
           "report_version": {"const": 1},
           "source": {"type": "string"},
@@ -520,6 +528,12 @@ constexpr const char* kOpenApi = R"json({
           "rows": {"type": "integer", "minimum": 0},
           "base_scene": {"$ref": "#/components/schemas/CanonicalScene"},
           "base_scene_known": {"type": "boolean"},
+          "paper_scene": {"type": "boolean", "description": "The base scene is the paper's (planar wall, kernel, field, lattice): only then are the paper's Table I values given."},
+          "wall_probe": {
+            "description": "The probe at d/R = 0 that the wall measures, Fig. 3 and Fig. 4 read, named as it is.",
+            "type": "object", "additionalProperties": false, "required": ["name", "position"],
+            "properties": {"name": {"type": "string"}, "position": {"anyOf": [{"type": "array", "items": {"$ref": "#/components/schemas/NumberOrNull"}, "minItems": 2, "maxItems": 2}, {"type": "null"}]}}
+          },
           "method": {
             "type": "object", "additionalProperties": false, "required": ["timing", "seconds", "interactions", "pareto"],
             "properties": {"timing": {"type": "string"}, "seconds": {"type": "string"}, "interactions": {"type": "string"}, "pareto": {"type": "string"}}

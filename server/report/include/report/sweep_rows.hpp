@@ -22,6 +22,7 @@ inline constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 struct Row {
   std::size_t point = 0;  ///< position in SweepRows::points
   double d_over_R = kMissing;
+  double position_x = kMissing, position_y = kMissing;
   double fluid_exact = kMissing, fluid_discrete = kMissing;
   double boundary_exact = kMissing, boundary_discrete = kMissing;
   double E_dx = kMissing, E_dl = kMissing;
