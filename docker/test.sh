@@ -64,6 +64,7 @@ cleanup() {
   exit "$status"
 }
 trap cleanup EXIT
+trap 'exit 130' INT TERM # so that the EXIT trap runs when interrupted too
 
 # --- the base images, by debootstrap (no registry is needed) ------------------------------------
 # The first URI whose suites include $1, from the one-line and deb822 apt sources.
@@ -137,6 +138,12 @@ unset SPHBIM_TOKEN
 say "compose up on port $port"
 compose up -d
 wait_healthy
+
+# The page and the Plotly.js that npm ci fetched in the build stage.
+curl -sf "$base/" | grep -q '<script src="/web/plotly.min.js">' || fail "GET / is not the page"
+plotly_bytes="$(curl -sf "$base/web/plotly.min.js" | wc -c)"
+((plotly_bytes > 1000000)) || fail "GET /web/plotly.min.js: $plotly_bytes bytes"
+echo "GET /healthz 200; the page and Plotly.js ($plotly_bytes bytes) served"
 
 say "a sweep: 2 resolutions x 2 probes (plane wall)"
 spec='{"base": {"probes": {"d_over_R": [0, 0.5]}},
