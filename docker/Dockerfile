@@ -12,7 +12,7 @@ RUN apt-get update \
       libeigen3-dev nlohmann-json3-dev libcli11-dev \
       libcpp-httplib-dev libsqlite3-dev libssl-dev \
       nodejs npm \
- && rm -rf /var/lib/apt/lists/*
+ && apt-get clean && rm -rf /var/lib/apt/lists/*
 # Extra CA certificates for npm's HTTPS, for networks whose proxy re-signs TLS traffic.
 # docker/ca-certificates/ is in the repository but holds nothing else (git ignores its
 # contents), so elsewhere this adds nothing; put PEM files named *.crt there to trust them
@@ -47,7 +47,7 @@ LABEL org.sphbim.stage=build
 FROM debian:12-slim
 RUN apt-get update \
  && apt-get install -y --no-install-recommends libcpp-httplib0.11 libsqlite3-0 libssl3 \
- && rm -rf /var/lib/apt/lists/* \
+ && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /data --shell /usr/sbin/nologin sphbim \
  && mkdir -p /data && chown sphbim:sphbim /data
 COPY --from=build /build/server/service/sphbim-server /build/server/cli/sphbim /usr/local/bin/

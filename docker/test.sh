@@ -58,6 +58,7 @@ cleanup() {
     xargs -r podman volume rm -f >/dev/null
   podman network ls -q --filter "label=io.podman.compose.project=$project" |
     xargs -r podman network rm -f >/dev/null
+  podman rm -f "$project-slim" >/dev/null 2>&1
   for cert in "${copied_certs[@]}"; do rm -f "$here/docker/ca-certificates/$cert"; done
   rm -rf "$work"
   ((status == 0)) || echo "docker/test.sh: failed (status $status) after $((SECONDS - started)) s" >&2
@@ -83,12 +84,12 @@ apt_uri() {
       /^Suites:/ { for (j = 2; j <= NF; j++) if ($j == suite && uri != "") { print uri; exit } }
       /^[[:space:]]*$/ { uri = "" }' "${files[@]}"
 }
-if ! podman image exists localhost/debian:12 || ! podman image exists localhost/debian:12-slim; then
+if ! podman image exists localhost/debian:12; then
   mirror="${SPHBIM_DEBIAN_MIRROR:-$(apt_uri bookworm)}"
   mirror="${mirror:-http://deb.debian.org/debian}"
   security="$(apt_uri bookworm-security)"
   security="${security:-http://deb.debian.org/debian-security}"
-  say "debootstrap bookworm from $mirror"
+  say "debian:12: debootstrap bookworm from $mirror"
   rootfs="$work/rootfs"
   debootstrap --variant=minbase bookworm "$rootfs" "$mirror" >"$work/debootstrap.log" 2>&1 ||
     {
@@ -101,10 +102,28 @@ deb $mirror bookworm-updates main
 deb $security bookworm-security main
 EOF
   chroot "$rootfs" apt-get clean
-  rm -rf "$rootfs"/var/lib/apt/lists/* "$rootfs"/var/cache/apt/*.bin
+  rm -rf "${rootfs:?}"/var/lib/apt/lists/* "${rootfs:?}"/var/cache/apt/*.bin
   tar -C "$rootfs" -c . | podman import --change 'CMD ["/bin/bash"]' - localhost/debian:12 >/dev/null
-  podman tag localhost/debian:12 localhost/debian:12-slim
-  rm -rf "$rootfs"
+  rm -rf "${rootfs:?}"
+fi
+if ! podman image exists localhost/debian:12-slim; then
+  # As Debian's own slim images: no documentation (but the copyrights), manual pages or
+  # translations, now or in the packages installed later.
+  say "debian:12-slim: debian:12 without documentation, manual pages and translations"
+  slim="$work/slim"
+  mkdir "$slim"
+  podman create --name "$project-slim" localhost/debian:12 /bin/true >/dev/null
+  podman export "$project-slim" | tar -C "$slim" -x
+  podman rm "$project-slim" >/dev/null
+  find "${slim:?}/usr/share/doc" -mindepth 1 ! -type d ! -name copyright -delete
+  find "${slim:?}/usr/share/doc" -mindepth 1 -type d -empty -delete
+  rm -rf "${slim:?}"/usr/share/{man,info,locale,groff,lintian}/*
+  printf 'path-exclude /usr/share/%s/*\n' doc man info locale groff lintian \
+    >"$slim/etc/dpkg/dpkg.cfg.d/slim"
+  echo 'path-include /usr/share/doc/*/copyright' >>"$slim/etc/dpkg/dpkg.cfg.d/slim"
+  tar -C "$slim" -c . | podman import --change 'CMD ["/bin/bash"]' - localhost/debian:12-slim \
+    >/dev/null
+  rm -rf "${slim:?}"
 fi
 
 # --- the image, from the real Dockerfile ----------------------------------------------------
