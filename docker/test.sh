@@ -144,8 +144,7 @@ podman images -q --filter dangling=true --filter label=org.sphbim.stage=build | 
 # --- up, a sweep, a restart ---------------------------------------------------------------
 base="http://127.0.0.1:$port"
 wait_healthy() {
-  local i
-  for i in $(seq 1 100); do
+  for _ in $(seq 1 100); do
     [[ $(curl -s -o /dev/null -w '%{http_code}' "$base/healthz") == 200 ]] && return 0
     sleep 0.2
   done
@@ -176,10 +175,10 @@ location="$(tr -d '\r' <"$headers" | awk 'tolower($1) == "location:" { print $2 
 state=
 for _ in $(seq 1 150); do
   state="$(curl -sf "$base$location" | jq -r .state)"
-  [[ $state == done || $state == failed || $state == cancelled ]] && break
+  [[ $state == "done" || $state == failed || $state == cancelled ]] && break
   sleep 0.2
 done
-[[ $state == done ]] || fail "sweep $location ended $state (or not within 30 s)"
+[[ $state == "done" ]] || fail "sweep $location ended $state (or not within 30 s)"
 curl -sf "$base$location/results" >"$work/results-before.json" || fail "GET results"
 rows="$(jq '.items | length' "$work/results-before.json")"
 [[ $rows == 4 ]] || fail "expected 4 result rows (2 points x 2 probes), got $rows"
@@ -191,7 +190,7 @@ say "restart (down, up; the volume stays)"
 compose down
 compose up -d
 wait_healthy
-[[ $(curl -sf "$base$location" | jq -r .state) == done ]] || fail "sweep not done after restart"
+[[ $(curl -sf "$base$location" | jq -r .state) == "done" ]] || fail "sweep not done after restart"
 curl -sf "$base$location/results" >"$work/results-after.json" || fail "GET results after restart"
 cmp -s "$work/results-before.json" "$work/results-after.json" ||
   fail "results differ after the restart"
