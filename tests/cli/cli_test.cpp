@@ -229,6 +229,27 @@ TEST_F(Cli, EvalReadsStandardInput) {
   EXPECT_FALSE(result["probes"][0].contains("fluid"));
 }
 
+TEST_F(Cli, EvalTakesADocumentUpToTheLimitAndRefusesOneByteMore) {
+  // The input is read in chunks up to the limit (8 MiB) and one byte beyond: a scene padded to
+  // exactly the limit evaluates, from a file and from standard input; one byte more is refused.
+  constexpr std::size_t kLimit = 8u << 20;
+  const std::string scene = R"({"outputs": ["E_dl"]})";
+  const auto at_limit =
+      dir_.write("at_limit.json", scene + std::string(kLimit - scene.size(), ' '));
+  const auto beyond =
+      dir_.write("beyond.json", scene + std::string(kLimit - scene.size() + 1, ' '));
+  for (const std::string& input :
+       {"'" + at_limit.string() + "'", "- <'" + at_limit.string() + "'"}) {
+    const RunOutput run = run_sphbim(dir_, "eval " + input);
+    EXPECT_EQ(run.status, 0) << input << ": " << run.err;
+  }
+  for (const std::string& input : {"'" + beyond.string() + "'", "- <'" + beyond.string() + "'"}) {
+    const RunOutput run = run_sphbim(dir_, "eval " + input);
+    EXPECT_EQ(run.status, 2) << input << ": " << run.err;
+    EXPECT_NE(run.err.find("8388608"), std::string::npos) << run.err;
+  }
+}
+
 TEST_F(Cli, EvalAtACornerGivesPositionsVectorsAndTheDivergence) {
   // A 90-degree corner (fluid in x > 0, y > 0), probes along its bisector.
   const auto scene = dir_.write("corner.json", R"({

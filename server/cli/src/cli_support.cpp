@@ -1,5 +1,6 @@
 #include "cli/cli_support.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -18,10 +19,18 @@ int report(int status, const std::string& message) {
 }
 
 std::string read_stream(std::istream& in, std::size_t max_bytes) {
-  // One byte beyond the limit is enough for parse_json_text to refuse the document.
-  std::string text(max_bytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  // In chunks, stopping one byte beyond the limit (enough for parse_json_text to refuse the
+  // document): a buffer of the whole limit, zero-filled, cost a small scene's evaluation
+  // about 25 ms of its 50.
+  constexpr std::size_t kChunk = 64 * 1024;
+  std::string text;
+  while (text.size() <= max_bytes && in) {
+    const std::size_t at = text.size();
+    const std::size_t want = std::min(kChunk, max_bytes + 1 - at);
+    text.resize(at + want);
+    in.read(text.data() + at, static_cast<std::streamsize>(want));
+    text.resize(at + static_cast<std::size_t>(in.gcount()));
+  }
   return text;
 }
 
