@@ -26,7 +26,9 @@ std::string inline_json(const Json& j) {
   return replace_all(j.dump(), "<", "\\u003c");
 }
 
-std::string escape_html(const std::string& text) {
+}  // namespace
+
+std::string escape_markup(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
@@ -49,10 +51,9 @@ std::string escape_html(const std::string& text) {
   return out;
 }
 
-}  // namespace
-
 std::string render_static_html(const Json& report, const std::filesystem::path& web_root) {
-  const std::string title = "sphbim report: " + escape_html(report.value("source", std::string()));
+  const std::string title =
+      "sphbim report: " + escape_markup(report.value("source", std::string()));
   std::string page = "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   page += "<title>" + title + "</title>\n";
   page += "<style>\n" + read_web_file(web_root, "style.css") + "</style>\n</head>\n<body>\n";

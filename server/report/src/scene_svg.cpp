@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "report/html.hpp"
 #include "sphbim/kernel.hpp"
 
 namespace sphbim::report {
@@ -47,29 +48,6 @@ std::string number(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.4g", v == 0 ? 0.0 : v);  // no "-0"
   return text;
-}
-
-std::string escape_xml(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 /// A straight piece of the wall, origin + s tangent for s in [lo, hi] (infinite for a ray), the
@@ -132,7 +110,7 @@ class Svg {
   void circle(const Vec2& c, double r_px, const char* cls, const std::string& title = "") {
     out_ += "<circle class=\"" + std::string(cls) + "\" cx=\"" + px(view_.x(c.x())) + "\" cy=\"" +
             px(view_.y(c.y())) + "\" r=\"" + px(r_px) + "\"";
-    out_ += title.empty() ? "/>\n" : "><title>" + escape_xml(title) + "</title></circle>\n";
+    out_ += title.empty() ? "/>\n" : "><title>" + escape_markup(title) + "</title></circle>\n";
   }
   /// A path of closed polygons or open polylines in scene coordinates.
   void path(const std::vector<std::vector<Vec2>>& parts, bool closed, const char* cls) {
@@ -269,7 +247,7 @@ void draw_probes(Svg& svg, const SceneDiscretization& d) {
 
 std::string text_at(double x, double y, const std::string& text, const char* cls = nullptr) {
   return "<text x=\"" + px(x) + "\" y=\"" + px(y) + "\"" +
-         (cls ? " class=\"" + std::string(cls) + "\"" : std::string()) + ">" + escape_xml(text) +
+         (cls ? " class=\"" + std::string(cls) + "\"" : std::string()) + ">" + escape_markup(text) +
          "</text>\n";
 }
 
@@ -383,9 +361,9 @@ std::string scene_svg(const Scene& scene, const SceneDiscretization& d) {
 
 std::string scene_html(const Scene& scene, const SceneDiscretization& d, const std::string& title) {
   std::string page = "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  page += "<title>" + escape_xml(title) + "</title>\n";
+  page += "<title>" + escape_markup(title) + "</title>\n";
   page += "<style>body { font-family: sans-serif; margin: 1em 2em; color: #222; }</style>\n";
-  page += "</head>\n<body>\n<h1>" + escape_xml(title) + "</h1>\n";
+  page += "</head>\n<body>\n<h1>" + escape_markup(title) + "</h1>\n";
   page += svg_document(scene, d, false);
   page += "</body>\n</html>\n";
   return page;

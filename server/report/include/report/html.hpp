@@ -9,6 +9,9 @@
 
 namespace sphbim::report {
 
+/// `text` as the content of an HTML or XML element or a quoted attribute: & < > " escaped.
+std::string escape_markup(const std::string& text);
+
 /// The page. Reads style.css, figures.js and vendor/plotly.min.js from `web_root`.
 std::string render_static_html(const Json& report, const std::filesystem::path& web_root);
 
