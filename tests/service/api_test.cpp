@@ -229,7 +229,12 @@ TEST_F(Api, AnOverlappingSweepReusesComputedPointsUnlessForced) {
   forced["force"] = true;
   const Json recomputed = h().post("/v1/sweeps", forced, 202);
   EXPECT_EQ(recomputed.at("reused"), 0);
-  EXPECT_EQ(count(recomputed, "queued"), 9);
+  // The workers may claim the points before the 202 is written: judge the finished sweep.
+  const std::int64_t third = recomputed.at("id");
+  ASSERT_TRUE(eventually([&] { return h().terminal(third); }));
+  const Json status = h().status(third);
+  EXPECT_EQ(status.at("reused"), 0);  // every point computed again
+  EXPECT_EQ(count(status, "done"), 9);
 }
 
 TEST_F(Api, ListIsNewestFirstWithCursorAndStateFilter) {
