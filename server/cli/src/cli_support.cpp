@@ -1,5 +1,7 @@
 #include "cli/cli_support.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -7,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "sphbim/types.hpp"
 
@@ -61,6 +64,38 @@ std::string read_input(const std::string& path, const io::ParseLimits& limits) {
   std::string text = read_stream(in, limits.max_bytes);
   if (in.bad()) throw io::InputError(path, std::string("cannot read: ") + std::strerror(errno));
   return text;
+}
+
+AtomicFile::AtomicFile(std::filesystem::path target, std::string option)
+    : target_(std::move(target)),
+      temporary_(target_.string() + ".tmp." + std::to_string(::getpid())),
+      option_(std::move(option)) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(target_, ec))
+    throw io::InputError(option_, "cannot write " + target_.string() + ": is a directory");
+  out_.open(temporary_, std::ios::binary | std::ios::trunc);
+  if (!out_) {
+    throw io::InputError(option_, "cannot write " + target_.string() + ": " + std::strerror(errno));
+  }
+}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  out_.close();
+  std::error_code ignored;
+  std::filesystem::remove(temporary_, ignored);
+}
+
+void AtomicFile::close() {
+  if (!out_.is_open()) return;
+  out_.close();
+  if (!out_) throw std::runtime_error("writing " + temporary_.string() + " failed");
+}
+
+void AtomicFile::commit() {
+  close();
+  std::filesystem::rename(temporary_, target_);  // atomic on one file system
+  committed_ = true;
 }
 
 void add_limit_options(CLI::App& app, Limits& limits) {

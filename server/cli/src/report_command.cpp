@@ -5,10 +5,10 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
 #include "report/html.hpp"
 #include "report/report.hpp"
@@ -28,17 +28,6 @@ struct ReportCommandOptions {
   std::string web_root = report::default_web_root().string();
 };
 
-/// Writes beside the target and renames over it: a failure never leaves half a page.
-void write_atomically(const std::filesystem::path& target, const std::string& text) {
-  const std::filesystem::path temporary = target.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw io::InputError("--html", "cannot write " + temporary.string());
-  }
-  std::filesystem::rename(temporary, target);
-}
-
 int run_report(const ReportCommandOptions& o) {
   using Clock = std::chrono::steady_clock;
   // 1. Read the sweep (a missing sweep in a database is bad input too).
@@ -57,7 +46,9 @@ int run_report(const ReportCommandOptions& o) {
   // 3. Write what was asked.
   std::cout << (o.json ? report.dump() + "\n" : report::report_summary(report)) << std::flush;
   if (!o.html_path.empty()) {
-    write_atomically(o.html_path, report::render_static_html(report, o.web_root));
+    AtomicFile page(o.html_path, "--html");
+    page.out() << report::render_static_html(report, o.web_root);
+    page.commit();
   }
   const auto ms = [](auto a, auto b) {
     return std::chrono::duration<double, std::milli>(b - a).count();

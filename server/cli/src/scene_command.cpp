@@ -4,17 +4,12 @@
 // probes. Bad input is an InputError naming the option or key (exit status 2); the files are
 // written under a temporary name and renamed, all of them only once every one is written.
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
 
+#include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
 #include "io/scene_json.hpp"
 #include "report/scene_svg.hpp"
@@ -28,45 +23,6 @@ struct SceneOptions {
   std::string svg_path, html_path;
   std::size_t probe = 0;
   int realization = 0;
-};
-
-/// An output written beside its target, renamed over it by commit().
-class PendingFile {
- public:
-  PendingFile(std::filesystem::path target, const char* option)
-      : target_(std::move(target)), option_(option) {}
-  PendingFile(const PendingFile&) = delete;
-  PendingFile& operator=(const PendingFile&) = delete;
-  ~PendingFile() {
-    std::error_code ignored;
-    if (!temporary_.empty()) std::filesystem::remove(temporary_, ignored);
-  }
-
-  /// Writes `text` to the temporary file; InputError naming the option when it cannot.
-  void write(const std::string& text) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(target_, ec)) fail("is a directory");
-    temporary_ = target_.string() + ".tmp." + std::to_string(::getpid());
-    std::ofstream out(temporary_, std::ios::binary | std::ios::trunc);
-    if (!out) fail(std::strerror(errno));
-    out << text;
-    if (!out.flush()) fail(std::strerror(errno));
-  }
-
-  void commit() {
-    std::error_code ec;
-    std::filesystem::rename(temporary_, target_, ec);
-    if (ec) fail(ec.message());
-    temporary_.clear();
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& reason) const {
-    throw io::InputError(option_, "cannot write " + target_.string() + ": " + reason);
-  }
-
-  std::filesystem::path target_, temporary_;
-  const char* option_;
 };
 
 /// An index option: digits only, so "-1" is refused as it was written, not wrapped around.
@@ -112,14 +68,16 @@ int run_scene(const SceneOptions& o) {
                                                    : o.scene_path) +
                             ", probe " + std::to_string(o.probe);
   // 3. Every file written, then every one renamed: none is left half written.
-  std::vector<std::unique_ptr<PendingFile>> files;
+  std::vector<std::unique_ptr<AtomicFile>> files;
   if (!o.svg_path.empty()) {
-    files.push_back(std::make_unique<PendingFile>(o.svg_path, "--svg"));
-    files.back()->write(report::scene_svg(scene, d));
+    files.push_back(std::make_unique<AtomicFile>(o.svg_path, "--svg"));
+    files.back()->out() << report::scene_svg(scene, d);
+    files.back()->close();
   }
   if (!o.html_path.empty()) {
-    files.push_back(std::make_unique<PendingFile>(o.html_path, "--html"));
-    files.back()->write(report::scene_html(scene, d, title));
+    files.push_back(std::make_unique<AtomicFile>(o.html_path, "--html"));
+    files.back()->out() << report::scene_html(scene, d, title);
+    files.back()->close();
   }
   for (const auto& f : files) f->commit();
   std::cerr << "sphbim: scene: probe " << o.probe << " of " << probes << ", realization "

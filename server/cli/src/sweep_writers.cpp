@@ -1,12 +1,8 @@
 #include "cli/sweep_writers.hpp"
 
-#include <unistd.h>
-
 #include <array>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 
+#include "cli/cli_support.hpp"
 #include "io/result_table.hpp"
 #include "io/scene_json.hpp"
 #include "store/file_lock.hpp"
@@ -17,45 +13,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A file written under a temporary name beside its target and renamed over it at the end.
-class AtomicFile {
- public:
-  explicit AtomicFile(fs::path target)
-      : target_(std::move(target)), temp_(target_.string() + ".tmp." + std::to_string(::getpid())) {
-    out_.open(temp_, std::ios::binary | std::ios::trunc);
-    if (!out_) {
-      throw io::InputError("--out", "cannot write " + temp_.string() + ": " + std::strerror(errno));
-    }
-  }
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-  ~AtomicFile() {
-    if (committed_) return;
-    out_.close();
-    std::error_code ignored;
-    fs::remove(temp_, ignored);
-  }
-
-  std::ofstream& out() { return out_; }
-
-  void commit() {
-    out_.close();
-    if (!out_) throw std::runtime_error("writing " + temp_.string() + " failed");
-    fs::rename(temp_, target_);  // atomic on one file system: readers see old or new, never half
-    committed_ = true;
-  }
-
- private:
-  fs::path target_, temp_;
-  std::ofstream out_;
-  bool committed_ = false;
-};
-
 /// One row per (point, probe): the axis keys, then the sweep's io::result_columns.
 class CsvWriter final : public SweepWriter {
  public:
   CsvWriter(const fs::path& target, const SweepOutputContext& context)
-      : file_(target), shape_(io::result_shape(context.spec)) {
+      : file_(target, "--out"), shape_(io::result_shape(context.spec)) {
     for (const io::SweepAxis& axis : context.spec.axes) columns_.push_back(axis.key);
     const auto& results = io::result_columns(shape_);
     columns_.insert(columns_.end(), results.begin(), results.end());
@@ -79,7 +41,7 @@ class CsvWriter final : public SweepWriter {
 /// streamed one point per line.
 class JsonWriter final : public SweepWriter {
  public:
-  JsonWriter(const fs::path& target, const SweepOutputContext& context) : file_(target) {
+  JsonWriter(const fs::path& target, const SweepOutputContext& context) : file_(target, "--out") {
     file_.out() << "{\"engine_version\": " << io::Json(engine_version()).dump()
                 << ",\n\"spec\": " << context.spec_json.dump() << ",\n\"points\": [";
   }

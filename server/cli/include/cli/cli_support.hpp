@@ -1,8 +1,11 @@
 #pragma once
 // What every subcommand shares: exit statuses, the mapping of exceptions to them, reading the
-// input document, and the resource limits a user may raise.
+// input document, writing an output file whole or not at all, and the resource limits a user
+// may raise.
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 
@@ -35,6 +38,32 @@ int run_guarded(const CommandRun& run);
 /// The text of `path`, or of standard input for "-". A missing or unreadable file, or one
 /// above the size limit, is an InputError naming the path.
 std::string read_input(const std::string& path, const io::ParseLimits& limits = {});
+
+/// An output written under a temporary name beside its target and renamed over it by commit():
+/// readers see the old file or the new one, never half of one, and a run that fails or is
+/// refused leaves no temporary behind.
+class AtomicFile {
+ public:
+  /// Opens the temporary file. A target that is a directory or cannot be written is an
+  /// InputError naming `option` and the target.
+  AtomicFile(std::filesystem::path target, std::string option);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile();
+
+  std::ofstream& out() { return out_; }
+  /// Ends the writing; throws std::runtime_error if any of it failed. commit() calls it, and a
+  /// caller with several files calls it on each before committing any.
+  void close();
+  /// close(), then the rename.
+  void commit();
+
+ private:
+  std::filesystem::path target_, temporary_;
+  std::string option_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
 
 /// --max-particles and friends, added to a subcommand; the values land in `limits`.
 void add_limit_options(CLI::App& app, Limits& limits);
