@@ -10,7 +10,7 @@ RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       g++ cmake ninja-build pkg-config ca-certificates \
       libeigen3-dev nlohmann-json3-dev libcli11-dev \
-      libcpp-httplib-dev libsqlite3-dev libssl-dev \
+      libcpp-httplib-dev libsqlite3-dev libssl-dev libmd-dev \
       nodejs npm \
  && apt-get clean && rm -rf /var/lib/apt/lists/*
 # Extra CA certificates for npm's HTTPS, for networks whose proxy re-signs TLS traffic.
@@ -46,7 +46,7 @@ LABEL org.sphbim.stage=build
 # --- runtime stage: only the shared libraries the binaries load ---------------------------
 FROM debian:12-slim
 RUN apt-get update \
- && apt-get install -y --no-install-recommends libcpp-httplib0.11 libsqlite3-0 libssl3 \
+ && apt-get install -y --no-install-recommends libcpp-httplib0.11 libsqlite3-0 libssl3 libmd0 \
  && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /data --shell /usr/sbin/nologin sphbim \
  && mkdir -p /data && chown sphbim:sphbim /data

@@ -1,6 +1,6 @@
 # sphbim::io — the JSON edge shared by the command line and the HTTP service: scene and sweep
 # codecs, result tables. Depends on the engine only. Includes read "io/scene_json.hpp".
-find_package(OpenSSL REQUIRED)  # SHA-256 of the point hash
+pkg_check_modules(LIBMD REQUIRED IMPORTED_TARGET libmd)  # SHA-256 of the point hash
 
 add_library(sphbim_io
   src/json_input.cpp
@@ -12,4 +12,4 @@ add_library(sphbim::io ALIAS sphbim_io)
 target_include_directories(sphbim_io PUBLIC include)
 target_link_libraries(sphbim_io
   PUBLIC sphbim::engine nlohmann_json::nlohmann_json
-  PRIVATE OpenSSL::Crypto sphbim::warnings)
+  PRIVATE PkgConfig::LIBMD sphbim::warnings)

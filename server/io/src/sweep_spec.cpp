@@ -1,9 +1,13 @@
 #include "io/sweep_spec.hpp"
 
-#include <openssl/evp.h>
+// libmd's SHA-256: a small library whose loading costs a process nothing measurable, where
+// libcrypto's relocations took several milliseconds of every `sphbim eval`.
+#include <sha2.h>
+#include <sys/types.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "io/json_read.hpp"
@@ -336,11 +340,12 @@ std::string point_hash_of_text(std::string_view canonical_scene) {
   std::string text;
   text.reserve(canonical_scene.size() + 32);
   text.append(canonical_scene).append(engine_version());
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  if (EVP_Digest(text.data(), text.size(), digest, &length, EVP_sha256(), nullptr) != 1) {
-    throw std::runtime_error("SHA-256 failed");
-  }
+  std::uint8_t digest[SHA256_DIGEST_LENGTH];
+  SHA2_CTX context;
+  SHA256Init(&context);
+  SHA256Update(&context, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
+  SHA256Final(digest, &context);
+  constexpr unsigned int length = SHA256_DIGEST_LENGTH;
   static constexpr char hex[] = "0123456789abcdef";
   std::string out;
   out.reserve(2 * length);
