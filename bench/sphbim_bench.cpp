@@ -223,16 +223,40 @@ Outcome bench_plane3d(int reps) {
   return o;
 }
 
+/// The disordered sum's cost per interaction against the ordered one's, measured in this run.
+Outcome bench_disorder_cost(int reps) {
+  sphbim::bench::DisorderCost r;
+  Outcome o{"disorder_cost",
+            median_seconds(reps, [&] { r = sphbim::bench::run_disorder_cost(); }),
+            {},
+            true,
+            "",
+            {}};
+  const Scalar ratio = r.disordered_seconds / r.ordered_seconds;
+  o.ours = {{"disordered_seconds_per_interaction", r.disordered_seconds},
+            {"ordered_seconds_per_interaction", r.ordered_seconds},
+            {"ratio", ratio}};
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "per interaction: disordered %.2f ns (R/dx 75, sigma 0.02 R, 200 realizations), "
+                "ordered %.3f ns (R/dx 2048), ratio %.1fx",
+                1e9 * r.disordered_seconds, 1e9 * r.ordered_seconds, ratio);
+  o.agreement = text;
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"sphbim-bench: the NumPy reference's workloads, side by side with it"};
-  std::vector<std::string> workloads{"map", "disorder", "highres", "plane3d", "corner"};
+  std::vector<std::string> workloads{"map",     "disorder", "highres",
+                                     "plane3d", "corner",   "disorder_cost"};
   int repetitions = 5;
   std::string reference = SPHBIM_NUMPY_REFERENCE, python;
   bool no_reference = false, json = false, require_reference = false;
-  app.add_option("--workload", workloads, "map, disorder, highres, plane3d, corner (default: all)")
-      ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d", "corner"}));
+  app.add_option("--workload", workloads,
+                 "map, disorder, highres, plane3d, corner, disorder_cost (default: all)")
+      ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d", "corner", "disorder_cost"}));
   app.add_option("--repetitions", repetitions, "runs of each workload; the median is reported")
       ->check(CLI::Range(1, 1000));
   app.add_option("--reference", reference, "path of numpy_reference.py");
@@ -257,8 +281,11 @@ int main(int argc, char** argv) {
   Json report = Json::array();
   bool all_agree = true, all_fast = true;
   for (const auto& w : workloads) {
-    if (w == "plane3d" || w == "corner") {  // no NumPy counterpart: our time alone, said so
-      const Outcome o = w == "plane3d" ? bench_plane3d(repetitions) : bench_corner(repetitions);
+    if (w == "plane3d" || w == "corner" || w == "disorder_cost") {
+      // No NumPy counterpart: our time alone, said so.
+      const Outcome o = w == "plane3d"  ? bench_plane3d(repetitions)
+                        : w == "corner" ? bench_corner(repetitions)
+                                        : bench_disorder_cost(repetitions);
       all_agree = all_agree && o.agree;
       report.push_back({{"workload", o.workload},
                         {"sphbim_seconds", o.ours_seconds},

@@ -1,5 +1,6 @@
 #include "workloads.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sphbim/evaluator.hpp"
@@ -80,6 +81,39 @@ std::vector<DisorderRow> run_disorder() {
     }
   }
   return rows;
+}
+
+namespace {
+
+/// The best of 5 of sum(fluid_seconds) / sum(particles x realizations) over the probes: each
+/// evaluation a fresh one (evaluate reuses nothing), so every sum is computed and timed.
+Scalar seconds_per_interaction(const Scene& scene) {
+  Scalar best = 0;
+  for (int run = 0; run < 5; ++run) {
+    Scalar seconds = 0, interactions = 0;
+    for (const ProbeResult& p : evaluate(scene).probes) {
+      seconds += p.cost.fluid_seconds;
+      interactions += static_cast<Scalar>(p.cost.particles) * p.cost.realizations;
+    }
+    const Scalar v = seconds / interactions;
+    best = run == 0 ? v : std::min(best, v);
+  }
+  return best;
+}
+
+}  // namespace
+
+DisorderCost run_disorder_cost() {
+  Scene scene;
+  scene.outputs = OutputSet{false, true, false, false, false};
+  scene.probes = NormalProbes{{0.0, 0.5}};
+  Scene disordered = scene;
+  disordered.particles.R_over_dx = 75;
+  disordered.particles.disorder.sigma = 0.02;
+  disordered.particles.disorder.realizations = 200;
+  disordered.particles.disorder.seed = 1;
+  scene.particles.R_over_dx = 2048;
+  return {seconds_per_interaction(disordered), seconds_per_interaction(scene)};
 }
 
 std::vector<HighresProbe> run_highres() {

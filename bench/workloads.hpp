@@ -51,4 +51,13 @@ struct Plane3dResult {
 };
 Plane3dResult run_plane3d();
 
+/// disorder_cost: the cost of one interaction (fluid_seconds over particles x realizations,
+/// summed over the probes d/R = 0 and 0.5; the best of 5 evaluations) of the disordered sum at
+/// R/dx = 75, sigma = 0.02 R, 200 realizations (the draw included), and of the ordered sum at
+/// R/dx = 2048. No NumPy counterpart.
+struct DisorderCost {
+  Scalar disordered_seconds = 0, ordered_seconds = 0;  ///< per interaction
+};
+DisorderCost run_disorder_cost();
+
 }  // namespace sphbim::bench

@@ -68,6 +68,10 @@ target_compile_options(sphbim_engine PRIVATE -fno-math-errno -fopenmp-simd)
 if(SPHBIM_NATIVE)
   target_compile_options(sphbim_engine PRIVATE -march=native)
 endif()
+# The disorder draw is the same bits in a SIMD lane and in a scalar register only if no a * b + c
+# is fused on one path and not the other: GCC contracts to FMA under -march=native even with
+# -std=c++20 (numerics/disorder.hpp).
+set_source_files_properties(src/numerics/disorder.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # --- install: the library, include/sphbim/ whole, and the package sphbim ---------------------
 # A consumer: find_package(sphbim REQUIRED), target_link_libraries(app PRIVATE sphbim::engine),

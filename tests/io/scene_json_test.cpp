@@ -717,7 +717,7 @@ TEST(ResultJson, OnlyTheRequestedOutputsAppear) {
 // The result of a plane scene, byte for byte: every key of a probe in its fixed order, the
 // position and, for a gradient, the vectors included.
 constexpr const char* kPlaneResultText =
-    R"({"engine_version":"0.2.0","probes":[{"boundary":{"discrete":null,"exact":null,)"
+    R"({"engine_version":"0.3.0","probes":[{"boundary":{"discrete":null,"exact":null,)"
     R"("exact_error_estimate":null},"cost":{"boundary_reused":false,"boundary_seconds":0.0,)"
     R"("faces":0,"fluid_reused":false,"fluid_seconds":0.0,"particles":0,"realizations":1,)"
     R"("runs":0},)"
@@ -739,7 +739,7 @@ TEST(ResultJson, PlaneScenesKeepTheirProbeText) {
   p.E_dx = p.E_dl = p.E_discr = p.E_smooth = ErrorValue{};
   Json j = result_to_json(Scene{}, {{p}});
   j.erase("scene");
-  j["engine_version"] = "0.2.0";  // the version whose format the text is
+  j["engine_version"] = "0.3.0";  // the version whose format the text is
   EXPECT_EQ(j.dump(), kPlaneResultText);
 }
 

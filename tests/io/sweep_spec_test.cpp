@@ -278,8 +278,8 @@ TEST(PointHash, IsStableAndHex) {
 
 TEST(PointHash, IsTheSha256OfTheCanonicalTextAndTheEngineVersion) {
   // A stored result is reused only by the engine version that computed it: the hash of the
-  // default scene, whose canonical text scene_json_test.cpp pins, under engine version 0.2.0.
-  ASSERT_STREQ(engine_version(), "0.2.0");
+  // default scene, whose canonical text scene_json_test.cpp pins, under engine version 0.3.0.
+  ASSERT_STREQ(engine_version(), "0.3.0");
   EXPECT_EQ(point_hash(Scene{}),
             "aeaae42bb955dc156fd36a39b9428eae973d54c2669755e3366d5bca5c8b563f");
   EXPECT_EQ(point_hash_of_text(scene_to_json(Scene{}).dump()), point_hash(Scene{}));

@@ -6,8 +6,19 @@
 // for every wall: y, then (3D) z, then x; a particle outside the fluid redraws its x component
 // when the fluid is the half space x > 0 (only x can bring it back), all of them otherwise, at
 // most kMaxDraws times, after which it stays on its site.
+//
+// The generator is Philox4x32-10 (Salmon, Moraes, Dror & Shaw, "Parallel random numbers: as
+// easy as 1, 2, 3", SC 2011): a keyed bijection of a 128-bit counter, so the normals of a site
+// are a pure function of (key, counter) and a loop over the sites of a run computes them in SIMD
+// lanes, no state carried from one site to the next. Its normals come by Box-Muller from one
+// 128-bit block each pair, with log, sin and cos written as polynomials of + - * / and sqrt
+// only: IEEE-exact operations give the same bits in a vector lane as in a scalar register, where
+// libm's functions (or libmvec's) would differ by the ISA. Every floating-point step of the draw
+// is in disorder.cpp, compiled with -ffp-contract=off: GCC fuses a * b + c into an FMA on an
+// FMA-capable target (-march=native) even in ISO mode, and could fuse one path and not the
+// other.
 
-#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -18,80 +29,86 @@
 
 namespace sphbim::detail {
 
-/// Layers of the ziggurat for the standard normal (Marsaglia & Tsang 2000, with Doornik's 2005
-/// ZIGNOR layout: the layer index and the abscissa come from disjoint bits of one draw).
-struct Ziggurat {
-  static constexpr int kLayers = 128;
-  static constexpr Scalar kR = 3.442619855899;       // start of the tail
-  static constexpr Scalar kV = 9.91256303526217e-3;  // area of each layer
-  std::array<Scalar, kLayers + 1> x{};
-  std::array<Scalar, kLayers> ratio{};
-  Ziggurat() {
-    Scalar f = std::exp(-0.5 * kR * kR);
-    x[0] = kV / f;  // the bottom layer: rectangle plus tail
-    x[1] = kR;
-    x[kLayers] = 0.0;
-    for (int i = 2; i < kLayers; ++i) {
-      x[i] = std::sqrt(-2.0 * std::log(kV / x[i - 1] + f));
-      f = std::exp(-0.5 * x[i] * x[i]);
-    }
-    for (int i = 0; i < kLayers; ++i) ratio[i] = x[i + 1] / x[i];
-  }
+/// One Philox4x32-10 block: the counter (c0, c1, c2, c3) under the key (k0, k1), ten rounds of
+/// two 32 x 32 -> 64-bit multiplies, the key bumped by the Weyl constants between rounds
+/// (Random123's philox4x32_R, R = 10; its known-answer vectors are the test).
+struct Philox4x32 {
+  std::uint32_t v[4];
 };
-inline const Ziggurat kZiggurat;
 
-/// Counter-based normal deviates: a splitmix64 stream keyed by the site, ziggurat normals.
-class SiteRandom {
- public:
-  SiteRandom(std::uint64_t seed, std::uint64_t realization, std::int64_t i, std::int64_t k)
-      : state_(mix(mix(mix(seed ^ 0x5bf03635a1ad4f4dULL) + realization) +
-                   static_cast<std::uint64_t>(i) * 0xd1b54a32d192ed03ULL) ^
-               static_cast<std::uint64_t>(k)) {}
-  /// A 3D site (i, k, m): the 2D stream of (i, k) mixed once more with the layer, so no two
-  /// sites of a 3D lattice share a stream.
-  SiteRandom(std::uint64_t seed, std::uint64_t realization, std::int64_t i, std::int64_t k,
-             std::int64_t m)
-      : SiteRandom(seed, realization, i, k) {
-    state_ = mix(state_ + static_cast<std::uint64_t>(m) * 0x8cb92ba72f3d8dd7ULL);
+[[gnu::always_inline]] inline Philox4x32 philox4x32_10(std::uint32_t c0, std::uint32_t c1,
+                                                       std::uint32_t c2, std::uint32_t c3,
+                                                       std::uint32_t k0, std::uint32_t k1) {
+  constexpr std::uint64_t kM0 = 0xD2511F53u, kM1 = 0xCD9E8D57u;
+  constexpr std::uint32_t kW0 = 0x9E3779B9u, kW1 = 0xBB67AE85u;
+  // Unrolled, so the loop over sites that calls this has no control flow and vectorises; the
+  // key's bump after the last round is not used.
+#pragma GCC unroll 10
+  for (int round = 0; round < 10; ++round) {
+    const std::uint64_t p0 = kM0 * c0, p1 = kM1 * c2;
+    const std::uint32_t hi0 = static_cast<std::uint32_t>(p0 >> 32),
+                        lo0 = static_cast<std::uint32_t>(p0);
+    const std::uint32_t hi1 = static_cast<std::uint32_t>(p1 >> 32),
+                        lo1 = static_cast<std::uint32_t>(p1);
+    c0 = hi1 ^ c1 ^ k0;
+    c1 = lo1;
+    c2 = hi0 ^ c3 ^ k1;
+    c3 = lo0;
+    k0 += kW0;
+    k1 += kW1;
   }
+  return {{c0, c1, c2, c3}};
+}
 
-  /// A standard normal deviate.
-  Scalar normal() {
-    const auto& z = kZiggurat;
-    for (;;) {
-      const std::uint64_t bits = next();
-      const Scalar u = 2.0 * unit(bits) - 1.0;                  // bits 11..63
-      const int layer = static_cast<int>(bits & 0x7F);          // bits 0..6
-      if (std::abs(u) < z.ratio[layer]) return u * z.x[layer];  // inside the rectangle: ~99%
-      if (layer == 0) return tail(u < 0.0);
-      const Scalar x = u * z.x[layer];
-      const Scalar f0 = std::exp(-0.5 * (z.x[layer] * z.x[layer] - x * x));
-      const Scalar f1 = std::exp(-0.5 * (z.x[layer + 1] * z.x[layer + 1] - x * x));
-      if (f1 + unit(next()) * (f0 - f1) < 1.0) return x;
-    }
-  }
+/// Two standard normals from one block (Box-Muller, disorder.cpp says how).
+struct NormalPair {
+  Scalar first, second;
+};
+NormalPair box_muller(const Philox4x32& block);
 
- private:
-  static std::uint64_t mix(std::uint64_t z) {
+/// ln u for u in [2^-52, 1], within 4e-16 (the polynomial of box_muller, for its tests).
+Scalar disorder_log(Scalar u);
+/// sin and cos of a in [0, pi/4], within 3e-16 (the polynomials of box_muller).
+void disorder_sincos_octant(Scalar a, Scalar& s, Scalar& c);
+
+/// The Philox key of a realization: (seed, realization) mixed by splitmix64 into 64 bits, so
+/// neighbouring seeds or realizations get unrelated keys.
+inline std::uint64_t disorder_key(std::uint64_t seed, std::uint64_t realization) {
+  auto mix = [](std::uint64_t z) {
     z += 0x9e3779b97f4a7c15ULL;
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     return z ^ (z >> 31);
-  }
-  std::uint64_t next() { return mix(state_ += 0x632be59bd9b4e019ULL); }
-  /// Uniform in [0, 1) from the top 53 bits.
-  static Scalar unit(std::uint64_t bits) { return static_cast<Scalar>(bits >> 11) * 0x1.0p-53; }
-  /// Marsaglia's tail beyond kR.
-  Scalar tail(bool negative) {
-    Scalar x = 0, y = 0;
-    do {
-      // 1 - unit is in (0, 1]: log never sees 0.
-      x = std::log(1.0 - unit(next())) / Ziggurat::kR;
-      y = std::log(1.0 - unit(next()));
-    } while (-2.0 * y < x * x);
-    return negative ? x - Ziggurat::kR : Ziggurat::kR - x;
-  }
-  std::uint64_t state_;
+  };
+  return mix(mix(seed ^ 0x5bf03635a1ad4f4dULL) + realization);
+}
+
+/// Normal number `index` of site (i, k, m) (m = 0 in 2D): block index / 2 of the counter
+/// (i, k, m, index / 2), its first or second normal. The lattice indices enter as 32-bit words
+/// (a lattice of more than 2^31 sites a side does not fit in memory).
+[[gnu::always_inline]] inline Philox4x32 site_block(std::uint64_t key, std::int64_t i,
+                                                    std::int64_t k, std::int64_t m,
+                                                    std::uint32_t block) {
+  return philox4x32_10(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(k),
+                       static_cast<std::uint32_t>(m), block, static_cast<std::uint32_t>(key),
+                       static_cast<std::uint32_t>(key >> 32));
+}
+
+/// The normals of one site in order, scalar: the reference the SIMD loop of displace_cloud
+/// matches bit for bit, and the redraws' source.
+class SiteRandom {
+ public:
+  SiteRandom(std::uint64_t seed, std::uint64_t realization, std::int64_t i, std::int64_t k,
+             std::int64_t m = 0)
+      : key_(disorder_key(seed, realization)), i_(i), k_(k), m_(m) {}
+  /// A standard normal deviate: normal n of the site is block n / 2's first or second.
+  Scalar normal();
+
+ private:
+  std::uint64_t key_;
+  std::int64_t i_, k_, m_;
+  std::uint32_t index_ = 0;
+  NormalPair pair_{};
 };
 
 /// Multiple of sigma beyond which a site is not generated: P(|N(0,1)| > 8) = 1.2e-15.
