@@ -22,3 +22,9 @@ add_executable(sphbim
 target_link_libraries(sphbim
   PRIVATE sphbim::cli_core sphbim::report sphbim::io sphbim::engine sphbim::verification
           sphbim::warnings)
+
+# `sphbim-mpi` (server/cli/mpi/), when MPI is found: the sweep across an MPI job's ranks.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_subdirectory(mpi)
+endif()

@@ -57,6 +57,15 @@ void print_summary(const SweepSummary& s, const std::string& out_path) {
                static_cast<long long>(s.counters.boundary_discrete), out_path.c_str());
 }
 
+void print_resume(const std::vector<std::int64_t>& remaining, std::int64_t total,
+                  const std::string& out_path) {
+  if (static_cast<std::int64_t>(remaining.size()) == total) return;
+  std::fprintf(
+      stderr, "sphbim: sweep: %s holds %lld of %lld points already; computing the %lld left\n",
+      out_path.c_str(), static_cast<long long>(total - static_cast<std::int64_t>(remaining.size())),
+      static_cast<long long>(total), static_cast<long long>(remaining.size()));
+}
+
 int run_sweep_command(const SweepOptions& options) {
   // 1. Parse the spec and check every point: bad input is refused before any work.
   const io::Json spec_json = io::parse_json_text(read_input(options.spec_path));
@@ -71,7 +80,12 @@ int run_sweep_command(const SweepOptions& options) {
   Evaluator evaluator(evaluator_options);
   ProgressCallback progress;
   if (options.progress || ::isatty(STDERR_FILENO)) progress = ProgressBar{};
-  const SweepSummary summary = run_sweep(spec, evaluator, *writer, progress, options.limits);
+  // An interrupted .db sweep of this spec computes only the points its file is missing.
+  const auto remaining = writer->remaining();
+  if (remaining) print_resume(*remaining, io::point_count(spec), options.out_path);
+  const SweepSummary summary =
+      remaining ? run_sweep_points(spec, *remaining, evaluator, *writer, progress, options.limits)
+                : run_sweep(spec, evaluator, *writer, progress, options.limits);
   // 4. Move the finished file into place and report.
   writer->commit();
   print_summary(summary, options.out_path);

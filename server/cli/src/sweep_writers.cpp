@@ -23,9 +23,9 @@ class CsvWriter final : public SweepWriter {
     columns_.insert(columns_.end(), results.begin(), results.end());
     file_.out() << io::csv_header(columns_);
   }
-  void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) override {
-    for (const io::Json& row :
-         io::flatten_result(point.parameters, io::result_to_json(scene, result), shape_)) {
+  void add_outcome(const io::SweepPoint& point, const PointOutcome& outcome) override {
+    if (!outcome.result) return;
+    for (const io::Json& row : io::flatten_result(point.parameters, *outcome.result, shape_)) {
       file_.out() << io::csv_row(columns_, row);
     }
   }
@@ -45,11 +45,14 @@ class JsonWriter final : public SweepWriter {
     file_.out() << "{\"engine_version\": " << io::Json(engine_version()).dump()
                 << ",\n\"spec\": " << context.spec_json.dump() << ",\n\"points\": [";
   }
-  void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) override {
-    const io::Json entry = {{"index", point.index},
-                            {"parameters", point.parameters},
-                            {"hash", io::point_hash(scene)},
-                            {"result", io::result_to_json(scene, result)}};
+  void add_outcome(const io::SweepPoint& point, const PointOutcome& outcome) override {
+    io::Json entry = {
+        {"index", point.index}, {"parameters", point.parameters}, {"hash", outcome.hash}};
+    if (outcome.result) {
+      entry["result"] = *outcome.result;
+    } else {
+      entry["error"] = outcome.reason;
+    }
     file_.out() << (first_ ? "\n" : ",\n") << entry.dump();
     first_ = false;
   }
@@ -70,9 +73,19 @@ class DatabaseWriter final : public SweepWriter {
  public:
   DatabaseWriter(const fs::path& target, const SweepOutputContext& context)
       : writer_(open(target, context)) {}
-  void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) override {
-    writer_->add(point, scene, result);
+  void add_outcome(const io::SweepPoint& point, const PointOutcome& outcome) override {
+    if (!outcome.result) {
+      writer_->add_failure(point.index, outcome.reason);
+      return;
+    }
+    io::Json stored = *outcome.result;  // the database holds the scene once per hash
+    stored.erase("scene");
+    writer_->add_json(point.index, stored, outcome.seconds);
   }
+  std::optional<std::vector<std::int64_t>> remaining() const override {
+    return writer_->remaining();
+  }
+  void flush() override { writer_->finish(); }
   void commit() override { writer_->finish(); }
 
  private:
@@ -83,6 +96,8 @@ class DatabaseWriter final : public SweepWriter {
                                                           context.spec);
     } catch (const store::DatabaseInUse& e) {
       throw io::InputError("--out", e.what());
+    } catch (const store::SpecMismatch& e) {
+      throw io::InputError("--out", target.string() + " " + e.what());
     }
   }
 
@@ -107,6 +122,20 @@ constexpr std::array kFormats = {
 };
 
 }  // namespace
+
+PointOutcome point_outcome(const Scene& scene, const SceneResult& result) {
+  PointOutcome outcome;
+  outcome.hash = io::point_hash(scene);
+  outcome.result = io::result_to_json(scene, result);
+  for (const ProbeResult& probe : result.probes) {
+    outcome.seconds += probe.cost.fluid_seconds + probe.cost.boundary_seconds;
+  }
+  return outcome;
+}
+
+void SweepWriter::add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) {
+  add_outcome(point, point_outcome(scene, result));
+}
 
 std::unique_ptr<SweepWriter> make_sweep_writer(const fs::path& target,
                                                const SweepOutputContext& context) {

@@ -44,6 +44,18 @@ std::vector<std::string> axis_keys_of(const io::Json& spec_json,
   return keys;
 }
 
+/// The indices of a sweep's queued points, ascending.
+std::vector<std::int64_t> queued_indices(Store& store, std::int64_t sweep_id) {
+  std::vector<std::int64_t> indices;
+  std::int64_t cursor = 0;
+  for (;;) {
+    const Page<PointRow> page = store.points(sweep_id, PointState::queued, cursor, 10000);
+    for (const PointRow& row : page.rows) indices.push_back(row.index);
+    if (!page.next_cursor) return indices;
+    cursor = *page.next_cursor;
+  }
+}
+
 }  // namespace
 
 struct SweepDatabaseWriter::Pending {
@@ -54,10 +66,39 @@ SweepDatabaseWriter::SweepDatabaseWriter(const std::string& path, const io::Json
                                          const io::SweepSpec& spec, const Limits& limits)
     : store_(std::make_unique<Store>(path, StoreOptions{.exclusive = true})),
       pending_(std::make_unique<Pending>()) {
+  if (resume(spec_json.dump())) return;
   std::vector<std::string> axis_keys;
   for (const io::SweepAxis& axis : spec.axes) axis_keys.push_back(axis.key);
-  sweep_id_ = store_->create_sweep(new_sweep(spec_json, io::expand_points(spec), axis_keys, limits))
-                  .sweep_id;
+  std::vector<io::SweepPoint> points = io::expand_points(spec);
+  sweep_id_ = store_->create_sweep(new_sweep(spec_json, points, axis_keys, limits)).sweep_id;
+  // Points whose result the file already held are stored done: only the queued ones remain.
+  for (const io::SweepPoint& p : points) remaining_.push_back(p.index);
+  if (store_->sweep(sweep_id_)->counts.queued != static_cast<std::int64_t>(points.size())) {
+    remaining_ = queued_indices(*store_, sweep_id_);
+  }
+}
+
+bool SweepDatabaseWriter::resume(const std::string& spec_text) {
+  // 1. The newest sweep, if any.
+  const Page<SweepStatus> newest = store_->sweeps(std::nullopt, std::nullopt, 1);
+  if (newest.rows.empty()) return false;
+  const SweepStatus& last = newest.rows.front();
+  // 2. Another spec: refused while unfinished, else a new sweep beside it.
+  const bool same = store_->spec(last.id) == spec_text && last.engine_version == engine_version();
+  if (!same) {
+    if (is_terminal(last.state)) return false;
+    throw SpecMismatch("holds sweep " + std::to_string(last.id) + ", unfinished (" +
+                       std::to_string(last.counts.queued + last.counts.running) + " of " +
+                       std::to_string(last.total) +
+                       " points left), of another spec or engine version: finish it with the "
+                       "same spec, or write to another file");
+  }
+  // 3. This spec: points left running by a process that died go back to the queue.
+  store_->recover();
+  sweep_id_ = last.id;
+  resumed_ = true;
+  remaining_ = queued_indices(*store_, sweep_id_);
+  return true;
 }
 
 SweepDatabaseWriter::~SweepDatabaseWriter() {

@@ -17,9 +17,10 @@ namespace sphbim::cli {
 /// Exit statuses of `sphbim`.
 enum ExitStatus : int {
   kExitOk = 0,
-  kExitFailure = 1,    ///< an unexpected error (a bug, or the output could not be written)
-  kExitBadInput = 2,   ///< malformed or refused input, a bad option; nothing was computed
-  kExitNumerical = 3,  ///< the engine could not reach its promised accuracy
+  kExitFailure = 1,     ///< an unexpected error (a bug, or the output could not be written)
+  kExitBadInput = 2,    ///< malformed or refused input, a bad option; nothing was computed
+  kExitNumerical = 3,   ///< the engine could not reach its promised accuracy
+  kExitSomeFailed = 4,  ///< sphbim-mpi: written whole, but some points failed (with reasons)
 };
 
 /// A subcommand's work, run after the command line parsed.

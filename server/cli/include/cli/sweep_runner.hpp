@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "io/sweep_spec.hpp"
 #include "sphbim/evaluator.hpp"
@@ -40,5 +41,11 @@ void check_sweep_points(const io::SweepSpec& spec, const Limits& limits = {});
 /// are assumed checked (check_sweep_points); the evaluator's exceptions propagate.
 SweepSummary run_sweep(const io::SweepSpec& spec, Evaluator& evaluator, SweepSink& sink,
                        const ProgressCallback& progress = {}, const Limits& limits = {});
+
+/// run_sweep over the points `indices` alone (ascending), as a resumed `.db` sweep runs the
+/// points its file is missing; `SweepProgress::total` is their number.
+SweepSummary run_sweep_points(const io::SweepSpec& spec, const std::vector<std::int64_t>& indices,
+                              Evaluator& evaluator, SweepSink& sink,
+                              const ProgressCallback& progress = {}, const Limits& limits = {});
 
 }  // namespace sphbim::cli

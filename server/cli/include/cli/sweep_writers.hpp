@@ -6,14 +6,39 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/sweep_runner.hpp"
 
 namespace sphbim::cli {
 
+/// A point's outcome as the writers take it, whichever process computed it: the result as
+/// io::result_to_json gives it, or the reason the point failed. Text, so that `sphbim-mpi`'s
+/// workers can send it to the writing rank as it is.
+struct PointOutcome {
+  std::string hash;                ///< io::point_hash of the point's scene
+  std::optional<io::Json> result;  ///< io::result_to_json(scene, result); empty: failed
+  std::string reason;              ///< why it failed
+  double seconds = 0;              ///< the measured time of its discrete sums
+};
+
+/// The outcome of an evaluated point.
+PointOutcome point_outcome(const Scene& scene, const SceneResult& result);
+
 class SweepWriter : public SweepSink {
  public:
+  /// add_outcome(point, point_outcome(scene, result)).
+  void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) final;
+  /// Records one point. CSV and JSON take the points in point order; a failed point is a
+  /// JSON entry {"index", "parameters", "hash", "error"} and no CSV row.
+  virtual void add_outcome(const io::SweepPoint& point, const PointOutcome& outcome) = 0;
+  /// The indices still to compute, ascending, or none for all: an interrupted `.db` sweep of
+  /// the same spec is resumed (store::SweepDatabaseWriter).
+  virtual std::optional<std::vector<std::int64_t>> remaining() const { return std::nullopt; }
+  /// Makes what was added so far durable where the format can (the `.db` file commits it).
+  virtual void flush() {}
   /// Finishes the file and moves it into place. Without commit() the target is untouched.
   virtual void commit() = 0;
 };

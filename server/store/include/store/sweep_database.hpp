@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,10 +18,23 @@ namespace sphbim::store {
 
 class Store;
 
+/// The file holds an unfinished sweep of another spec: writing this one beside it would mix
+/// two runs' points in one resume.
+class SpecMismatch : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Streams results into the file: the sweep and all its points are stored (queued) at
 /// construction; each add() marks its point done (or failed); results are committed in
 /// batches, and what is pending at finish() or destruction. A point whose hash already has
 /// a result in the file is stored done at once, as the server would.
+///
+/// Resume: if the file's newest sweep has the same spec text (spec_json.dump()) and engine
+/// version, that sweep is continued instead of a new one created: its points still queued (or
+/// left running by a process that died) are remaining(), its done and failed points stay. A
+/// newest sweep of another spec that is unfinished is refused (SpecMismatch); a finished one
+/// gets one more sweep beside it.
 class SweepDatabaseWriter {
  public:
   SweepDatabaseWriter(const std::string& path, const io::Json& spec_json, const io::SweepSpec& spec,
@@ -38,12 +52,21 @@ class SweepDatabaseWriter {
   void finish();
 
   std::int64_t sweep_id() const { return sweep_id_; }
+  /// Whether an interrupted sweep of the file is being continued.
+  bool resumed() const { return resumed_; }
+  /// The indices still to compute, ascending: every point of a new sweep, the queued ones of
+  /// a resumed one.
+  const std::vector<std::int64_t>& remaining() const { return remaining_; }
 
  private:
+  /// Continues the newest sweep if it is this spec's; false if there is none to continue.
+  bool resume(const std::string& spec_text);
   void flush_if_full();
 
   std::unique_ptr<Store> store_;
   std::int64_t sweep_id_ = 0;
+  bool resumed_ = false;
+  std::vector<std::int64_t> remaining_;
   struct Pending;
   std::unique_ptr<Pending> pending_;
 };
