@@ -123,7 +123,11 @@ void SweepDatabaseWriter::add_json(std::int64_t index, const io::Json& result, d
     add_failure(index, "non-finite value in the result at " + *where);
     return;
   }
-  pending_->outcomes.push_back({index, result.dump(), {}, seconds, "cli"});
+  add_text(index, result.dump(), seconds);
+}
+
+void SweepDatabaseWriter::add_text(std::int64_t index, std::string result, double seconds) {
+  pending_->outcomes.push_back({index, std::move(result), {}, seconds, "cli"});
   flush_if_full();
 }
 

@@ -5,6 +5,7 @@
 // keep that file whole. Adding a format is one class and one row in sweep_writers.cpp.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,13 +28,26 @@ struct PointOutcome {
 /// The outcome of an evaluated point.
 PointOutcome point_outcome(const Scene& scene, const SceneResult& result);
 
+/// A point as its format writes it: the rows of a CSV, the line of a JSON file, the stored
+/// result text of a .db. A pure function of the point and its outcome (PointRenderer), so that
+/// `sphbim-mpi`'s workers render their points and the writing rank only appends the text.
+struct RenderedPoint {
+  std::int64_t index = 0;
+  std::optional<std::string> reason;  ///< set: the point failed, with this reason
+  std::string text;
+  double seconds = 0;
+};
+using PointRenderer = std::function<RenderedPoint(const io::SweepPoint&, const PointOutcome&)>;
+
 class SweepWriter : public SweepSink {
  public:
-  /// add_outcome(point, point_outcome(scene, result)).
+  /// add_rendered(render(point, point_outcome(scene, result))).
   void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result) final;
-  /// Records one point. CSV and JSON take the points in point order; a failed point is a
-  /// JSON entry {"index", "parameters", "hash", "error"} and no CSV row.
-  virtual void add_outcome(const io::SweepPoint& point, const PointOutcome& outcome) = 0;
+  /// The format's rendering of a point (make_point_renderer gives the same one without a file).
+  virtual RenderedPoint render(const io::SweepPoint& point, const PointOutcome& outcome) const = 0;
+  /// Records one rendered point. CSV and JSON take the points in point order; a failed point is
+  /// a JSON entry {"index", "parameters", "hash", "error"} and no CSV row.
+  virtual void add_rendered(const RenderedPoint& point) = 0;
   /// The indices still to compute, ascending, or none for all: an interrupted `.db` sweep of
   /// the same spec is resumed (store::SweepDatabaseWriter).
   virtual std::optional<std::vector<std::int64_t>> remaining() const { return std::nullopt; }
@@ -54,6 +68,10 @@ struct SweepOutputContext {
 /// unsupported extension or a file that cannot be created.
 std::unique_ptr<SweepWriter> make_sweep_writer(const std::filesystem::path& target,
                                                const SweepOutputContext& context);
+
+/// The renderer of `target`'s format, without opening anything. Throws io::InputError("--out")
+/// for an unsupported extension.
+PointRenderer make_point_renderer(const std::filesystem::path& target, const io::SweepSpec& spec);
 
 /// ".csv, .json": for messages and --help.
 std::string supported_sweep_extensions();

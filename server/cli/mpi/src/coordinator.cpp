@@ -145,26 +145,26 @@ struct Tally {
   std::int64_t computed = 0, failed = 0;
 };
 
-/// 3. Every outcome to the writer: the .db file takes them as they come, CSV and JSON in point
-/// order (out-of-order ones wait in `waiting_`).
+/// 3. Every point to the writer, as the worker rendered it: the .db file takes them as they
+/// come, CSV and JSON in point order (out-of-order ones wait in `waiting_`).
 class Collector {
  public:
   Collector(Sweep& sweep, const Options& options)
       : sweep_(sweep), in_order_(std::filesystem::path(options.out_path).extension() != ".db") {}
-  void take(std::vector<WireOutcome> outcomes, Tally& tally) {
-    for (WireOutcome& w : outcomes) {
+  void take(std::vector<RenderedPoint> points, Tally& tally) {
+    for (RenderedPoint& p : points) {
       ++tally.computed;
-      if (!w.outcome.result) note_failure(w, tally);
+      if (p.reason) note_failure(p, tally);
       if (in_order_) {
-        waiting_.emplace(w.index, std::move(w.outcome));
+        waiting_.emplace(p.index, std::move(p));
       } else {
-        sweep_.writer->add_outcome(io::point_at(sweep_.spec, w.index), w.outcome);
+        sweep_.writer->add_rendered(p);
       }
     }
     while (written_ < sweep_.todo.size()) {
       auto it = waiting_.find(sweep_.todo[written_]);
       if (it == waiting_.end()) break;
-      sweep_.writer->add_outcome(io::point_at(sweep_.spec, it->first), it->second);
+      sweep_.writer->add_rendered(it->second);
       waiting_.erase(it);
       ++written_;
     }
@@ -175,16 +175,16 @@ class Collector {
   }
 
  private:
-  static void note_failure(const WireOutcome& w, Tally& tally) {
+  static void note_failure(const RenderedPoint& p, Tally& tally) {
     if (++tally.failed <= kFailuresShown) {
-      std::fprintf(stderr, "sphbim-mpi: point %lld failed: %s\n", static_cast<long long>(w.index),
-                   w.outcome.reason.c_str());
+      std::fprintf(stderr, "sphbim-mpi: point %lld failed: %s\n", static_cast<long long>(p.index),
+                   p.reason->c_str());
     }
   }
 
   Sweep& sweep_;
   bool in_order_;
-  std::map<std::int64_t, PointOutcome> waiting_;
+  std::map<std::int64_t, RenderedPoint> waiting_;
   std::size_t written_ = 0;
   Clock::time_point flushed_ = Clock::now();
 };

@@ -47,38 +47,32 @@ class Reader {
 
 }  // namespace
 
-std::string encode(const std::vector<WireOutcome>& outcomes) {
+std::string encode(const std::vector<RenderedPoint>& points) {
   std::string out;
-  for (const WireOutcome& w : outcomes) {
-    put(out, w.index);
-    put(out, static_cast<std::uint8_t>(w.outcome.result ? 1 : 0));
-    put(out, w.outcome.seconds);
-    put_text(out, w.outcome.hash);
-    // The result as nlohmann dumps it: doubles round-trip exactly, so the writers see the
-    // values the worker computed.
-    put_text(out, w.outcome.result ? w.outcome.result->dump() : w.outcome.reason);
+  for (const RenderedPoint& p : points) {
+    put(out, p.index);
+    put(out, static_cast<std::uint8_t>(p.reason ? 1 : 0));
+    put(out, p.seconds);
+    put_text(out, p.reason.value_or(""));
+    put_text(out, p.text);
   }
   return out;
 }
 
-std::vector<WireOutcome> decode(const std::string& bytes) {
-  std::vector<WireOutcome> outcomes;
+std::vector<RenderedPoint> decode(const std::string& bytes) {
+  std::vector<RenderedPoint> points;
   Reader in(bytes);
   while (!in.done()) {
-    WireOutcome w;
-    w.index = in.get<std::int64_t>();
-    const bool ok = in.get<std::uint8_t>() != 0;
-    w.outcome.seconds = in.get<double>();
-    w.outcome.hash = in.text();
-    std::string text = in.text();
-    if (ok) {
-      w.outcome.result = io::Json::parse(text);
-    } else {
-      w.outcome.reason = std::move(text);
-    }
-    outcomes.push_back(std::move(w));
+    RenderedPoint p;
+    p.index = in.get<std::int64_t>();
+    const bool failed = in.get<std::uint8_t>() != 0;
+    p.seconds = in.get<double>();
+    std::string reason = in.text();
+    if (failed) p.reason = std::move(reason);
+    p.text = in.text();
+    points.push_back(std::move(p));
   }
-  return outcomes;
+  return points;
 }
 
 int broadcast_int(int value) {

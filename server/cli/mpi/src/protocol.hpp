@@ -33,15 +33,11 @@ struct Options {
 /// A batch: runs of consecutive indices, [first, count, first, count, ...].
 using Batch = std::vector<std::int64_t>;
 
-/// One point's outcome on the wire.
-struct WireOutcome {
-  std::int64_t index = 0;
-  PointOutcome outcome;
-};
-
-std::string encode(const std::vector<WireOutcome>& outcomes);
+/// A batch's points as the output's format renders them (PointRenderer), so that rank 0 only
+/// appends their text.
+std::string encode(const std::vector<RenderedPoint>& points);
 /// Throws std::runtime_error on a malformed message (a bug: the ranks run one program).
-std::vector<WireOutcome> decode(const std::string& bytes);
+std::vector<RenderedPoint> decode(const std::string& bytes);
 
 /// Broadcasts rank 0's `value` (an exit status) to every rank.
 int broadcast_int(int value);
@@ -52,8 +48,8 @@ std::string broadcast_text(std::string text);
 ///   SPHBIM_MPI_TEST_ABORT=R:K     rank R calls abort() once it has evaluated K points, its
 ///                                  last batch unsent: a rank that dies mid-sweep.
 ///   SPHBIM_MPI_TEST_FAIL=I        the evaluation of point I throws NumericalError.
-///   SPHBIM_MPI_TEST_REUSE=1       workers evaluate the first point of each batch only and
-///                                  send its result for every point of the batch: what rank 0
+///   SPHBIM_MPI_TEST_REUSE=1       workers evaluate and render the first point of each batch
+///                                  only and send it for every point of the batch: what rank 0
 ///                                  can hand out and write, with trivial points.
 struct TestHooks {
   int abort_rank = -1;

@@ -35,24 +35,25 @@ class Worker {
         rank_(rank),
         spec_(spec),
         hooks_(test_hooks_from_environment()),
+        render_(make_point_renderer(options.out_path, spec)),
         evaluator_(evaluator_options(options)) {}
 
-  /// One batch's outcomes.
-  std::vector<WireOutcome> run(const Batch& batch) {
-    std::vector<WireOutcome> outcomes;
-    std::optional<PointOutcome> reused;
+  /// One batch's points, rendered.
+  std::vector<RenderedPoint> run(const Batch& batch) {
+    std::vector<RenderedPoint> points;
     for (std::size_t run = 0; run + 1 < batch.size(); run += 2) {
       for (std::int64_t index = batch[run]; index < batch[run] + batch[run + 1]; ++index) {
-        if (hooks_.reuse && reused) {
-          outcomes.push_back({index, *reused});
+        if (hooks_.reuse && !points.empty()) {
+          points.push_back(points.front());
+          points.back().index = index;
           continue;
         }
-        outcomes.push_back({index, evaluate(index)});
-        if (hooks_.reuse) reused = outcomes.back().outcome;
+        const io::SweepPoint point = io::point_at(spec_, index);
+        points.push_back(render_(point, evaluate(point)));
         if (++evaluated_ == hooks_.abort_after && rank_ == hooks_.abort_rank) std::abort();
       }
     }
-    return outcomes;
+    return points;
   }
 
  private:
@@ -63,8 +64,8 @@ class Worker {
     return e;
   }
 
-  PointOutcome evaluate(std::int64_t index) {
-    const io::SweepPoint point = io::point_at(spec_, index);
+  PointOutcome evaluate(const io::SweepPoint& point) {
+    const std::int64_t index = point.index;
     const Scene scene = io::scene_of_point(point, options_.limits);  // checked by rank 0
     PointOutcome outcome;
     try {
@@ -85,6 +86,7 @@ class Worker {
   int rank_;
   const io::SweepSpec& spec_;
   TestHooks hooks_;
+  PointRenderer render_;
   Evaluator evaluator_;
   std::int64_t evaluated_ = 0;
 };

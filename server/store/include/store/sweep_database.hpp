@@ -47,6 +47,8 @@ class SweepDatabaseWriter {
   void add(const io::SweepPoint& point, const Scene& scene, const SceneResult& result);
   /// A result JSON as io::result_to_json gives it; a non-finite number fails the point.
   void add_json(std::int64_t index, const io::Json& result, double seconds = 0);
+  /// A result's text as add_json stores it, checked finite by the caller.
+  void add_text(std::int64_t index, std::string result, double seconds = 0);
   void add_failure(std::int64_t index, const std::string& reason);
   /// Commits what is pending.
   void finish();
