@@ -29,6 +29,9 @@ TIMEOUT = 120
 SPEC = {"axes": [{"key": "particles.R_over_dx", "list": [2, 24, 3, 4, 6, 8]},
                  {"key": "faces.R_over_dl", "linspace": {"start": 2, "stop": 9, "count": 8}}]}
 POINTS = 48
+# 48 points of one cost (each sum timed over 20 ms): the killed runs' batches are predictable.
+UNIFORM = {"base": {"particles": {"R_over_dx": 6}},
+           "axes": [{"key": "faces.R_over_dl", "linspace": {"start": 2, "stop": 9, "count": 48}}]}
 
 
 class Failure(Exception):
@@ -125,14 +128,16 @@ def case_identical_db(d):
 
 
 def killed_run(d, out):
-    """A run whose rank 2 dies after 5 points (each timed over 20 ms, so rank 1 has sent some
-    by then): the job ends, non-zero, the file whole."""
-    spec = write_spec(d)
+    """A run whose rank 2 dies after 12 points, in its second batch of 6 (each point takes
+    over 40 ms, so both workers have sent a batch by then): the job ends, non-zero, and the
+    file is whole."""
+    spec = write_spec(d, UNIFORM)
     p = mpi(["sweep", spec, "--out", out, "--time-min-seconds", "0.02"],
-            env={"SPHBIM_MPI_TEST_ABORT": "2:5"})
+            env={"SPHBIM_MPI_TEST_ABORT": "2:12"})
     check(p.returncode != 0, f"the killed run exited 0\n{p.stderr}")
     held = done_count(out)
-    check(0 < held < POINTS, f"the killed run left {held} of {POINTS} points done")
+    check(6 <= held < POINTS, f"the killed run left {held} of {POINTS} points done")
+    print(f"the killed run left {held} of {POINTS} points done")
     return spec, held
 
 
