@@ -2,12 +2,14 @@
 // in batches sized by their estimated cost, and writes every outcome, in point order for CSV
 // and JSON.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <list>
 #include <map>
 #include <memory>
+#include <thread>
 
 #include "cli/cli_support.hpp"
 #include "cli/sweep_writers.hpp"
@@ -189,9 +191,19 @@ class Collector {
   Clock::time_point flushed_ = Clock::now();
 };
 
+/// Waits for the next result without taking a core: Open MPI's MPI_Probe busy-polls, which on
+/// a node with a worker per core would slow one worker to half speed. Polls with a sleep that
+/// grows to kMaxPollSleep, so a result waits at most that long (one batch is far longer).
 std::string receive_result(int& worker) {
+  constexpr auto kMaxPollSleep = std::chrono::microseconds(1000);
   MPI_Status status;
-  MPI_Probe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &status);
+  auto sleep = std::chrono::microseconds(10);
+  for (int found = 0;;) {
+    MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &found, &status);
+    if (found) break;
+    std::this_thread::sleep_for(sleep);
+    sleep = std::min(2 * sleep, kMaxPollSleep);
+  }
   int size = 0;
   MPI_Get_count(&status, MPI_CHAR, &size);
   std::string bytes(static_cast<std::size_t>(size), '\0');
