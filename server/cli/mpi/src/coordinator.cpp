@@ -193,9 +193,10 @@ class Collector {
 
 /// Waits for the next result without taking a core: Open MPI's MPI_Probe busy-polls, which on
 /// a node with a worker per core would slow one worker to half speed. Polls with a sleep that
-/// grows to kMaxPollSleep, so a result waits at most that long (one batch is far longer).
+/// grows to kMaxPollSleep (200 us: a few thousand wake-ups a second, ~1% of a core), so a result
+/// waits at most that long.
 std::string receive_result(int& worker) {
-  constexpr auto kMaxPollSleep = std::chrono::microseconds(1000);
+  constexpr auto kMaxPollSleep = std::chrono::microseconds(200);
   MPI_Status status;
   auto sleep = std::chrono::microseconds(10);
   for (int found = 0;;) {
