@@ -59,8 +59,8 @@ struct TestHooks {
 };
 TestHooks test_hooks_from_environment();
 
-/// Rank 0: coordinates and writes; returns the exit status. `status` is the verdict on the
-/// input already broadcast (kExitOk, or the status to return).
+/// Rank 0: checks the input and broadcasts the verdict, then coordinates and writes; returns
+/// the exit status (the same on every rank for a refusal).
 int coordinate(const Options& options, int ranks);
 /// Every other rank: evaluates what rank 0 sends until told to stop.
 int work(const Options& options, int rank);
