@@ -48,7 +48,8 @@ add_library(sphbim_engine
   src/numerics/polar_integrator.cpp
   src/numerics/references.cpp
   src/numerics/sums.cpp
-  src/numerics/disorder.cpp)
+  src/numerics/disorder.cpp
+  src/pipeline/task_team.cpp)
 add_library(sphbim::engine ALIAS sphbim_engine)
 # Installed as sphbim::engine too (the export's namespace + this name).
 set_target_properties(sphbim_engine PROPERTIES EXPORT_NAME engine)

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "geometry/wall_geometry.hpp"
@@ -13,6 +16,7 @@
 #include "numerics/sums.hpp"
 #include "pipeline/scene_checks.hpp"
 #include "pipeline/statistics.hpp"
+#include "pipeline/task_team.hpp"
 #include "pipeline/term_key.hpp"
 #include "pipeline/timing.hpp"
 
@@ -91,8 +95,21 @@ SumKey boundary_key(const Scene& s) {
   return key;
 }
 
+/// Where a shared part of the cache stands. A part is computed by the scene that claimed it
+/// first (pending until it is published as done); a later scene that needs it waits for it. A
+/// part whose computation threw goes back to empty, and the next scene to claim it computes it.
+enum class State : unsigned char { empty, pending, done };
+
+/// Which parts of a probe's references: computed by a scene (its claim), or read by it.
+struct ReferenceParts {
+  bool init = false;  ///< the wall factor, exact gradient and affinity
+  bool fluid = false, boundary = false, smoothed = false;
+  bool any() const { return init || fluid || boundary || smoothed; }
+};
+
 struct Reference {
-  bool initialized = false;  ///< false while (or if) computing it threw
+  State init = State::empty, fluid_state = State::empty, boundary_state = State::empty,
+        smoothed_state = State::empty;
   detail::WallFactorAt wall;
   PerField exact_gradient{};
   std::optional<PerField> fluid, boundary, smoothed;
@@ -101,7 +118,7 @@ struct Reference {
 };
 
 struct Discrete {
-  bool computed = false;         ///< false while (or if) computing it threw
+  State state = State::empty;
   std::vector<PerField> values;  ///< per realization of the disorder (one when ordered)
   Scalar points = 0;             ///< mean over the realizations
   Scalar runs = 0;               ///< SIMD loops of the sum, mean over the realizations
@@ -109,10 +126,11 @@ struct Discrete {
   int repetitions = 1;
 };
 
-/// A term and whether it came from the cache.
+/// A term of a scene: whether it came from the cache, or this scene computes it.
 struct Found {
   Discrete* entry = nullptr;
   bool reused = false;
+  bool owned = false;
 };
 
 /// Everything known at one probe key: its references, and its discrete terms by what they add
@@ -123,56 +141,221 @@ struct ProbeTerms {
   std::unordered_map<SumKey, Discrete, TermKeyHash> boundary;
 };
 
-}  // namespace
-
-struct Evaluator::Impl {
-  EvaluatorOptions options;
-  WorkCounters counters;
-  // The wall the caches belong to, in units of R.
-  std::unique_ptr<detail::WallGeometry> geometry;
-  std::optional<detail::WallIdentity> wall;
-  // Node-based maps: pointers to entries stay valid while others are inserted.
+/// The terms of one wall, until they are forgotten. Node-based maps: pointers to entries stay
+/// valid while others are inserted, and a scene keeps the generation it claimed in alive while
+/// a new one replaces it.
+struct Generation {
   std::unordered_map<ProbeKey, ProbeTerms, TermKeyHash> terms;
   std::size_t entries = 0;  ///< probe keys and discrete terms in `terms`
-  // Scratch, reused across probes and scenes: a sweep calls evaluate per point, and allocation
-  // would be most of its cost.
+};
+
+/// What one scene in flight uses: its own geometry (a geometry keeps scratch of its own, so
+/// scenes evaluated at the same time never share one), its terms, and scratch reused across
+/// scenes (a sweep evaluates point after point, and allocation would be most of its cost).
+struct Workspace {
+  std::unique_ptr<detail::WallGeometry> geometry;
+  std::optional<detail::WallIdentity> wall;
   UnitScene unit;
   std::vector<ProbeKey> keys;
   std::vector<ProbeTerms*> at;  ///< the terms of each probe of the scene
-  std::vector<Found> fluid_found;
-  std::vector<std::size_t> missing;
+  std::vector<Found> fluid_found, boundary_found;
+  std::vector<ReferenceParts> ref_own, ref_use;
+  std::vector<std::size_t> missing;  ///< the probes whose fluid term this scene computes
   std::vector<detail::Ball> balls;
   detail::ParticleCloud cloud;
-  std::vector<std::vector<detail::Stretch>> stretches;  ///< per probe of a disordered sum
+  std::vector<detail::ParticleCloud> member_clouds;          ///< of the team's other members
+  std::vector<std::vector<detail::Stretch>> stretches;       ///< per probe of a disordered sum
+  std::vector<Scalar> realization_points, realization_runs;  ///< per (realization, probe)
+  std::vector<std::int64_t> realization_sizes;
   std::vector<std::optional<Scalar>> samples;
+  detail::RunSplit split;
+};
+
+}  // namespace
+
+/// A scene's claim: the generation it reads, its workspace, and what it computes.
+struct Evaluator::Claim::Plan {
+  Evaluator::Impl* impl = nullptr;
+  const Scene* scene = nullptr;
+  std::shared_ptr<Generation> generation;
+  std::unique_ptr<Workspace> workspace;
+  bool finished = false;
+  ~Plan();
+};
+
+// Sharing the cache between scenes evaluated at the same time. A claim, taken under one lock in
+// the order the scenes would be evaluated one after another, decides everything a sequential
+// evaluator would: which terms are found in the cache (cache_hits, the *_reused flags) and
+// which this scene computes; the computing then runs without the lock, and a scene that needs
+// a term another scene claimed first waits for that term. So "discrete terms computed" and
+// every reported value are those of a sequential run, whatever the threads. (Partitioning the
+// points by the term they share cannot do this: a point shares its fluid term with one set of
+// points and its boundary term with another, and each partition would compute the other term
+// again.) A scene only waits for scenes claimed before it, which are already being evaluated:
+// waits cannot go round in a circle.
+struct Evaluator::Impl {
+  EvaluatorOptions options;
+  std::mutex mutex;  ///< guards everything below but the team, and every State
+  std::condition_variable published;
+  WorkCounters counters;
+  std::optional<detail::WallIdentity> wall;  ///< the wall the current generation belongs to
+  std::shared_ptr<Generation> generation = std::make_shared<Generation>();
+  std::vector<std::unique_ptr<Workspace>> idle;  ///< workspaces of finished scenes
+  // One evaluation at a time splits its sums over the team; the others sum alone, with the
+  // same bits.
+  std::unique_ptr<detail::TaskTeam> team;
+  std::mutex team_mutex;
 
   // Bounded memory for long sweeps: past this many entries, start afresh.
   static constexpr std::size_t kMaxEntries = 1'000'000;
 
-  void forget_terms() {
-    terms.clear();
-    entries = 0;
-  }
+  void forget_terms() { generation = std::make_shared<Generation>(); }
+
+  // --- the claim, under the lock ---------------------------------------------------------------
 
   /// 1. The scene's wall, validated once while scenes keep it, and the scene's other values.
-  void prepare(const Scene& s) {
+  void prepare(const Scene& s, Workspace& ws) {
     detail::check_values(s, options.limits);
+    if (!ws.wall || !ws.wall->same_as(s)) {
+      ws.wall.reset();
+      ws.geometry = detail::make_geometry(s, options.plane_as_polygon);
+      ws.wall = detail::WallIdentity::of(s);
+    }
     if (!wall || !wall->same_as(s)) {
       forget_terms();
-      wall.reset();
-      geometry = detail::make_geometry(s, options.plane_as_polygon);
       wall = detail::WallIdentity::of(s);
     }
-    detail::check_against_geometry(s, *geometry, options.limits);
-    if (entries > kMaxEntries) forget_terms();
+    detail::check_against_geometry(s, *ws.geometry, options.limits);
+    if (generation->entries > kMaxEntries) forget_terms();
   }
 
-  /// 2. The references of probe p.
-  const Reference& reference(const Scene& s, std::size_t p) {
-    Reference& ref = at[p]->reference;
+  /// Finds the term of `key` in `map`: reused when claimed before, else claimed here.
+  Found claim_term(std::unordered_map<SumKey, Discrete, TermKeyHash>& map, const SumKey& key) {
+    const auto [it, inserted] = map.try_emplace(key);
+    generation->entries += inserted;
+    Discrete& entry = it->second;
+    if (entry.state != State::empty) {
+      ++counters.cache_hits;
+      return {&entry, true, false};
+    }
+    entry.state = State::pending;
+    return {&entry, false, true};
+  }
+
+  /// The parts of probe p's references the scene computes (claimed here) and reads.
+  void claim_reference(const Scene& s, Workspace& ws, std::size_t p) {
+    Reference& ref = ws.at[p]->reference;
+    ReferenceParts& own = ws.ref_own[p];
+    own = {};
+    auto claim_part = [](State& state, bool wanted, bool& mine) {
+      if (wanted && state == State::empty) {
+        state = State::pending;
+        mine = true;
+      }
+      return state != State::empty;
+    };
+    const auto& want = s.outputs;
+    ReferenceParts& use = ws.ref_use[p];
+    use.init = claim_part(ref.init, true, own.init);
+    use.fluid = claim_part(ref.fluid_state, want.needs_fluid_exact(), own.fluid);
+    use.boundary = claim_part(ref.boundary_state, want.needs_boundary_exact(), own.boundary);
+    use.smoothed = claim_part(ref.smoothed_state, want.E_smooth, own.smoothed);
+  }
+
+  std::unique_ptr<Workspace> take_workspace() {
+    if (idle.empty()) return std::make_unique<Workspace>();
+    std::unique_ptr<Workspace> ws = std::move(idle.back());
+    idle.pop_back();
+    return ws;
+  }
+
+  void claim(const Scene& s, Claim::Plan& plan) {
+    const std::lock_guard lock(mutex);
+    plan.workspace = take_workspace();
+    Workspace& ws = *plan.workspace;
+    prepare(s, ws);
+    plan.generation = generation;
+    fill_unit_scene(s, ws.unit);
+    const std::size_t probes = ws.unit.probes.size();
+    ws.keys.resize(probes);
+    ws.at.resize(probes);
+    ws.ref_own.resize(probes);
+    ws.ref_use.resize(probes);
+    ws.fluid_found.assign(probes, {});
+    ws.boundary_found.assign(probes, {});
+    ws.missing.clear();
+    for (std::size_t p = 0; p < probes; ++p) {
+      set_probe_key(s, ws.unit, ws.unit.probes[p], ws.keys[p]);
+      const auto [it, inserted] = generation->terms.try_emplace(ws.keys[p]);
+      generation->entries += inserted;
+      ws.at[p] = &it->second;
+    }
+    const auto& want = s.outputs;
+    if (want.needs_fluid_discrete()) {
+      const SumKey key = fluid_key(s, ws.unit);
+      for (std::size_t p = 0; p < probes; ++p) {
+        ws.fluid_found[p] = claim_term(ws.at[p]->fluid, key);
+        if (ws.fluid_found[p].owned) ws.missing.push_back(p);
+      }
+    }
+    for (std::size_t p = 0; p < probes; ++p) {
+      claim_reference(s, ws, p);
+      if (want.needs_boundary_discrete())
+        ws.boundary_found[p] = claim_term(ws.at[p]->boundary, boundary_key(s));
+    }
+    if (!options.reuse_terms) forget_terms();
+  }
+
+  // --- publishing and waiting ------------------------------------------------------------------
+
+  /// Marks parts computed (done) or, after a failure, free to be claimed again (empty).
+  template <class Mark>
+  void publish(Mark&& mark) {
+    {
+      const std::lock_guard lock(mutex);
+      mark();
+    }
+    published.notify_all();
+  }
+
+  /// Waits until `state` is no longer pending; throws if its computation failed.
+  void await(std::unique_lock<std::mutex>& lock, const State& state) {
+    published.wait(lock, [&] { return state != State::pending; });
+    if (state != State::done)
+      throw NumericalError("a term this scene shares with an earlier scene could not be computed");
+  }
+
+  /// What a scene still owns when it fails: every part it claimed and did not publish.
+  void release(Workspace& ws) {
+    publish([&] {
+      for (std::size_t p = 0; p < ws.at.size(); ++p) {
+        for (Found* f : {&ws.fluid_found[p], &ws.boundary_found[p]})
+          if (f->owned && f->entry->state == State::pending) f->entry->state = State::empty;
+        Reference& ref = ws.at[p]->reference;
+        const ReferenceParts& own = ws.ref_own[p];
+        if (own.init && ref.init == State::pending) ref.init = State::empty;
+        if (own.fluid && ref.fluid_state == State::pending) ref.fluid_state = State::empty;
+        if (own.boundary && ref.boundary_state == State::pending) ref.boundary_state = State::empty;
+        if (own.smoothed && ref.smoothed_state == State::pending) ref.smoothed_state = State::empty;
+        // Released once: a later claim may own these parts now.
+        ws.fluid_found[p].owned = ws.boundary_found[p].owned = false;
+        ws.ref_own[p] = {};
+      }
+      ws.missing.clear();
+    });
+  }
+
+  // --- the computing, without the lock ---------------------------------------------------------
+
+  /// 2. The references of probe p this scene claimed.
+  void reference(const Scene& s, Workspace& ws, std::size_t p) {
+    const ReferenceParts& own = ws.ref_own[p];
+    if (!own.any()) return;
+    Reference& ref = ws.at[p]->reference;
+    const UnitScene& unit = ws.unit;
     const Vec3& x = unit.probes[p];
-    if (!ref.initialized) {
-      ref.wall = geometry->wall_factor(unit.kernel, x);
+    if (own.init) {
+      ref.wall = ws.geometry->wall_factor(unit.kernel, x);
       for (std::size_t c = 0; c < unit.fields.size(); ++c)
         ref.exact_gradient[c] = std::visit(
             [&](const auto& f) -> Vec3 {
@@ -184,16 +367,20 @@ struct Evaluator::Impl {
       ref.affine = std::all_of(unit.fields.begin(), unit.fields.end(), [](const Field& f) {
         return std::holds_alternative<AffineField>(f);
       });
-      ref.initialized = true;
+      publish([&] { ref.init = State::done; });
     }
-    const auto& want = s.outputs;
     detail::ReferenceRequest request;
-    request.fluid = want.needs_fluid_exact() && !ref.fluid;
-    request.boundary = want.needs_boundary_exact() && !ref.boundary;
-    request.smoothed = want.E_smooth && !ref.smoothed;
-    if (!request.fluid && !request.boundary && !request.smoothed) return ref;
+    request.fluid = own.fluid;
+    request.boundary = own.boundary;
+    request.smoothed = own.smoothed;
+    if (!request.fluid && !request.boundary && !request.smoothed) return;
+    {
+      // The references need the wall factor, which an earlier scene may be computing.
+      std::unique_lock lock(mutex);
+      await(lock, ref.init);
+    }
     detail::Section section;
-    geometry->section(x, section);
+    ws.geometry->section(x, section);
     PerField fluid_values{}, boundary_values{}, smoothed_values{};
     Scalar fluid_error = 0, boundary_error = 0;
     for (std::size_t c = 0; c < unit.fields.size(); ++c) {
@@ -207,54 +394,56 @@ struct Evaluator::Impl {
     if (request.fluid) {
       ref.fluid = fluid_values;
       ref.fluid_error = fluid_error;
-      ++counters.fluid_exact;
     }
     if (request.boundary) {
       ref.boundary = boundary_values;
       ref.boundary_error = boundary_error;
-      ++counters.boundary_exact;
     }
     if (request.smoothed) ref.smoothed = smoothed_values;
-    return ref;
+    publish([&] {
+      if (request.fluid) ref.fluid_state = State::done, ++counters.fluid_exact;
+      if (request.boundary) ref.boundary_state = State::done, ++counters.boundary_exact;
+      if (request.smoothed) ref.smoothed_state = State::done;
+    });
   }
 
-  /// 3. The fluid sums of every probe; those not yet known are computed, a disordered
-  /// realization once for all of them. Fills fluid_found (one per probe).
-  void fluid_terms(const Scene& s) {
-    fluid_found.assign(keys.size(), {});
-    missing.clear();
-    const SumKey key = fluid_key(s, unit);
-    for (std::size_t p = 0; p < keys.size(); ++p) {
-      const auto [it, inserted] = at[p]->fluid.try_emplace(key);
-      entries += inserted;
-      Discrete& entry = it->second;
-      fluid_found[p] = {&entry, entry.computed};
-      if (entry.computed) {
-        ++counters.cache_hits;
-      } else {
-        missing.push_back(p);
-      }
-    }
-    if (missing.empty()) return;
-    if (unit.sigma > 0.0) {
-      disordered_terms(s);
+  /// 3. The fluid sums this scene claimed; a disordered realization once for all of them.
+  void fluid_terms(const Scene& s, Workspace& ws) {
+    if (ws.missing.empty()) return;
+    if (ws.unit.sigma > 0.0) {
+      disordered_terms(s, ws);
       return;
     }
-    for (const std::size_t p : missing) {
+    const UnitScene& unit = ws.unit;
+    for (const std::size_t p : ws.missing) {
+      Discrete& entry = *ws.fluid_found[p].entry;
       // The sites are generated inside the timed work: they are part of the sum's cost.
-      *fluid_found[p].entry = timed_term([&](std::size_t c) {
-        return detail::fluid_sum(unit.kernel, unit.fields[c], s.op, *geometry, unit.lattice,
-                                 unit.probes[p]);
+      Discrete d = timed_term(unit, [&](std::size_t c) {
+        return detail::fluid_sum(unit.kernel, unit.fields[c], s.op, *ws.geometry, unit.lattice,
+                                 unit.probes[p], &ws.split);
       });
-      counters.particles_generated += static_cast<std::int64_t>(fluid_found[p].entry->points);
-      ++counters.fluid_discrete;
+      store(entry, std::move(d));
+      publish([&] {
+        entry.state = State::done;
+        counters.particles_generated += static_cast<std::int64_t>(entry.points);
+        ++counters.fluid_discrete;
+      });
     }
+  }
+
+  /// A computed term into its entry, all but the state: other scenes read that under the lock.
+  static void store(Discrete& entry, Discrete&& d) {
+    entry.values = std::move(d.values);
+    entry.points = d.points;
+    entry.runs = d.runs;
+    entry.seconds = d.seconds;
+    entry.repetitions = d.repetitions;
   }
 
   /// An ordered discrete term of every field, timed as TimingOptions asks: `sum(c)` gives field
   /// c's sample.
   template <class Sum>
-  Discrete timed_term(Sum&& sum) {
+  Discrete timed_term(const UnitScene& unit, Sum&& sum) {
     Discrete d;
     d.values.assign(1, PerField{});
     std::int64_t points = 0, runs = 0;
@@ -270,82 +459,172 @@ struct Evaluator::Impl {
     d.runs = static_cast<Scalar>(runs);
     d.seconds = t.seconds;
     d.repetitions = t.repetitions;
-    d.computed = true;
     return d;
   }
 
-  void disordered_terms(const Scene& s) {
+  /// One realization r into its own slots, with member `member`'s cloud: the team's members
+  /// draw different realizations at once. displace_cloud reads the shared geometry through
+  /// its const queries only (contains, is_half_space), which keep no scratch.
+  void realization(const Scene& s, Workspace& ws, std::vector<Discrete>& computed, int r,
+                   int member) {
+    const UnitScene& unit = ws.unit;
+    detail::ParticleCloud& cloud =
+        member == 0 ? ws.cloud : ws.member_clouds[static_cast<std::size_t>(member - 1)];
+    const detail::DisorderDraw draw{unit.sigma, s.particles.disorder.seed,
+                                    static_cast<std::uint64_t>(r)};
+    detail::displace_cloud(*ws.geometry, unit.lattice, draw, unit.fields, cloud);
+    ws.realization_sizes[static_cast<std::size_t>(r)] = static_cast<std::int64_t>(cloud.size());
+    const std::size_t missing = ws.missing.size();
+    for (std::size_t m = 0; m < missing; ++m) {
+      for (std::size_t c = 0; c < unit.fields.size(); ++c) {
+        const detail::VectorSample v =
+            detail::fluid_sum(unit.kernel, unit.fields[c], s.op, unit.lattice, cloud, c,
+                              ws.stretches[m], unit.probes[ws.missing[m]]);
+        computed[m].values[static_cast<std::size_t>(r)][c] = v.value;
+        if (c == 0) {
+          const std::size_t slot = static_cast<std::size_t>(r) * missing + m;
+          ws.realization_points[slot] = static_cast<Scalar>(v.points);
+          ws.realization_runs[slot] = static_cast<Scalar>(v.runs);
+        }
+      }
+    }
+  }
+
+  void disordered_terms(const Scene& s, Workspace& ws) {
+    const UnitScene& unit = ws.unit;
     const Scalar reach = 1.0 + detail::kDisorderReachInSigmas * unit.sigma;
     const int realizations = unit.realizations;
-    std::vector<Discrete> computed(missing.size());
-    for (Discrete& d : computed) d.values.assign(realizations, PerField{});
-    std::vector<Scalar> points(missing.size(), 0.0), runs(missing.size(), 0.0);
-    stretches.resize(missing.size());
+    const std::size_t missing = ws.missing.size();
+    std::vector<Discrete> computed(missing);
+    for (Discrete& d : computed) d.values.assign(static_cast<std::size_t>(realizations), {});
+    std::vector<Scalar> points(missing, 0.0), runs(missing, 0.0);
+    ws.stretches.resize(missing);
+    ws.realization_points.resize(static_cast<std::size_t>(realizations) * missing);
+    ws.realization_runs.resize(ws.realization_points.size());
+    ws.realization_sizes.resize(static_cast<std::size_t>(realizations));
+    detail::TaskTeam* const split_team = ws.split.team;
+    if (split_team) ws.member_clouds.resize(static_cast<std::size_t>(split_team->size() - 1));
     std::int64_t generated = 0;
     const detail::Timed t = detail::time_repeated(options.timing, [&] {
       generated = 0;
       std::fill(points.begin(), points.end(), 0.0);
       std::fill(runs.begin(), runs.end(), 0.0);
       // The sites, and which of them each probe sums, are the same for every realization.
-      balls.clear();
-      for (const std::size_t p : missing) balls.push_back({unit.probes[p], reach});
-      detail::find_cloud_sites(*geometry, unit.lattice, balls, cloud);
-      for (std::size_t m = 0; m < missing.size(); ++m)
-        detail::stretches_within(unit.lattice, cloud, unit.probes[missing[m]], reach, stretches[m]);
-      for (int r = 0; r < realizations; ++r) {
-        const detail::DisorderDraw draw{unit.sigma, s.particles.disorder.seed,
-                                        static_cast<std::uint64_t>(r)};
-        detail::displace_cloud(*geometry, unit.lattice, draw, unit.fields, cloud);
-        generated += static_cast<std::int64_t>(cloud.size());
-        for (std::size_t m = 0; m < missing.size(); ++m) {
-          for (std::size_t c = 0; c < unit.fields.size(); ++c) {
-            const detail::VectorSample v =
-                detail::fluid_sum(unit.kernel, unit.fields[c], s.op, unit.lattice, cloud, c,
-                                  stretches[m], unit.probes[missing[m]]);
-            computed[m].values[r][c] = v.value;
-            if (c == 0) {
-              points[m] += static_cast<Scalar>(v.points);
-              runs[m] += static_cast<Scalar>(v.runs);
-            }
-          }
+      ws.balls.clear();
+      for (const std::size_t p : ws.missing) ws.balls.push_back({unit.probes[p], reach});
+      detail::find_cloud_sites(*ws.geometry, unit.lattice, ws.balls, ws.cloud);
+      for (std::size_t m = 0; m < missing; ++m)
+        detail::stretches_within(unit.lattice, ws.cloud, unit.probes[ws.missing[m]], reach,
+                                 ws.stretches[m]);
+      // Each realization is a task writing its own slots, on a member's copy of the sites;
+      // the counts are then added in realization order, as one thread would.
+      if (split_team && realizations > 1) {
+        for (detail::ParticleCloud& c : ws.member_clouds) c = ws.cloud;
+        split_team->run(static_cast<std::size_t>(realizations), [&](std::size_t r, int member) {
+          realization(s, ws, computed, static_cast<int>(r), member);
+        });
+      } else {
+        for (int r = 0; r < realizations; ++r) realization(s, ws, computed, r, 0);
+      }
+      for (std::size_t r = 0; r < static_cast<std::size_t>(realizations); ++r) {
+        generated += ws.realization_sizes[r];
+        for (std::size_t m = 0; m < missing; ++m) {
+          points[m] += ws.realization_points[r * missing + m];
+          runs[m] += ws.realization_runs[r * missing + m];
         }
       }
     });
-    counters.particles_generated += generated;
     // One realization serves every probe: its time is shared among them.
-    for (std::size_t m = 0; m < missing.size(); ++m) {
+    for (std::size_t m = 0; m < missing; ++m) {
       Discrete& d = computed[m];
       d.points = points[m] / realizations;
       d.runs = runs[m] / realizations;
-      d.seconds = t.seconds / static_cast<Scalar>(missing.size());
+      d.seconds = t.seconds / static_cast<Scalar>(missing);
       d.repetitions = t.repetitions;
-      d.computed = true;
-      *fluid_found[missing[m]].entry = std::move(d);
-      ++counters.fluid_discrete;
+      store(*ws.fluid_found[ws.missing[m]].entry, std::move(d));
     }
+    publish([&] {
+      counters.particles_generated += generated;
+      for (const std::size_t p : ws.missing) {
+        ws.fluid_found[p].entry->state = State::done;
+        ++counters.fluid_discrete;
+      }
+    });
   }
 
-  /// 4. The boundary sum of probe p.
-  Found boundary_term(const Scene& s, std::size_t p) {
-    const auto [it, inserted] = at[p]->boundary.try_emplace(boundary_key(s));
-    entries += inserted;
-    Discrete& entry = it->second;
-    if (entry.computed) {
-      ++counters.cache_hits;
-      return {&entry, true};
-    }
-    entry = timed_term([&](std::size_t c) {
-      return detail::boundary_sum(unit.kernel, unit.fields[c], s.op, *geometry, unit.faces,
+  /// 4. The boundary sum of probe p, if this scene claimed it.
+  void boundary_term(const Scene& s, Workspace& ws, std::size_t p) {
+    if (!ws.boundary_found[p].owned) return;
+    const UnitScene& unit = ws.unit;
+    Discrete& entry = *ws.boundary_found[p].entry;
+    Discrete d = timed_term(unit, [&](std::size_t c) {
+      return detail::boundary_sum(unit.kernel, unit.fields[c], s.op, *ws.geometry, unit.faces,
                                   unit.probes[p]);
     });
-    counters.faces_generated += static_cast<std::int64_t>(entry.points);
-    ++counters.boundary_discrete;
-    return {&entry, false};
+    store(entry, std::move(d));
+    publish([&] {
+      entry.state = State::done;
+      counters.faces_generated += static_cast<std::int64_t>(entry.points);
+      ++counters.boundary_discrete;
+    });
+  }
+
+  /// Waits for every part probe p reads that earlier scenes claimed.
+  void await_probe(const Workspace& ws, std::size_t p) {
+    std::unique_lock lock(mutex);
+    const Reference& ref = ws.at[p]->reference;
+    const ReferenceParts& use = ws.ref_use[p];
+    await(lock, ref.init);
+    if (use.fluid) await(lock, ref.fluid_state);
+    if (use.boundary) await(lock, ref.boundary_state);
+    if (use.smoothed) await(lock, ref.smoothed_state);
+    for (const Found* f : {&ws.fluid_found[p], &ws.boundary_found[p]})
+      if (f->entry) await(lock, f->entry->state);
+  }
+
+  /// Computes what the claim owns, waits for what it shares, and assembles the result.
+  SceneResult finish(Claim::Plan& plan) {
+    const Scene& s = *plan.scene;
+    Workspace& ws = *plan.workspace;
+    // The team, if no other scene is using it: with it or without, the same bits.
+    std::unique_lock team_lock(team_mutex, std::defer_lock);
+    ws.split.team = team && team_lock.try_lock() ? team.get() : nullptr;
+    try {
+      fluid_terms(s, ws);
+      for (std::size_t p = 0; p < ws.at.size(); ++p) {
+        reference(s, ws, p);
+        boundary_term(s, ws, p);
+      }
+    } catch (...) {
+      release(ws);
+      throw;
+    }
+    ws.split.team = nullptr;
+    if (team_lock.owns_lock()) team_lock.unlock();
+    SceneResult result;
+    result.probes.reserve(ws.at.size());
+    for (std::size_t p = 0; p < ws.at.size(); ++p) {
+      await_probe(ws, p);
+      result.probes.push_back(assemble(ws, *ws.geometry, s, p, ws.at[p]->reference, ws.ref_use[p],
+                                       ws.fluid_found[p], ws.boundary_found[p]));
+    }
+    plan.finished = true;
+    return result;
+  }
+
+  /// A claim ended, finished or not: what it still owns is released, its workspace kept.
+  void end(Claim::Plan& plan) {
+    if (!plan.workspace) return;
+    if (!plan.finished) release(*plan.workspace);
+    const std::lock_guard lock(mutex);
+    idle.push_back(std::move(plan.workspace));
   }
 
   /// 5. The result of probe p from its terms.
-  ProbeResult assemble(const Scene& s, std::size_t p, const Reference& ref, Found fluid_found_p,
-                       Found boundary_found) {
+  static ProbeResult assemble(Workspace& ws, const detail::WallGeometry& geometry, const Scene& s,
+                              std::size_t p, const Reference& ref, const ReferenceParts& use,
+                              Found fluid_found_p, Found boundary_found) {
+    const UnitScene& unit = ws.unit;
     const Discrete* fl = fluid_found_p.entry;
     const Discrete* bd = boundary_found.entry;
     const bool divergence = std::holds_alternative<Divergence>(s.quantity);
@@ -362,16 +641,16 @@ struct Evaluator::Impl {
       out.d_over_R = n->d_over_R[p];
       out.position = Vec3(n->d_over_R[p] * R, 0.0, 0.0);
     } else {
-      out.d_over_R = std::abs(geometry->signed_distance(x));
+      out.d_over_R = std::abs(geometry.signed_distance(x));
       out.position = std::get<PointProbes>(s.probes).points[p];
     }
     out.gamma = g;
     out.exact_gradient = scalar(ref.exact_gradient);
-    if (ref.fluid) {
+    if (use.fluid) {
       out.fluid.exact = scalar(*ref.fluid) / g;
       out.fluid.exact_error_estimate = ref.fluid_error / R / g;
     }
-    if (ref.boundary) {
+    if (use.boundary) {
       out.boundary.exact = scalar(*ref.boundary) / g;
       out.boundary.exact_error_estimate = ref.boundary_error / R / g;
     }
@@ -394,9 +673,9 @@ struct Evaluator::Impl {
     }
     // The errors: a value for one realization, statistics for several.
     auto over_realizations = [&](auto&& error_of) {
-      samples.clear();
-      for (const PerField& v : fl->values) samples.push_back(error_of(scalar(v) / g));
-      return detail::statistics(samples);
+      ws.samples.clear();
+      for (const PerField& v : fl->values) ws.samples.push_back(error_of(scalar(v) / g));
+      return detail::statistics(ws.samples);
     };
     const auto& want = s.outputs;
     if (want.E_dx && fl && out.fluid.exact) {
@@ -416,19 +695,21 @@ struct Evaluator::Impl {
     // The smoothed gradient integrated directly, not as F + B: those two are of size |phi|/R
     // and cancel, which would put their round-off into E_smooth. An affine field is smoothed
     // exactly.
-    if (want.E_smooth && ref.smoothed)
+    if (want.E_smooth && use.smoothed)
       out.E_smooth =
           ErrorValue{ref.affine ? 0.0 : out.exact_gradient - scalar(*ref.smoothed) / g, {}};
-    if (!divergence) out.vectors = vectors(ref, fl, bd);
+    if (!divergence) out.vectors = vectors(unit, ref, use, fl, bd);
     return out;
   }
 
-  GradientVectors vectors(const Reference& ref, const Discrete* fl, const Discrete* bd) const {
+  static GradientVectors vectors(const UnitScene& unit, const Reference& ref,
+                                 const ReferenceParts& use, const Discrete* fl,
+                                 const Discrete* bd) {
     const Scalar R = unit.R, g = ref.wall.gamma;
     GradientVectors v;
     v.exact_gradient = ref.exact_gradient[0] / R;
-    if (ref.fluid) v.fluid.exact = (*ref.fluid)[0] / R / g;
-    if (ref.boundary) v.boundary.exact = (*ref.boundary)[0] / R / g;
+    if (use.fluid) v.fluid.exact = (*ref.fluid)[0] / R / g;
+    if (use.boundary) v.boundary.exact = (*ref.boundary)[0] / R / g;
     if (fl) {
       CompensatedSum<Vec3> mean;
       for (const PerField& f : fl->values) mean.add(f[0] / R / g);
@@ -437,52 +718,49 @@ struct Evaluator::Impl {
     if (bd) v.boundary.discrete = bd->values[0][0] / R / g;
     return v;
   }
-
-  SceneResult evaluate(const Scene& s) {
-    prepare(s);
-    fill_unit_scene(s, unit);
-    keys.resize(unit.probes.size());
-    at.resize(unit.probes.size());
-    for (std::size_t p = 0; p < keys.size(); ++p) {
-      set_probe_key(s, unit, unit.probes[p], keys[p]);
-      const auto [it, inserted] = terms.try_emplace(keys[p]);
-      entries += inserted;
-      at[p] = &it->second;
-    }
-    const auto& want = s.outputs;
-    if (want.needs_fluid_discrete()) {
-      fluid_terms(s);
-    } else {
-      fluid_found.assign(keys.size(), {});
-    }
-    SceneResult result;
-    result.probes.reserve(keys.size());
-    for (std::size_t p = 0; p < keys.size(); ++p) {
-      const Reference& ref = reference(s, p);
-      const Found bd = want.needs_boundary_discrete() ? boundary_term(s, p) : Found{};
-      result.probes.push_back(assemble(s, p, ref, fluid_found[p], bd));
-    }
-    if (!options.reuse_terms) forget_terms();
-    return result;
-  }
 };
 
+Evaluator::Claim::Plan::~Plan() {
+  if (impl) impl->end(*this);
+}
+
+Evaluator::Claim::Claim(std::unique_ptr<Plan> plan) : plan_(std::move(plan)) {}
+Evaluator::Claim::Claim(Claim&&) noexcept = default;
+Evaluator::Claim& Evaluator::Claim::operator=(Claim&&) noexcept = default;
+Evaluator::Claim::~Claim() = default;
+
 Evaluator::Evaluator(EvaluatorOptions options) : impl_(std::make_unique<Impl>()) {
+  if (options.threads < 1) throw std::invalid_argument("EvaluatorOptions::threads must be >= 1");
   impl_->options = options;
+  if (options.threads > 1) impl_->team = std::make_unique<detail::TaskTeam>(options.threads);
 }
 Evaluator::~Evaluator() = default;
 Evaluator::Evaluator(Evaluator&&) noexcept = default;
 Evaluator& Evaluator::operator=(Evaluator&&) noexcept = default;
 
-SceneResult Evaluator::evaluate(const Scene& scene) {
-  return impl_->evaluate(scene);
+Evaluator::Claim Evaluator::claim(const Scene& scene) {
+  auto plan = std::make_unique<Claim::Plan>();
+  plan->scene = &scene;
+  impl_->claim(scene, *plan);
+  plan->impl = impl_.get();
+  return Claim(std::move(plan));
 }
 
-const WorkCounters& Evaluator::counters() const {
+SceneResult Evaluator::finish(Claim claim) {
+  return impl_->finish(*claim.plan_);
+}
+
+SceneResult Evaluator::evaluate(const Scene& scene) {
+  return finish(claim(scene));
+}
+
+WorkCounters Evaluator::counters() const {
+  const std::lock_guard lock(impl_->mutex);
   return impl_->counters;
 }
 
 void Evaluator::clear_cache() {
+  const std::lock_guard lock(impl_->mutex);
   impl_->forget_terms();
 }
 

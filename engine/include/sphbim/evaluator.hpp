@@ -4,8 +4,8 @@
 // operator, particles and probe; the boundary term on the kernel, field, operator, faces and
 // probe; the continuous references on neither discretisation; all of them on the wall, whose
 // geometry is kept between scenes. A sweep over R/dx x R/dl therefore computes N_dx + N_dl
-// discrete terms, not N_dx * N_dl. An Evaluator is not thread-safe: give each worker thread its
-// own.
+// discrete terms, not N_dx * N_dl. Several threads may evaluate scenes with one Evaluator at
+// once and still compute each shared term once (claim, then finish; see claim()).
 
 #include <cstdint>
 #include <functional>
@@ -45,6 +45,11 @@ struct EvaluatorOptions {
   /// instead of the plane's own: the same numbers by the general route, for verification and
   /// for the benchmark's polygon/plane ratio.
   bool plane_as_polygon = false;
+  /// Threads of one evaluation (at least 1): the realizations of a disordered fluid sum, and
+  /// the lattice runs of a large ordered sum, are spread over them. Every result is the same,
+  /// bit for bit, for every number of threads. Only one evaluation at a time uses them (when
+  /// several run at once, the others sum alone).
+  int threads = 1;
 };
 
 class Evaluator {
@@ -54,10 +59,36 @@ class Evaluator {
   Evaluator(Evaluator&&) noexcept;
   Evaluator& operator=(Evaluator&&) noexcept;
 
-  /// Validates, then evaluates every probe of the scene. Throws InvalidScene or NumericalError.
+  /// A scene's claim on the cache, between claim() and finish().
+  class Claim {
+   public:
+    Claim(Claim&&) noexcept;
+    Claim& operator=(Claim&&) noexcept;
+    ~Claim();
+    struct Plan;
+
+   private:
+    friend class Evaluator;
+    explicit Claim(std::unique_ptr<Plan> plan);
+    std::unique_ptr<Plan> plan_;
+  };
+
+  /// Validates the scene and decides, as evaluating the scenes in the order of their claims
+  /// one after another would, which terms it finds in the cache and which it computes (those
+  /// are then its own: other scenes that need them wait for them). Thread-safe and quick; the
+  /// scene must outlive the claim. Throws InvalidScene.
+  Claim claim(const Scene& scene);
+  /// Computes the claimed terms, waits for the shared ones and assembles the result: the same
+  /// result, counters and reuse flags as evaluating the scenes one by one in claim order.
+  /// Thread-safe: several claims may be finished at once, each by one thread. A claim dropped
+  /// without finish() gives its terms back. Throws NumericalError.
+  SceneResult finish(Claim claim);
+
+  /// claim() then finish(). Throws InvalidScene or NumericalError.
   SceneResult evaluate(const Scene& scene);
 
-  const WorkCounters& counters() const;
+  /// The counters of every scene finished so far (a snapshot).
+  WorkCounters counters() const;
   void clear_cache();
 
  private:

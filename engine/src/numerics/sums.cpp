@@ -101,22 +101,54 @@ Scalar value_at(const auto& field, const Vec3& x) {
   }
 }
 
+/// Runs per task of a split sum, and the fewest particles worth a split: fixed numbers, so the
+/// tasks depend on the problem alone (and the result on neither).
+constexpr std::size_t kRunsPerTask = 64;
+constexpr std::int64_t kMinSplitParticles = 1 << 15;
+
 template <int D, class K, class F, class C>
 VectorSample ordered(const K& kernel, const F& field, const WallGeometry& geometry,
-                     const Lattice& lattice, const Vec3& x) {
+                     const Lattice& lattice, const Vec3& x, RunSplit* split) {
   const Scalar phi_i = value_at<D>(field, x);
   // Each run summed plainly (at most 2 R/dx terms, in SIMD lanes), the runs with compensation:
   // the error stays near eps however many runs (R/dx = 4096: 10^7 particles).
   CompensatedSum<VecD<D>> total;
   std::int64_t count = 0, loops = 0;
   const Ball support{x, 1.0};
-  geometry.visit_site_runs(lattice, {&support, 1}, [&](std::span<const SiteRun> runs) {
-    for (const SiteRun& run : runs) {
-      total.add(sum_lattice_run<D, K, C>(kernel, field, phi_i, x, lattice, run));
-      count += run.count;
+  if (split == nullptr || split->team == nullptr || split->team->size() == 1) {
+    geometry.visit_site_runs(lattice, {&support, 1}, [&](std::span<const SiteRun> runs) {
+      for (const SiteRun& run : runs) {
+        total.add(sum_lattice_run<D, K, C>(kernel, field, phi_i, x, lattice, run));
+        count += run.count;
+      }
+      loops += static_cast<std::int64_t>(runs.size());
+    });
+  } else {
+    // 1. The runs, in the order the geometry streams them.
+    std::vector<SiteRun>& runs = split->runs;
+    runs.clear();
+    geometry.visit_site_runs(lattice, {&support, 1}, [&](std::span<const SiteRun> batch) {
+      runs.insert(runs.end(), batch.begin(), batch.end());
+    });
+    for (const SiteRun& run : runs) count += run.count;
+    loops = static_cast<std::int64_t>(runs.size());
+    // 2. Each run's sum in its slot, by whichever member takes its task.
+    std::vector<Vec3>& sums = split->run_sums;
+    sums.resize(runs.size());
+    auto sum_runs = [&](std::size_t task, int) {
+      const std::size_t end = std::min(runs.size(), (task + 1) * kRunsPerTask);
+      for (std::size_t j = task * kRunsPerTask; j < end; ++j)
+        sums[j] = as_vec3<D>(sum_lattice_run<D, K, C>(kernel, field, phi_i, x, lattice, runs[j]));
+    };
+    const std::size_t tasks = (runs.size() + kRunsPerTask - 1) / kRunsPerTask;
+    if (count < kMinSplitParticles) {
+      for (std::size_t t = 0; t < tasks; ++t) sum_runs(t, 0);
+    } else {
+      split->team->run(tasks, sum_runs);
     }
-    loops += static_cast<std::int64_t>(runs.size());
-  });
+    // 3. The slots in run order, as the streamed sum adds them (a Vec3 holds a VecD exactly).
+    for (const Vec3& s : sums) total.add(s.template head<D>());
+  }
   const Scalar h = lattice.h;
   return {D == 2 ? as_vec3<D>(total.value() * h * h) : as_vec3<D>(total.value() * h * h * h), count,
           loops};
@@ -163,12 +195,14 @@ VectorSample faces(const K& kernel, const F& field, const WallGeometry& geometry
 }  // namespace
 
 VectorSample fluid_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
-                       const WallGeometry& geometry, const Lattice& lattice, const Vec3& x) {
+                       const WallGeometry& geometry, const Lattice& lattice, const Vec3& x,
+                       RunSplit* split) {
   return dispatch(unit_kernel, unit_field, op, [&](const auto& k, const auto& f, auto c) {
     using K = std::decay_t<decltype(k)>;
     using F = std::decay_t<decltype(f)>;
-    if (lattice.dimension == 3) return ordered<3, K, F, decltype(c)>(k, f, geometry, lattice, x);
-    return ordered<2, K, F, decltype(c)>(k, f, geometry, lattice, x);
+    if (lattice.dimension == 3)
+      return ordered<3, K, F, decltype(c)>(k, f, geometry, lattice, x, split);
+    return ordered<2, K, F, decltype(c)>(k, f, geometry, lattice, x, split);
   });
 }
 

@@ -13,6 +13,7 @@
 
 #include "geometry/wall_geometry.hpp"
 #include "numerics/disorder.hpp"
+#include "pipeline/task_team.hpp"
 #include "sphbim/field.hpp"
 #include "sphbim/kernel.hpp"
 #include "sphbim/scene.hpp"
@@ -25,10 +26,21 @@ struct VectorSample {
   std::int64_t runs = 0;    ///< SIMD loops of a fluid sum: lattice runs or cloud blocks
 };
 
+/// Scratch of an ordered sum split over a team: the runs of the support, and each run's sum.
+struct RunSplit {
+  TaskTeam* team = nullptr;  ///< none, or one member: the runs streamed and summed in turn
+  std::vector<SiteRun> runs;
+  std::vector<Vec3> run_sums;
+};
+
 /// The ordered lattice: the sites strictly inside the fluid and the support of x, streamed
-/// from the geometry run by run.
+/// from the geometry run by run. With a team of several threads (split), the runs are first
+/// collected, each run summed by some member into its own slot, and the slots added with
+/// compensation in run order: each run's sum and the order of the compensated sum are those of
+/// the streamed sum, so the bits are the same for every number of threads.
 VectorSample fluid_sum(const Kernel& unit_kernel, const Field& unit_field, Operator op,
-                       const WallGeometry& geometry, const Lattice& lattice, const Vec3& x);
+                       const WallGeometry& geometry, const Lattice& lattice, const Vec3& x,
+                       RunSplit* split = nullptr);
 
 /// A disordered realization: the cloud's particles of `stretches` (those within reach of x),
 /// with field number `c` of the cloud (unit_field).
