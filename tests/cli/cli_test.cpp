@@ -400,6 +400,131 @@ TEST_F(Cli, SweepWritesTheServiceDatabase) {
   EXPECT_EQ(query.out, "done|6\n6\n");
 }
 
+// ---- --threads: the same output, bit for bit, but for the timing columns --------------------
+
+// 3 R/dx x 6 R/dl x 3 probes with 6 realizations: every fluid term shared by 6 points, every
+// boundary term by 3.
+constexpr const char* kDisorderSpec = R"({
+    "base": {"probes": {"d_over_R": [0, 0.3, 0.7]},
+             "particles": {"disorder": {"sigma": 0.03, "seed": 5, "realizations": 6}}},
+    "axes": [{"key": "particles.R_over_dx", "list": [4, 6, 8]},
+             {"key": "faces.R_over_dl", "list": [2, 3, 4, 5, 6, 7]}]})";
+
+/// A CSV without its timing columns (every column named *_seconds).
+std::string csv_without_timing(const std::string& text) {
+  const auto lines = lines_of(text);
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::istringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
+    return out;
+  };
+  const std::vector<std::string> header = cells(lines.at(0));
+  std::string kept;
+  for (const std::string& line : lines) {
+    const std::vector<std::string> row = cells(line);
+    for (std::size_t c = 0; c < row.size(); ++c)
+      if (header.at(c).find("seconds") == std::string::npos) kept += row[c] + ",";
+    kept += "\n";
+  }
+  return kept;
+}
+
+/// A JSON document without its timing members (every key naming seconds).
+Json without_timing(Json j) {
+  if (j.is_object()) {
+    Json out = Json::object();
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (it.key().find("seconds") == std::string::npos) out[it.key()] = without_timing(*it);
+    return out;
+  }
+  if (j.is_array()) {
+    Json out = Json::array();
+    for (const Json& e : j) out.push_back(without_timing(e));
+    return out;
+  }
+  return j;
+}
+
+/// The rows of a sweep database but for their times: points, scenes, and each result's JSON.
+std::string database_without_timing(const TempDir& dir, const std::filesystem::path& db) {
+  const RunOutput q = run_command(
+      dir, "sqlite3 '" + db.string() +
+               "' \"select idx, hash, parameters, state, attempts, reused from points order by"
+               " idx; select hash, engine_version, scene from scenes order by hash;"
+               " select hash, engine_version, result from results order by hash;\"");
+  EXPECT_EQ(q.status, 0) << q.err;
+  std::string out;
+  for (const std::string& line : lines_of(q.out)) {
+    const auto brace = line.find("|{\"engine_version\"");
+    out += brace == std::string::npos
+               ? line
+               : line.substr(0, brace + 1) +
+                     without_timing(Json::parse(line.substr(brace + 1))).dump();
+    out += "\n";
+  }
+  return out;
+}
+
+TEST_F(Cli, SweepGivesTheSameOutputForEveryThreadCount) {
+  const auto spec = dir_.write("spec.json", kDisorderSpec);
+  std::string counts;  // "discrete terms computed: ..." of --threads 1
+  for (const std::string ext : {"csv", "json", "db"}) {
+    std::string first;
+    for (const int threads : {1, 2, 3}) {
+      SCOPED_TRACE(ext + ", --threads " + std::to_string(threads));
+      const auto out = dir_.path() / ("sweep" + std::to_string(threads) + "." + ext);
+      const RunOutput run =
+          run_sphbim(dir_, "sweep '" + spec.string() + "' --threads " + std::to_string(threads) +
+                               " --out '" + out.string() + "'");
+      ASSERT_EQ(run.status, 0) << run.err;
+      // Each shared term computed once, whatever the threads: 3 x 3 fluid, 6 x 3 boundary.
+      const auto at = run.err.find("discrete terms computed:");
+      ASSERT_NE(at, std::string::npos) << run.err;
+      const std::string line = run.err.substr(at, run.err.find(';', at) - at);
+      EXPECT_EQ(line, "discrete terms computed: 9 fluid, 18 boundary");
+      const std::string text = ext == "csv"    ? csv_without_timing(read_file(out))
+                               : ext == "json" ? without_timing(Json::parse(read_file(out))).dump()
+                                               : database_without_timing(dir_, out);
+      if (threads == 1) {
+        first = text;
+        ASSERT_NE(first.find("E_dx"), std::string::npos) << first.substr(0, 400);
+      } else {
+        EXPECT_EQ(text, first);
+      }
+    }
+  }
+}
+
+TEST_F(Cli, SweepRefusesThreadsBelowOneBeforeAnyFile) {
+  const auto spec = dir_.write("spec.json", kSpec);
+  for (const std::string threads : {"0", "-1"}) {
+    const auto out = dir_.path() / "sweep.csv";
+    const RunOutput run = run_sphbim(dir_, "sweep '" + spec.string() + "' --threads " + threads +
+                                               " --out '" + out.string() + "'");
+    EXPECT_EQ(run.status, 2) << threads;
+    EXPECT_NE(run.err.find("--threads"), std::string::npos) << run.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_EQ(files_in(dir_.path()), 3u);  // spec.json, stdout.txt, stderr.txt
+  }
+}
+
+TEST_F(Cli, EvalGivesTheSameBitsForEveryThreadCount) {
+  const auto scene = dir_.write("scene.json", R"({"particles": {"R_over_dx": 12,
+      "disorder": {"sigma": 0.03, "seed": 9, "realizations": 16}},
+      "probes": {"d_over_R": [0, 0.4]}})");
+  const RunOutput one = run_sphbim(dir_, "eval --threads 1 '" + scene.string() + "'");
+  ASSERT_EQ(one.status, 0) << one.err;
+  for (const std::string threads : {"2", "3"}) {
+    const RunOutput run =
+        run_sphbim(dir_, "eval --threads " + threads + " '" + scene.string() + "'");
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(without_timing(Json::parse(run.out)).dump(),
+              without_timing(Json::parse(one.out)).dump());
+  }
+  EXPECT_EQ(run_sphbim(dir_, "eval --threads 0 '" + scene.string() + "'").status, 2);
+}
+
 TEST_F(Cli, SweepRefusesAnUnsupportedExtensionBeforeWork) {
   const auto spec = dir_.write("spec.json", kSpec);
   const auto out = dir_.path() / "sweep.txt";

@@ -1,5 +1,6 @@
 #include "cli/cli_support.hpp"
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "sphbim/types.hpp"
 
@@ -105,6 +107,23 @@ void add_limit_options(CLI::App& app, Limits& limits) {
       ->capture_default_str();
   app.add_option("--max-faces", limits.max_faces, "Refuse scenes needing more face points")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+int available_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof(set), &set) == 0) {
+    const int count = CPU_COUNT(&set);
+    if (count > 0) return count;
+  }
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+void add_threads_option(CLI::App& app, int& threads, const std::string& description) {
+  threads = available_cores();
+  app.add_option("--threads", threads, description + " (default: every core this process may use)")
+      ->check(CLI::Range(1, kMaxThreads))
       ->capture_default_str();
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -20,6 +21,7 @@ struct SweepOptions {
   std::int64_t max_points = io::SweepLimits{}.max_points;
   double time_min_seconds = report::kDefaultTimingSeconds;
   Limits limits;
+  int threads = 1;
 };
 
 /// A one-line bar on stderr, redrawn at most ten times a second and at the end.
@@ -64,14 +66,21 @@ int run_sweep_command(const SweepOptions& options) {
   check_sweep_points(spec, options.limits);
   // 2. Open the output (its temporary file) before computing, so a bad --out fails early.
   auto writer = make_sweep_writer(options.out_path, {spec_json, spec});
-  // 3. Evaluate every point with one evaluator, so shared terms are computed once.
+  // 3. Evaluate every point with one evaluator, so shared terms are computed once: the points
+  //    spread over the threads, and a sweep of fewer points than threads gives each
+  //    evaluation the threads left idle.
+  const std::int64_t points = io::point_count(spec);
   EvaluatorOptions evaluator_options;
   evaluator_options.limits = options.limits;
   evaluator_options.timing = report::sweep_timing(options.time_min_seconds);
+  evaluator_options.threads = static_cast<int>(
+      std::max<std::int64_t>(1, options.threads / std::max<std::int64_t>(points, 1)));
   Evaluator evaluator(evaluator_options);
   ProgressCallback progress;
   if (options.progress || ::isatty(STDERR_FILENO)) progress = ProgressBar{};
-  const SweepSummary summary = run_sweep(spec, evaluator, *writer, progress, options.limits);
+  const int point_threads = static_cast<int>(std::min<std::int64_t>(options.threads, points));
+  const SweepSummary summary =
+      run_sweep(spec, evaluator, *writer, progress, options.limits, std::max(point_threads, 1));
   // 4. Move the finished file into place and report.
   writer->commit();
   print_summary(summary, options.out_path);
@@ -101,6 +110,9 @@ Command add_sweep_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   add_limit_options(*sub, options->limits);
+  add_threads_option(*sub, options->threads,
+                     "Points evaluated at once, each shared term still computed once; the output "
+                     "is the same bit for bit but for the timing columns");
   return {sub, [options] { return run_sweep_command(*options); }};
 }
 

@@ -68,4 +68,12 @@ class AtomicFile {
 /// --max-particles and friends, added to a subcommand; the values land in `limits`.
 void add_limit_options(CLI::App& app, Limits& limits);
 
+/// The cores this process may run on (sched_getaffinity), or hardware_concurrency, at least 1.
+int available_cores();
+
+/// --threads N (default: available_cores()); 0, a negative N or one above kMaxThreads is a
+/// usage error naming it.
+inline constexpr int kMaxThreads = 1024;
+void add_threads_option(CLI::App& app, int& threads, const std::string& description);
+
 }  // namespace sphbim::cli

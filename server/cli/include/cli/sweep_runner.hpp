@@ -36,9 +36,16 @@ struct SweepSummary {
 /// io::InputError naming the first bad point.
 void check_sweep_points(const io::SweepSpec& spec, const Limits& limits = {});
 
-/// Evaluates every point in order into `sink`, calling `progress` after each one. The points
-/// are assumed checked (check_sweep_points); the evaluator's exceptions propagate.
+/// Evaluates every point into `sink`, calling `progress` after each one. `threads` threads
+/// evaluate points at once with the one evaluator (each shared term is still computed once,
+/// by the point claimed first); the sink and `progress` still see the points in point order,
+/// through a reorder buffer of at most kReorderPointsPerThread * threads points. The points are
+/// assumed checked (check_sweep_points); the first failing point's exception propagates, once
+/// every thread has stopped.
 SweepSummary run_sweep(const io::SweepSpec& spec, Evaluator& evaluator, SweepSink& sink,
-                       const ProgressCallback& progress = {}, const Limits& limits = {});
+                       const ProgressCallback& progress = {}, const Limits& limits = {},
+                       int threads = 1);
+
+inline constexpr std::int64_t kReorderPointsPerThread = 4;
 
 }  // namespace sphbim::cli
