@@ -223,6 +223,49 @@ Outcome bench_plane3d(int reps) {
   return o;
 }
 
+/// threads: the disorder sweep and the 3D plane's one evaluation, at 1 and at 2 threads in the
+/// same run (the median of `reps` each, the two counts alternating), and the speed-ups; the
+/// numbers must be the same bits at both counts.
+Outcome bench_threads(int reps) {
+  using sphbim::bench::DisorderSweepResult;
+  using sphbim::bench::Plane3dResult;
+  std::array<std::vector<Scalar>, 2> sweep_times, eval_times;
+  std::array<DisorderSweepResult, 2> sweeps;
+  std::array<Plane3dResult, 2> evals;
+  for (int r = 0; r < reps; ++r) {
+    for (int t = 0; t < 2; ++t) {
+      sweep_times[t].push_back(
+          median_seconds(1, [&] { sweeps[t] = sphbim::bench::run_disorder_sweep(t + 1); }));
+      eval_times[t].push_back(
+          median_seconds(1, [&] { evals[t] = sphbim::bench::run_plane3d(t + 1, 8); }));
+    }
+  }
+  auto median = [](std::vector<Scalar> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const Scalar s1 = median(sweep_times[0]), s2 = median(sweep_times[1]);
+  const Scalar e1 = median(eval_times[0]), e2 = median(eval_times[1]);
+  Outcome o{"threads", s2 + e2, {}, true, "", {}};
+  o.agree = sweeps[0].checksum == sweeps[1].checksum &&
+            sweeps[0].fluid_terms == sweeps[1].fluid_terms &&
+            evals[0].discrete == evals[1].discrete;
+  o.ours = {{"disorder_sweep_seconds", {s1, s2}},
+            {"disorder_sweep_speedup", s1 / s2},
+            {"disorder_sweep_fluid_terms", {sweeps[0].fluid_terms, sweeps[1].fluid_terms}},
+            {"plane3d_seconds", {e1, e2}},
+            {"plane3d_speedup", e1 / e2},
+            {"same_bits", o.agree}};
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "disorder sweep %.3f s -> %.3f s (%.2fx); plane3d eval (8 probes) %.3f s -> %.3f s "
+                "(%.2fx); "
+                "1 -> 2 threads, %s",
+                s1, s2, s1 / s2, e1, e2, e1 / e2, o.agree ? "same bits" : "BITS DIFFER");
+  o.agreement = text;
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -231,8 +274,9 @@ int main(int argc, char** argv) {
   int repetitions = 5;
   std::string reference = SPHBIM_NUMPY_REFERENCE, python;
   bool no_reference = false, json = false, require_reference = false;
-  app.add_option("--workload", workloads, "map, disorder, highres, plane3d, corner (default: all)")
-      ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d", "corner"}));
+  app.add_option("--workload", workloads,
+                 "map, disorder, highres, plane3d, corner, threads (default: all but threads)")
+      ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d", "corner", "threads"}));
   app.add_option("--repetitions", repetitions, "runs of each workload; the median is reported")
       ->check(CLI::Range(1, 1000));
   app.add_option("--reference", reference, "path of numpy_reference.py");
@@ -257,8 +301,10 @@ int main(int argc, char** argv) {
   Json report = Json::array();
   bool all_agree = true, all_fast = true;
   for (const auto& w : workloads) {
-    if (w == "plane3d" || w == "corner") {  // no NumPy counterpart: our time alone, said so
-      const Outcome o = w == "plane3d" ? bench_plane3d(repetitions) : bench_corner(repetitions);
+    if (w == "plane3d" || w == "corner" || w == "threads") {  // no NumPy counterpart: said so
+      const Outcome o = w == "plane3d"  ? bench_plane3d(repetitions)
+                        : w == "corner" ? bench_corner(repetitions)
+                                        : bench_threads(repetitions);
       all_agree = all_agree && o.agree;
       report.push_back({{"workload", o.workload},
                         {"sphbim_seconds", o.ours_seconds},

@@ -1,6 +1,8 @@
 #include "workloads.hpp"
 
 #include <cmath>
+#include <mutex>
+#include <thread>
 
 #include "sphbim/evaluator.hpp"
 
@@ -94,14 +96,62 @@ std::vector<HighresProbe> run_highres() {
   return out;
 }
 
-Plane3dResult run_plane3d() {
+Plane3dResult run_plane3d(int threads, int probes) {
   Scene scene;
   scene.dimension = 3;
   scene.particles.R_over_dx = 128;
+  NormalProbes normal{{}};
+  for (int j = 0; j < probes; ++j) normal.d_over_R.push_back(j / 10.0);
+  scene.probes = normal;
   scene.outputs = OutputSet{true, true, false, false, false};
-  const ProbeResult p = evaluate(scene).probes.front();
+  EvaluatorOptions options;
+  options.reuse_terms = false;
+  options.threads = threads;
+  const ProbeResult p = Evaluator(options).evaluate(scene).probes.front();
   return {*p.fluid.discrete, *p.fluid.exact, *p.E_dx->value,
           static_cast<long long>(p.cost.particles)};
+}
+
+DisorderSweepResult run_disorder_sweep(int threads) {
+  std::vector<Scene> scenes;
+  Scene scene;
+  scene.outputs = OutputSet{false, true, false, false, false};
+  NormalProbes probes{{}};
+  for (int j = 0; j <= 10; ++j) probes.d_over_R.push_back(j / 10.0);
+  scene.probes = probes;
+  scene.particles.disorder.realizations = 200;
+  scene.particles.disorder.seed = 12345;
+  for (const Scalar u : {8.0, 6.0, 4.0, 3.0, 2.0}) {
+    for (const Scalar sigma : {0.01, 0.02, 0.05}) {
+      scene.particles.R_over_dx = u;
+      scene.particles.disorder.sigma = sigma;
+      scenes.push_back(scene);
+    }
+  }
+  // As `sphbim sweep --threads` runs: claims in point order under one lock, the work without.
+  Evaluator evaluator;
+  std::vector<SceneResult> results(scenes.size());
+  std::mutex order;
+  std::size_t next = 0;
+  std::vector<std::thread> workers;
+  for (int t = 0; t < threads; ++t) {
+    workers.emplace_back([&] {
+      for (;;) {
+        std::unique_lock lock(order);
+        if (next == scenes.size()) return;
+        const std::size_t i = next++;
+        Evaluator::Claim claim = evaluator.claim(scenes[i]);
+        lock.unlock();
+        results[i] = evaluator.finish(std::move(claim));
+      }
+    });
+  }
+  for (std::thread& w : workers) w.join();
+  DisorderSweepResult out;
+  for (const SceneResult& r : results)
+    for (const ProbeResult& p : r.probes) out.checksum += p.E_dx->stats->mean;
+  out.fluid_terms = evaluator.counters().fluid_discrete;
+  return out;
 }
 
 }  // namespace sphbim::bench

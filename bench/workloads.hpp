@@ -43,12 +43,23 @@ struct HighresProbe {
 std::vector<HighresProbe> run_highres();
 
 /// plane3d: the 3D planar wall at R/dx = 128 (4.4e6 particles in the support of the wall
-/// probe), the discrete fluid term and its error. No NumPy counterpart.
+/// probe), the discrete fluid term and its error at the wall probe; `probes` probes at
+/// d/R = 0, 0.1, ... (threads: 8, the heavy evaluation split over `threads` threads). No NumPy
+/// counterpart.
 struct Plane3dResult {
   Scalar discrete = 0, exact = 0;
   Scalar E_dx = 0;
   long long particles = 0;
 };
-Plane3dResult run_plane3d();
+Plane3dResult run_plane3d(int threads = 1, int probes = 1);
+
+/// threads: the disorder workload's 15 scenes as a sweep with `threads` threads evaluates them
+/// (one shared Evaluator, scenes claimed in order and finished at once; R/dx descending, so
+/// the largest points do not end the sweep alone), and its checksum (sum of the E_dx means).
+struct DisorderSweepResult {
+  Scalar checksum = 0;
+  long long fluid_terms = 0;  ///< discrete fluid terms computed: the same for every count
+};
+DisorderSweepResult run_disorder_sweep(int threads);
 
 }  // namespace sphbim::bench
