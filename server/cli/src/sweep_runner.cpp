@@ -55,12 +55,20 @@ class ParallelSweep {
       if (stop_ || next_ >= total_) return;
       const std::int64_t index = next_++;
       auto item = std::make_unique<Evaluated>();
+      bool turn_taken = false, turn_ended = false;
       try {
-        // 2. Claimed under the lock, so the claims go in point order.
+        // 2. Its scene parsed without the lock, then claimed in its turn: the claims go in
+        //    point order.
+        lock.unlock();
         item->point = io::point_at(spec_, index);
         item->scene = io::scene_of_point(item->point, limits_);
+        lock.lock();
+        take_turn(lock, index);
+        turn_taken = true;
         Evaluator::Claim claim = evaluator_.claim(item->scene);
-        // 3. Computed without it.
+        end_turn();
+        turn_ended = true;
+        // 3. Computed without the lock.
         lock.unlock();
         item->result = evaluator_.finish(std::move(claim));
         lock.lock();
@@ -70,9 +78,22 @@ class ParallelSweep {
       } catch (...) {
         if (!lock.owns_lock()) lock.lock();
         fail(index, std::current_exception());
+        if (!turn_ended) {  // the later points' claims wait for this turn
+          if (!turn_taken) take_turn(lock, index);
+          end_turn();
+        }
       }
       room_.notify_all();
     }
+  }
+
+  /// Waits until every earlier point has been claimed (or has failed before its claim).
+  void take_turn(std::unique_lock<std::mutex>& lock, std::int64_t index) {
+    turn_.wait(lock, [&] { return claimed_ == index; });
+  }
+  void end_turn() {
+    ++claimed_;
+    turn_.notify_all();
   }
 
   std::size_t slot(std::int64_t index) const { return static_cast<std::size_t>(index % window_); }
@@ -103,9 +124,10 @@ class ParallelSweep {
   const std::int64_t total_, window_;
   const Clock::time_point start_ = Clock::now();
   std::mutex mutex_;
-  std::condition_variable room_;
+  std::condition_variable room_, turn_;
   std::vector<std::unique_ptr<Evaluated>> buffer_;  ///< point i at i % window_
   std::int64_t next_ = 0, written_ = 0;
+  std::int64_t claimed_ = 0;  ///< points claimed so far: points [0, claimed_)
   bool stop_ = false;
   std::int64_t error_index_ = std::numeric_limits<std::int64_t>::max();
   std::exception_ptr error_;
