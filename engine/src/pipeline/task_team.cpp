@@ -19,7 +19,7 @@ void TaskTeam::run_erased(std::size_t tasks, void* work, Call call) {
   {
     const std::lock_guard lock(mutex_);
     tasks_ = tasks;
-    next_ = finished_ = 0;
+    next_.store(0, std::memory_order_relaxed);
     work_ = work;
     call_ = call;
     error_ = nullptr;
@@ -28,8 +28,9 @@ void TaskTeam::run_erased(std::size_t tasks, void* work, Call call) {
   wake_.notify_all();
   take_tasks(0);
   std::unique_lock lock(mutex_);
-  // Every task finished and no worker still inside this run: the next run may reuse the slots.
-  done_.wait(lock, [this] { return finished_ == tasks_ && busy_ == 0; });
+  // Every task was taken, and each taker finishes its task before it leaves: once no worker is
+  // inside this run, every task is done (and its slot visible here, through the lock).
+  done_.wait(lock, [this] { return busy_ == 0; });
   work_ = nullptr;
   if (error_) std::rethrow_exception(error_);
 }
@@ -45,29 +46,22 @@ void TaskTeam::serve(int member) {
     lock.unlock();
     take_tasks(member);
     lock.lock();
-    --busy_;
-    if (finished_ == tasks_ && busy_ == 0) done_.notify_all();
+    if (--busy_ == 0) done_.notify_all();
   }
 }
 
 void TaskTeam::take_tasks(int member) {
-  std::unique_lock lock(mutex_);
-  while (next_ < tasks_) {
-    const std::size_t task = next_++;
-    void* const work = work_;
-    const Call call = call_;
-    lock.unlock();
-    std::exception_ptr error;
+  // tasks_, work_ and call_ were set before this run's generation, seen under the lock.
+  for (;;) {
+    const std::size_t task = next_.fetch_add(1, std::memory_order_relaxed);
+    if (task >= tasks_) return;
     try {
-      call(work, task, member);
+      call_(work_, task, member);
     } catch (...) {
-      error = std::current_exception();
+      const std::lock_guard lock(mutex_);
+      if (!error_) error_ = std::current_exception();
     }
-    lock.lock();
-    if (error && !error_) error_ = error;
-    ++finished_;
   }
-  if (finished_ == tasks_ && busy_ == 0) done_.notify_all();
 }
 
 }  // namespace sphbim::detail

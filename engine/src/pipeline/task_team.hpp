@@ -5,6 +5,7 @@
 // each writes only its own slot: whoever runs a task, the caller's reduction over the slots in
 // task order gives the same bits for any number of threads.
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -47,8 +48,10 @@ class TaskTeam {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  // The current run, guarded by mutex_ (next_ too: a task is a large piece of work).
-  std::size_t generation_ = 0, tasks_ = 0, next_ = 0, finished_ = 0;
+  // The current run, guarded by mutex_ but for next_: the tasks are taken without a lock (a
+  // contended mutex per task costs more than a task on a virtual machine's two cores).
+  std::size_t generation_ = 0, tasks_ = 0;
+  std::atomic<std::size_t> next_{0};
   int busy_ = 0;  ///< workers inside the current run
   void* work_ = nullptr;
   Call call_ = nullptr;
