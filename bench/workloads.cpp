@@ -121,7 +121,7 @@ DisorderSweepResult run_disorder_sweep(int threads) {
   scene.probes = probes;
   scene.particles.disorder.realizations = 200;
   scene.particles.disorder.seed = 12345;
-  for (const Scalar u : {8.0, 6.0, 4.0, 3.0, 2.0}) {
+  for (const Scalar u : {16.0, 14.0, 12.0, 10.0, 8.0}) {
     for (const Scalar sigma : {0.01, 0.02, 0.05}) {
       scene.particles.R_over_dx = u;
       scene.particles.disorder.sigma = sigma;

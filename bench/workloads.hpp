@@ -53,9 +53,10 @@ struct Plane3dResult {
 };
 Plane3dResult run_plane3d(int threads = 1, int probes = 1);
 
-/// threads: the disorder workload's 15 scenes as a sweep with `threads` threads evaluates them
-/// (one shared Evaluator, scenes claimed in order and finished at once; R/dx descending, so
-/// the largest points do not end the sweep alone), and its checksum (sum of the E_dx means).
+/// threads: the disorder workload's 15 scenes (200 realizations x 11 probes) at R/dx = 16, 14,
+/// 12, 10, 8 (descending, so the largest points do not end the sweep alone), as a sweep with
+/// `threads` threads evaluates them (one shared Evaluator, scenes claimed in order and finished
+/// at once), and its checksum (sum of the E_dx means).
 struct DisorderSweepResult {
   Scalar checksum = 0;
   long long fluid_terms = 0;  ///< discrete fluid terms computed: the same for every count

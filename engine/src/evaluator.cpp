@@ -590,11 +590,11 @@ struct Evaluator::Impl {
     std::unique_lock team_lock(team_mutex, std::defer_lock);
     ws.split.team = team && team_lock.try_lock() ? team.get() : nullptr;
     try {
+      // The references first: the probes' references are shared by every point of a sweep, so
+      // the scenes after this one wait for them, and not for this scene's own sums too.
+      for (std::size_t p = 0; p < ws.at.size(); ++p) reference(s, ws, p);
       fluid_terms(s, ws);
-      for (std::size_t p = 0; p < ws.at.size(); ++p) {
-        reference(s, ws, p);
-        boundary_term(s, ws, p);
-      }
+      for (std::size_t p = 0; p < ws.at.size(); ++p) boundary_term(s, ws, p);
     } catch (...) {
       release(ws);
       throw;
