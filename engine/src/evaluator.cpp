@@ -169,6 +169,11 @@ struct Workspace {
   std::vector<std::int64_t> realization_sizes;
   std::vector<std::optional<Scalar>> samples;
   detail::RunSplit split;
+  struct MemberGeometry {
+    std::unique_ptr<detail::WallGeometry> geometry;
+    std::optional<detail::WallIdentity> wall;
+  };
+  std::vector<MemberGeometry> member_geometries;  ///< of the team's other members
 };
 
 }  // namespace
@@ -415,6 +420,10 @@ struct Evaluator::Impl {
       return;
     }
     const UnitScene& unit = ws.unit;
+    if (ws.split.team && ws.missing.size() > 1) {
+      ordered_terms_over_team(s, ws);
+      return;
+    }
     for (const std::size_t p : ws.missing) {
       Discrete& entry = *ws.fluid_found[p].entry;
       // The sites are generated inside the timed work: they are part of the sum's cost.
@@ -429,6 +438,40 @@ struct Evaluator::Impl {
         ++counters.fluid_discrete;
       });
     }
+  }
+
+  /// Several probes' ordered sums at once, one probe per task, each streamed as one thread
+  /// streams it (the same bits), each member through a geometry of its own (a geometry keeps
+  /// scratch). Each probe's time is measured while the others run.
+  void ordered_terms_over_team(const Scene& s, Workspace& ws) {
+    const UnitScene& unit = ws.unit;
+    detail::TaskTeam& members = *ws.split.team;
+    ws.member_geometries.resize(static_cast<std::size_t>(members.size() - 1));
+    for (auto& g : ws.member_geometries) {
+      if (!g.wall || !g.wall->same_as(s)) {
+        g.wall.reset();
+        g.geometry = detail::make_geometry(s, options.plane_as_polygon);
+        g.wall = detail::WallIdentity::of(s);
+      }
+    }
+    members.run(ws.missing.size(), [&](std::size_t m, int member) {
+      const detail::WallGeometry& geometry =
+          member == 0 ? *ws.geometry
+                      : *ws.member_geometries[static_cast<std::size_t>(member - 1)].geometry;
+      const std::size_t p = ws.missing[m];
+      store(*ws.fluid_found[p].entry, timed_term(unit, [&](std::size_t c) {
+        return detail::fluid_sum(unit.kernel, unit.fields[c], s.op, geometry, unit.lattice,
+                                 unit.probes[p]);
+      }));
+    });
+    publish([&] {
+      for (const std::size_t p : ws.missing) {
+        Discrete& entry = *ws.fluid_found[p].entry;
+        entry.state = State::done;
+        counters.particles_generated += static_cast<std::int64_t>(entry.points);
+        ++counters.fluid_discrete;
+      }
+    });
   }
 
   /// A computed term into its entry, all but the state: other scenes read that under the lock.
