@@ -94,11 +94,18 @@ TEST(OneEvaluationOverThreads, DisorderedRealizationsGiveTheSameBits) {
   }
 }
 
-TEST(OneEvaluationOverThreads, LargeOrderedSumIn3dGivesTheSameBits) {
+class LargeOrderedSumIn3d : public ::testing::TestWithParam<std::vector<Scalar>> {};
+
+// One probe: its sum split by lattice runs; two: one probe per thread.
+INSTANTIATE_TEST_SUITE_P(OneEvaluationOverThreads, LargeOrderedSumIn3d,
+                         ::testing::Values(std::vector<Scalar>{0.0},
+                                           std::vector<Scalar>{0.0, 0.45}));
+
+TEST_P(LargeOrderedSumIn3d, GivesTheSameBits) {
   // R/dx = 40 in 3D: 1.3e5 particles in the support, well above the smallest split sum.
   Scene scene = verification::default_scene(3);
   scene.particles.R_over_dx = 40;
-  scene.probes = NormalProbes{{0.0, 0.45}};
+  scene.probes = NormalProbes{GetParam()};
   const SceneResult one = evaluate_with(scene, 1);
   ASSERT_GT(one.probes[0].cost.particles, 100000);
   for (const int threads : {2, 3}) {
