@@ -37,15 +37,25 @@ struct SweepSummary {
 /// io::InputError naming the first bad point.
 void check_sweep_points(const io::SweepSpec& spec, const Limits& limits = {});
 
-/// Evaluates every point in order into `sink`, calling `progress` after each one. The points
-/// are assumed checked (check_sweep_points); the evaluator's exceptions propagate.
-SweepSummary run_sweep(const io::SweepSpec& spec, Evaluator& evaluator, SweepSink& sink,
-                       const ProgressCallback& progress = {}, const Limits& limits = {});
+inline constexpr std::int64_t kReorderPointsPerThread = 4;
 
-/// run_sweep over the points `indices` alone (ascending), as a resumed `.db` sweep runs the
-/// points its file is missing; `SweepProgress::total` is their number.
-SweepSummary run_sweep_points(const io::SweepSpec& spec, const std::vector<std::int64_t>& indices,
-                              Evaluator& evaluator, SweepSink& sink,
-                              const ProgressCallback& progress = {}, const Limits& limits = {});
+/// How a sweep runs: its progress callback, limits, threads, and which points.
+struct SweepRun {
+  ProgressCallback progress = {};
+  Limits limits = {};
+  /// Threads evaluating points at once with the one evaluator (each shared term is still
+  /// computed once, by the point claimed first); the sink and `progress` still see the points
+  /// in order, through a reorder buffer of at most kReorderPointsPerThread * threads points.
+  int threads = 1;
+  /// The points to run, ascending (a resumed `.db` sweep: those its file is missing), or null
+  /// for every point of the spec. SweepProgress::total is their number.
+  const std::vector<std::int64_t>* points = nullptr;
+};
+
+/// Evaluates the points of `run` into `sink`, in order, calling `run.progress` after each one.
+/// The points are assumed checked (check_sweep_points); the first failing point's exception
+/// propagates, once every thread has stopped.
+SweepSummary run_sweep(const io::SweepSpec& spec, Evaluator& evaluator, SweepSink& sink,
+                       const SweepRun& run = {});
 
 }  // namespace sphbim::cli
