@@ -138,15 +138,17 @@ int main(int argc, char** argv) {
   std::FILE* f = std::fopen(spec_path.c_str(), "w");
   std::fputs(spec.dump().c_str(), f);
   std::fclose(f);
-  const std::string command = "'" + cli + "' sweep '" + spec_path.string() + "' --out '" +
-                              (dir / "out.csv").string() + "' 2>/dev/null";
+  // One thread, as the README's figure says: the service's workers are its parallelism.
+  const std::string command = "'" + cli + "' sweep '" + spec_path.string() +
+                              "' --threads 1 --out '" + (dir / "out.csv").string() +
+                              "' 2>/dev/null";
   const auto t1 = Clock::now();
   if (std::system(command.c_str()) != 0) throw std::runtime_error("sphbim sweep failed");
   const double cli_seconds = seconds_since(t1);
   std::printf("throughput, 10000-point sweep (%d workers):\n", workers);
   std::printf("  service  %8.0f points/s  (%.3f s from POST to done; 202 after %.3f s)\n",
               10000 / service_seconds, service_seconds, accepted);
-  std::printf("  cli      %8.0f points/s  (%.3f s, sphbim sweep, one process)\n",
+  std::printf("  cli      %8.0f points/s  (%.3f s, sphbim sweep --threads 1, one process)\n",
               10000 / cli_seconds, cli_seconds);
   std::printf("  ratio    %8.2f  (service / cli)\n", cli_seconds / service_seconds);
 
