@@ -53,9 +53,10 @@ MapResult run_map_polygon(MapWall wall) {
   return map_of(scene);
 }
 
-std::vector<DisorderRow> run_disorder() {
-  Evaluator evaluator;
-  std::vector<DisorderRow> rows;
+namespace {
+/// The disorder workload's scene before its R/dx and sigma: E_dx at 11 probes d/R = 0 ... 1,
+/// 200 realizations, seed 12345 (the NumPy reference's).
+Scene disorder_scene() {
   Scene scene;
   scene.outputs = OutputSet{false, true, false, false, false};
   NormalProbes probes{{}};
@@ -63,6 +64,14 @@ std::vector<DisorderRow> run_disorder() {
   scene.probes = probes;
   scene.particles.disorder.realizations = 200;
   scene.particles.disorder.seed = 12345;
+  return scene;
+}
+}  // namespace
+
+std::vector<DisorderRow> run_disorder() {
+  Evaluator evaluator;
+  std::vector<DisorderRow> rows;
+  Scene scene = disorder_scene();
   for (const Scalar u : {2.0, 3.0, 4.0, 6.0, 8.0}) {
     for (const Scalar sigma : {0.01, 0.02, 0.05}) {
       scene.particles.R_over_dx = u;
@@ -148,13 +157,7 @@ Plane3dResult run_plane3d(int threads, int probes) {
 
 DisorderSweepResult run_disorder_sweep(int threads) {
   std::vector<Scene> scenes;
-  Scene scene;
-  scene.outputs = OutputSet{false, true, false, false, false};
-  NormalProbes probes{{}};
-  for (int j = 0; j <= 10; ++j) probes.d_over_R.push_back(j / 10.0);
-  scene.probes = probes;
-  scene.particles.disorder.realizations = 200;
-  scene.particles.disorder.seed = 12345;
+  Scene scene = disorder_scene();
   for (const Scalar u : {16.0, 14.0, 12.0, 10.0, 8.0}) {
     for (const Scalar sigma : {0.01, 0.02, 0.05}) {
       scene.particles.R_over_dx = u;
