@@ -160,7 +160,8 @@ struct Workspace {
   std::vector<ProbeTerms*> at;  ///< the terms of each probe of the scene
   std::vector<Found> fluid_found, boundary_found;
   std::vector<ReferenceParts> ref_own, ref_use;
-  std::vector<std::size_t> missing;  ///< the probes whose fluid term this scene computes
+  std::vector<std::size_t> missing;        ///< the probes whose fluid term this scene computes
+  std::vector<std::size_t> largest_first;  ///< `missing` as the team takes it
   std::vector<detail::Ball> balls;
   detail::ParticleCloud cloud;
   std::vector<detail::ParticleCloud> member_clouds;          ///< of the team's other members
@@ -443,6 +444,11 @@ struct Evaluator::Impl {
   /// Several probes' ordered sums at once, one probe per task, each streamed as one thread
   /// streams it (the same bits), each member through a geometry of its own (a geometry keeps
   /// scratch). Each probe's time is measured while the others run.
+  ///
+  /// The largest sums are taken first, so that the members end together rather than one of
+  /// them waiting on the last, largest probe (eight probes of a 3D plane at d = 0 ... 0.7 R
+  /// differ in cost by 1.9x). A probe's sum grows with its distance from the wall, the depth
+  /// of its support in the fluid: that orders them, and only the order depends on it.
   void ordered_terms_over_team(const Scene& s, Workspace& ws) {
     const UnitScene& unit = ws.unit;
     detail::TaskTeam& members = *ws.split.team;
@@ -454,11 +460,17 @@ struct Evaluator::Impl {
         g.wall = detail::WallIdentity::of(s);
       }
     }
-    members.run(ws.missing.size(), [&](std::size_t m, int member) {
+    ws.largest_first = ws.missing;
+    std::stable_sort(ws.largest_first.begin(), ws.largest_first.end(),
+                     [&](std::size_t a, std::size_t b) {
+                       return std::min<Scalar>(ws.geometry->signed_distance(unit.probes[a]), 1) >
+                              std::min<Scalar>(ws.geometry->signed_distance(unit.probes[b]), 1);
+                     });
+    members.run(ws.largest_first.size(), [&](std::size_t m, int member) {
       const detail::WallGeometry& geometry =
           member == 0 ? *ws.geometry
                       : *ws.member_geometries[static_cast<std::size_t>(member - 1)].geometry;
-      const std::size_t p = ws.missing[m];
+      const std::size_t p = ws.largest_first[m];
       store(*ws.fluid_found[p].entry, timed_term(unit, [&](std::size_t c) {
         return detail::fluid_sum(unit.kernel, unit.fields[c], s.op, geometry, unit.lattice,
                                  unit.probes[p]);

@@ -4,6 +4,12 @@
 // returns when all are done. The tasks are fixed by the problem, never by the team's size, and
 // each writes only its own slot: whoever runs a task, the caller's reduction over the slots in
 // task order gives the same bits for any number of threads.
+//
+// On Linux each member runs on a core of its own while a run lasts: member m on the m-th core
+// the caller may use (cycling if there are fewer cores than members), the caller's own affinity
+// restored when the run returns. Left to the scheduler, a woken worker was often queued on its
+// waker's core for several ticks while the other core idled: on the two-core virtual machine
+// one evaluation of eight 3 ms sums got 1.1-1.4x from two threads instead of 1.8x.
 
 #include <atomic>
 #include <condition_variable>
@@ -27,7 +33,8 @@ class TaskTeam {
   int size() const { return static_cast<int>(workers_.size()) + 1; }
 
   /// Runs work(task, member) for every task; the first exception thrown is rethrown here once
-  /// every task has ended. Not reentrant: one run at a time per team. Allocates nothing.
+  /// every task has ended. Not reentrant: one run at a time per team. Allocates nothing (its
+  /// two affinity calls are system calls).
   template <class Work>
   void run(std::size_t tasks, Work&& work) {
     if (tasks == 0) return;
