@@ -1,5 +1,7 @@
 #include "pipeline/task_team.hpp"
 
+#include <algorithm>
+
 #ifdef __linux__
 #include <pthread.h>
 #include <sched.h>
@@ -9,10 +11,9 @@ namespace sphbim::detail {
 namespace {
 
 #ifdef __linux__
-/// The calling thread's cores, which its threads inherit.
 using CoreSet = cpu_set_t;
 
-CoreSet current_cores() {
+CoreSet cores_of_this_thread() {
   CoreSet cores;
   CPU_ZERO(&cores);
   if (pthread_getaffinity_np(pthread_self(), sizeof cores, &cores) != 0) CPU_ZERO(&cores);
@@ -25,26 +26,38 @@ void set_cores(const CoreSet& cores) {
   if (CPU_COUNT(&cores) > 0) pthread_setaffinity_np(pthread_self(), sizeof cores, &cores);
 }
 
-/// Member m's core: the m-th of `allowed`, cycling.
-CoreSet core_of_member(const CoreSet& allowed, int member) {
+void pin_to(int core) {
+  if (core < 0) return;
   CoreSet one;
   CPU_ZERO(&one);
+  CPU_SET(core, &one);
+  set_cores(one);
+}
+
+/// The members' cores for a run from this thread: member 0 stays on the caller's present core,
+/// member m takes the m-th after it among the caller's cores, cycling. Starting from the
+/// caller's core lets teams of concurrent callers spread over the machine instead of all
+/// taking its first cores. -1 everywhere if the cores cannot be read.
+void plan_cores(const CoreSet& allowed, std::vector<int>& cores) {
+  std::fill(cores.begin(), cores.end(), -1);
   const int count = CPU_COUNT(&allowed);
-  if (count == 0) return one;
-  int k = member % count;
-  for (int c = 0; c < CPU_SETSIZE; ++c) {
-    if (CPU_ISSET(c, &allowed) && k-- == 0) {
-      CPU_SET(c, &one);
-      break;
-    }
+  if (count == 0) return;
+  int listed[CPU_SETSIZE];
+  int n = 0, start = 0;
+  const int here = sched_getcpu();
+  for (int c = 0; c < CPU_SETSIZE && n < count; ++c) {
+    if (!CPU_ISSET(c, &allowed)) continue;
+    if (c == here) start = n;
+    listed[n++] = c;
   }
-  return one;
+  for (std::size_t m = 0; m < cores.size(); ++m)
+    cores[m] = listed[(start + static_cast<int>(m)) % n];
 }
 #endif
 
 }  // namespace
 
-TaskTeam::TaskTeam(int threads) {
+TaskTeam::TaskTeam(int threads) : cores_(static_cast<std::size_t>(std::max(threads, 1)), -1) {
   for (int m = 1; m < threads; ++m) workers_.emplace_back([this, m] { serve(m); });
 }
 
@@ -59,11 +72,14 @@ TaskTeam::~TaskTeam() {
 
 void TaskTeam::run_erased(std::size_t tasks, void* work, Call call) {
 #ifdef __linux__
-  const CoreSet callers = current_cores();
-  set_cores(core_of_member(callers, 0));
+  const CoreSet callers = cores_of_this_thread();
 #endif
   {
     const std::lock_guard lock(mutex_);
+#ifdef __linux__
+    plan_cores(callers, cores_);
+    pin_to(cores_[0]);
+#endif
     tasks_ = tasks;
     next_.store(0, std::memory_order_relaxed);
     work_ = work;
@@ -85,17 +101,19 @@ void TaskTeam::run_erased(std::size_t tasks, void* work, Call call) {
 }
 
 void TaskTeam::serve(int member) {
-#ifdef __linux__
-  set_cores(core_of_member(current_cores(), member));
-#endif
   std::size_t seen = 0;
+  [[maybe_unused]] int pinned = -1;
   std::unique_lock lock(mutex_);
   for (;;) {
     wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
     if (stop_) return;
     seen = generation_;
     ++busy_;
+    [[maybe_unused]] const int core = cores_[static_cast<std::size_t>(member)];
     lock.unlock();
+#ifdef __linux__
+    if (core != pinned) pin_to(core), pinned = core;
+#endif
     take_tasks(member);
     lock.lock();
     if (--busy_ == 0) done_.notify_all();

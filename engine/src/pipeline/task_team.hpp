@@ -5,11 +5,12 @@
 // each writes only its own slot: whoever runs a task, the caller's reduction over the slots in
 // task order gives the same bits for any number of threads.
 //
-// On Linux each member runs on a core of its own while a run lasts: member m on the m-th core
-// the caller may use (cycling if there are fewer cores than members), the caller's own affinity
-// restored when the run returns. Left to the scheduler, a woken worker was often queued on its
-// waker's core for several ticks while the other core idled: on the two-core virtual machine
-// one evaluation of eight 3 ms sums got 1.1-1.4x from two threads instead of 1.8x.
+// On Linux each member runs on a core of its own while a run lasts: the caller on its present
+// core, member m on the m-th core after it among those the caller may use (cycling if there are
+// fewer cores than members), the caller's own affinity restored when the run returns. Left to the
+// scheduler, a woken worker was often queued on its waker's core for several ticks while the other
+// core idled: on the two-core virtual machine one evaluation of eight 3 ms sums got 1.1-1.4x from
+// two threads instead of 1.8x.
 
 #include <atomic>
 #include <condition_variable>
@@ -63,6 +64,7 @@ class TaskTeam {
   void* work_ = nullptr;
   Call call_ = nullptr;
   std::exception_ptr error_;
+  std::vector<int> cores_;  ///< each member's core in the current run, -1 for none
   bool stop_ = false;
 };
 
