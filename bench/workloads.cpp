@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
-#include <thread>
 
 #include "sphbim/evaluator.hpp"
 
@@ -165,25 +163,9 @@ DisorderSweepResult run_disorder_sweep(int threads) {
       scenes.push_back(scene);
     }
   }
-  // As `sphbim sweep --threads` runs: claims in point order under one lock, the work without.
+  // As `sphbim sweep --threads` runs: claims in point order, the work concurrent.
   Evaluator evaluator;
-  std::vector<SceneResult> results(scenes.size());
-  std::mutex order;
-  std::size_t next = 0;
-  std::vector<std::thread> workers;
-  for (int t = 0; t < threads; ++t) {
-    workers.emplace_back([&] {
-      for (;;) {
-        std::unique_lock lock(order);
-        if (next == scenes.size()) return;
-        const std::size_t i = next++;
-        Evaluator::Claim claim = evaluator.claim(scenes[i]);
-        lock.unlock();
-        results[i] = evaluator.finish(std::move(claim));
-      }
-    });
-  }
-  for (std::thread& w : workers) w.join();
+  const std::vector<SceneResult> results = evaluator.evaluate_all(scenes, threads);
   DisorderSweepResult out;
   for (const SceneResult& r : results)
     for (const ProbeResult& p : r.probes) out.checksum += p.E_dx->stats->mean;

@@ -4,9 +4,11 @@
 #include <array>
 #include <cmath>
 #include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 #include <unordered_map>
 
 #include "geometry/wall_geometry.hpp"
@@ -807,6 +809,39 @@ SceneResult Evaluator::finish(Claim claim) {
 
 SceneResult Evaluator::evaluate(const Scene& scene) {
   return finish(claim(scene));
+}
+
+std::vector<SceneResult> Evaluator::evaluate_all(std::span<const Scene> scenes, int threads) {
+  if (threads < 1) throw std::invalid_argument("Evaluator::evaluate_all: threads must be >= 1");
+  std::vector<SceneResult> results(scenes.size());
+  std::mutex order;
+  std::size_t next = 0;
+  std::size_t failed_at = scenes.size();  // no scene at or after the first failure is claimed
+  std::exception_ptr error;
+  auto work = [&] {
+    std::unique_lock lock(order);
+    while (next < failed_at) {
+      const std::size_t i = next++;
+      try {
+        Claim claimed = claim(scenes[i]);
+        lock.unlock();
+        results[i] = finish(std::move(claimed));
+        lock.lock();
+      } catch (...) {
+        if (!lock.owns_lock()) lock.lock();
+        if (i < failed_at) failed_at = i, error = std::current_exception();
+      }
+    }
+  };
+  const std::size_t helpers =
+      std::min(static_cast<std::size_t>(threads), std::max<std::size_t>(scenes.size(), 1)) - 1;
+  std::vector<std::thread> workers;
+  workers.reserve(helpers);
+  for (std::size_t t = 0; t < helpers; ++t) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  if (error) std::rethrow_exception(error);
+  return results;
 }
 
 WorkCounters Evaluator::counters() const {

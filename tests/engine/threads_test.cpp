@@ -148,23 +148,8 @@ TEST(ScenesAtOnce, ComputeEachSharedTermOnceAndReportAsOneByOne) {
   for (const int threads : {2, 3}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     Evaluator shared;
-    std::vector<SceneResult> got(scenes.size());
-    std::mutex order;
-    std::size_t next = 0;
-    std::vector<std::thread> workers;
-    for (int t = 0; t < threads; ++t) {
-      workers.emplace_back([&] {
-        for (;;) {
-          std::unique_lock lock(order);
-          if (next == scenes.size()) return;
-          const std::size_t i = next++;
-          Evaluator::Claim claim = shared.claim(scenes[i]);
-          lock.unlock();
-          got[i] = shared.finish(std::move(claim));
-        }
-      });
-    }
-    for (std::thread& w : workers) w.join();
+    const std::vector<SceneResult> got = shared.evaluate_all(scenes, threads);
+    ASSERT_EQ(got.size(), scenes.size());
     const WorkCounters c = shared.counters();
     EXPECT_EQ(c.fluid_discrete, want.fluid_discrete);
     EXPECT_EQ(c.boundary_discrete, want.boundary_discrete);
@@ -187,6 +172,36 @@ TEST(ScenesAtOnce, AClaimDroppedUnfinishedGivesItsTermsBack) {
   const SceneResult r = evaluator.evaluate(scene);
   EXPECT_FALSE(r.probes[0].cost.fluid_reused);
   EXPECT_EQ(evaluator.counters().fluid_discrete, 3);
+}
+
+TEST(ScenesAtOnce, TheFirstFailingSceneIsRethrownAndNoSceneAfterItIsClaimed) {
+  std::vector<Scene> scenes = sweep_scenes();
+  scenes[5].particles.R_over_dx = -1;
+  scenes[8].faces.R_over_dl = -1;  // a later failure of another key: not the one reported
+  Evaluator sequential;
+  for (std::size_t i = 0; i < 5; ++i) sequential.evaluate(scenes[i]);
+  for (const int threads : {1, 2, 3}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    Evaluator shared;
+    try {
+      shared.evaluate_all(scenes, threads);
+      ADD_FAILURE() << "no exception";
+    } catch (const InvalidScene& e) {
+      EXPECT_EQ(e.key(), "particles.R_over_dx");
+    }
+    // Scenes 0 to 4 and nothing else: the counters of evaluating those one by one.
+    EXPECT_EQ(shared.counters().fluid_discrete, sequential.counters().fluid_discrete);
+    EXPECT_EQ(shared.counters().boundary_discrete, sequential.counters().boundary_discrete);
+    EXPECT_EQ(shared.counters().cache_hits, sequential.counters().cache_hits);
+  }
+}
+
+TEST(ScenesAtOnce, NoScenesGiveNoResultsAndThreadsBelowOneAreRefused) {
+  Evaluator evaluator;
+  EXPECT_TRUE(evaluator.evaluate_all({}, 2).empty());
+  const std::vector<Scene> scenes = sweep_scenes();
+  EXPECT_THROW(evaluator.evaluate_all(scenes, 0), std::invalid_argument);
+  EXPECT_EQ(evaluator.counters().fluid_discrete, 0);
 }
 
 }  // namespace

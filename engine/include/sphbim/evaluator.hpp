@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
+#include <vector>
 
 #include "sphbim/result.hpp"
 #include "sphbim/scene.hpp"
@@ -86,6 +88,11 @@ class Evaluator {
 
   /// claim() then finish(). Throws InvalidScene or NumericalError.
   SceneResult evaluate(const Scene& scene);
+  /// Every scene, `threads` at once (at least 1): each claims in scene order and is finished
+  /// concurrently, so the results, counters and reuse flags are those of evaluate() on each in
+  /// turn, the times aside. A failing scene stops the claims after it; once the others have
+  /// ended, the first failure in scene order is rethrown.
+  std::vector<SceneResult> evaluate_all(std::span<const Scene> scenes, int threads);
 
   /// The counters of every scene finished so far (a snapshot).
   WorkCounters counters() const;
