@@ -45,6 +45,7 @@ add_library(sphbim_engine
   src/geometry/plane_geometry.cpp
   src/geometry/polygon_geometry.cpp
   src/numerics/quadrature.cpp
+  src/numerics/triangle_rules.cpp
   src/numerics/polar_integrator.cpp
   src/numerics/references.cpp
   src/numerics/sums.cpp
