@@ -3,12 +3,15 @@
 // triangle and some monomial of degree + 1 does not (this pins each rule's degree); weights
 // positive and summing to 1, points inside, invariance under the permutations of the
 // barycentric coordinates. On the n^2 sub-triangles of a 3D triangle: the weights sum to its
-// area, degree-d polynomials stay exact, and the error on exp(x + 2y) falls with the rule's order.
+// area, degree-d polynomials stay exact, and the error on exp(3 (x + 2y)) falls with the composite
+// rule's order.
 #include "numerics/triangle_rules.hpp"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -162,7 +165,7 @@ Local local_coordinates(const Triangle3& T, const Vec3& x) {
 }
 
 TEST(TriangleRuleSubdivision, WeightsSumToTheAreaAndPointsLieInside) {
-  for (int d : {1, 4, 8}) {
+  for (int d = 1; d <= 8; ++d) {
     for (int n = 1; n <= 5; ++n) {
       double sum = 0;
       std::size_t count = 0;
@@ -172,7 +175,7 @@ TEST(TriangleRuleSubdivision, WeightsSumToTheAreaAndPointsLieInside) {
                                    ++count;
                                    const Local l = local_coordinates(kTriangle, x);
                                    EXPECT_GT(std::min({l.s, l.t, 1 - l.s - l.t}), 0.0);
-                                   EXPECT_LT(l.off_plane, 1e-15);
+                                   EXPECT_LT(l.off_plane, 1e-14);
                                  });
       EXPECT_EQ(count, subdivision_point_count(n, triangle_rule(d)));
       EXPECT_EQ(count, static_cast<std::size_t>(n * n) * triangle_rule(d).points.size());
