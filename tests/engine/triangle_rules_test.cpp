@@ -1,4 +1,4 @@
-// The symmetric triangle rules and the regular subdivision of issue #13's mesh walls, against
+// The symmetric triangle rules and the regular subdivision of the 3D mesh walls, against
 // exact values: every monomial up to a rule's degree integrates exactly over the reference
 // triangle and some monomial of degree + 1 does not (this pins each rule's degree); weights
 // positive and summing to 1, points inside, invariance under the permutations of the

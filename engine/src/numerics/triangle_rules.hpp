@@ -1,6 +1,6 @@
 #pragma once
 // Symmetric Gauss rules on a triangle and the regular subdivision of a triangle into n^2 similar
-// ones, the quadrature of the 3D mesh walls (issue #13): each wall triangle is cut into n^2
+// ones, the quadrature of 3D mesh walls: each wall triangle is cut into n^2
 // triangles, n = ceil(longest edge / dl), and each small triangle gets the rule of the degree
 // faces.points_per_face asks for.
 //
