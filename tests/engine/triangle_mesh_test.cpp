@@ -11,6 +11,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -405,6 +406,54 @@ TEST(TriangleMesh, RefusesAnInsideOutBox) {
   const Refusal r = refusal(box);
   EXPECT_EQ(r.key, "wall.triangles");
   EXPECT_TRUE(contains(r.what, "signed volume of -1;")) << r.what;
+}
+
+TEST(TriangleMesh, MalformedMeshesAreRefusedNeverCrash) {
+  // Seeded random soups on a small lattice (coincident, collinear and coplanar vertices),
+  // with stray indices and non-finite or huge coordinates: check_mesh accepts or throws
+  // InvalidScene, nothing else.
+  std::mt19937 random(20261218);
+  auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(random); };
+  const Scalar odd[] = {std::numeric_limits<Scalar>::quiet_NaN(),
+                        std::numeric_limits<Scalar>::infinity(), 1e300, -1e300};
+  int accepted = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    TriangleMesh soup;
+    const int vertices = pick(0, 8);
+    for (int v = 0; v < vertices; ++v) {
+      soup.vertices.emplace_back(pick(0, 2), pick(0, 2), pick(0, 2));
+      if (pick(0, 40) == 0) soup.vertices.back()[pick(0, 2)] = odd[pick(0, 3)];
+    }
+    const int triangles = pick(0, 14);
+    for (int t = 0; t < triangles; ++t)
+      soup.triangles.push_back({pick(-1, vertices), pick(0, vertices), pick(0, vertices)});
+    try {
+      check_mesh(soup, "wall", 1e308);
+      ++accepted;
+      EXPECT_GT(enclosed_volume(soup), 0);
+    } catch (const InvalidScene& e) {
+      EXPECT_EQ(e.key().rfind("wall.", 0), 0u) << e.what();
+    }
+  }
+  // Perturbed spheres: one vertex thrown about, often through the surface.
+  for (int trial = 0; trial < 300; ++trial) {
+    TriangleMesh sphere = detail::mesh_sphere(1.0, 1);
+    sphere.vertices[pick(0, 41)] +=
+        Vec3(pick(-20, 20), pick(-20, 20), pick(-20, 20)) * (trial % 2 ? 0.1 : 1e-12);
+    try {
+      check_mesh(sphere, "wall", 1e6);
+      ++accepted;
+    } catch (const InvalidScene& e) {
+      EXPECT_EQ(e.key().rfind("wall.triangles", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_GT(accepted, 0);
+}
+
+TEST(TriangleMesh, HugeCoordinatesAreRefusedNotLoopedOn) {
+  // Within a careless max_coordinate the volume overflows: a refusal, not a hang or a crash.
+  const TriangleMesh box = detail::mesh_box(Vec3::Constant(-1e300), Vec3::Constant(1e300));
+  EXPECT_THROW(check_mesh(box, "wall", 1e308), InvalidScene);
 }
 
 }  // namespace

@@ -343,76 +343,135 @@ void check_orientation(const TriangleMesh& mesh, const EdgeTable& e, const std::
                            ": their orientations disagree (one is flipped)");
 }
 
-// A uniform grid over the triangles' boxes: each pair of boxes sharing a cell is tested once,
-// in the lowest cell of their common range; the lowest intersecting pair is reported.
-void check_self_intersection(const TriangleMesh& mesh, const std::string& key, Scalar eps) {
-  const int n = static_cast<int>(mesh.triangles.size());
-  std::vector<Vec3> lo(n), hi(n);
-  Vec3 all_lo = Vec3::Constant(std::numeric_limits<Scalar>::infinity()), all_hi = -all_lo;
+// The triangles' boxes, widened by eps so that touching triangles share a cell.
+struct Boxes {
+  std::vector<Vec3> lo, hi;
+  Vec3 all_lo, all_hi;
   Scalar mean_extent = 0;
-  for (int t = 0; t < n; ++t) {
-    const auto c = corners(mesh, t);
-    lo[t] = c[0].cwiseMin(c[1]).cwiseMin(c[2]) - Vec3::Constant(eps);
-    hi[t] = c[0].cwiseMax(c[1]).cwiseMax(c[2]) + Vec3::Constant(eps);
-    all_lo = all_lo.cwiseMin(lo[t]), all_hi = all_hi.cwiseMax(hi[t]);
-    mean_extent += (hi[t] - lo[t]).maxCoeff() / n;
-  }
-  // Cells about a triangle's size, at most about 2 n + 8 of them.
-  const Vec3 extent = all_hi - all_lo;
-  Scalar h = std::max(mean_extent, extent.maxCoeff() * 1e-6);
-  auto cells_along = [&](Scalar e) { return std::max(1.0, std::ceil(e / h)); };
-  while (cells_along(extent.x()) * cells_along(extent.y()) * cells_along(extent.z()) >
-         2.0 * n + 8.0)
-    h *= 1.25;
-  const std::array<int, 3> dims = {static_cast<int>(cells_along(extent.x())),
-                                   static_cast<int>(cells_along(extent.y())),
-                                   static_cast<int>(cells_along(extent.z()))};
-  auto cell_of = [&](const Vec3& x) {
-    std::array<int, 3> c;
-    for (int k = 0; k < 3; ++k)
-      c[k] = std::clamp(static_cast<int>(std::floor((x[k] - all_lo[k]) / h)), 0, dims[k] - 1);
-    return c;
-  };
-  std::vector<std::array<int, 3>> cell_lo(n), cell_hi(n);
-  const std::size_t cells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
-  auto linear = [&](int x, int y, int z) {
-    return (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
-  };
-  std::vector<std::size_t> start(cells + 1, 0);
-  // Counting sort of the (cell, triangle) entries, triangles ascending within a cell.
-  for (int t = 0; t < n; ++t) {
-    cell_lo[t] = cell_of(lo[t]), cell_hi[t] = cell_of(hi[t]);
-    for (int z = cell_lo[t][2]; z <= cell_hi[t][2]; ++z)
-      for (int y = cell_lo[t][1]; y <= cell_hi[t][1]; ++y)
-        for (int x = cell_lo[t][0]; x <= cell_hi[t][0]; ++x) ++start[linear(x, y, z) + 1];
-  }
-  for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
-  std::vector<int> entries(start[cells]);
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-  for (int t = 0; t < n; ++t)
-    for (int z = cell_lo[t][2]; z <= cell_hi[t][2]; ++z)
-      for (int y = cell_lo[t][1]; y <= cell_hi[t][1]; ++y)
-        for (int x = cell_lo[t][0]; x <= cell_hi[t][0]; ++x) entries[fill[linear(x, y, z)]++] = t;
+};
 
+Boxes triangle_boxes(const TriangleMesh& mesh, Scalar eps) {
+  const std::size_t n = mesh.triangles.size();
+  Boxes b{std::vector<Vec3>(n), std::vector<Vec3>(n),
+          Vec3::Constant(std::numeric_limits<Scalar>::infinity()),
+          Vec3::Constant(-std::numeric_limits<Scalar>::infinity()), 0};
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto c = corners(mesh, static_cast<int>(t));
+    b.lo[t] = c[0].cwiseMin(c[1]).cwiseMin(c[2]) - Vec3::Constant(eps);
+    b.hi[t] = c[0].cwiseMax(c[1]).cwiseMax(c[2]) + Vec3::Constant(eps);
+    b.all_lo = b.all_lo.cwiseMin(b.lo[t]);
+    b.all_hi = b.all_hi.cwiseMax(b.hi[t]);
+    b.mean_extent += (b.hi[t] - b.lo[t]).maxCoeff() / static_cast<Scalar>(n);
+  }
+  return b;
+}
+
+struct Grid {
+  Vec3 origin;
+  Scalar h;
+  std::array<int, 3> dims = {1, 1, 1};
+
+  std::array<int, 3> cell_of(const Vec3& x) const {
+    std::array<int, 3> c;
+    for (int k = 0; k < 3; ++k) {
+      // NaN (inf / inf) and negatives go to cell 0 before any cast to int.
+      const Scalar q = std::floor((x[k] - origin[k]) / h);
+      c[k] = q >= 0 ? (q < dims[k] - 1 ? static_cast<int>(q) : dims[k] - 1) : 0;
+    }
+    return c;
+  }
+  std::size_t cells() const { return static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]; }
+  std::size_t linear(const std::array<int, 3>& c) const {
+    return (static_cast<std::size_t>(c[2]) * dims[1] + c[1]) * dims[0] + c[0];
+  }
+};
+
+// Cells about a triangle's size, at most about 2 n + 8 of them and 32 n + 1024 entries (long
+// triangles over many cells coarsen the grid); one cell if the extent is not even finite.
+Grid choose_grid(const Boxes& b) {
+  const Scalar n = static_cast<Scalar>(b.lo.size());
+  const Vec3 extent = b.all_hi - b.all_lo;
+  Grid g{b.all_lo, std::max(b.mean_extent, extent.maxCoeff() * 1e-6)};
+  const bool finite = extent.allFinite() && std::isfinite(g.h) && g.h > 0;
+  for (int attempt = 0; finite && attempt < 400; ++attempt) {
+    Scalar cells = 1;
+    for (int k = 0; k < 3; ++k) cells *= std::max(1.0, std::ceil(extent[k] / g.h));
+    if (cells > 2.0 * n + 8.0) {
+      g.h *= 1.25;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k)
+      g.dims[k] = static_cast<int>(std::max(1.0, std::ceil(extent[k] / g.h)));
+    Scalar entries = 0;
+    for (std::size_t t = 0; t < b.lo.size(); ++t) {
+      const auto lo = g.cell_of(b.lo[t]), hi = g.cell_of(b.hi[t]);
+      entries += Scalar(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+    }
+    if (entries <= 32.0 * n + 1024.0) break;
+    g.h *= 2;
+    g.dims = {1, 1, 1};
+  }
+  return g;
+}
+
+// Each cell's triangles, ascending (a counting sort), and each triangle's range of cells.
+struct Bins {
+  std::vector<std::size_t> start;
+  std::vector<int> entries;
+  std::vector<std::array<int, 3>> cell_lo, cell_hi;
+};
+
+template <class F>
+void for_cells(const std::array<int, 3>& lo, const std::array<int, 3>& hi, F f) {
+  for (int z = lo[2]; z <= hi[2]; ++z)
+    for (int y = lo[1]; y <= hi[1]; ++y)
+      for (int x = lo[0]; x <= hi[0]; ++x) f(std::array<int, 3>{x, y, z});
+}
+
+Bins bin(const Grid& g, const Boxes& b) {
+  const std::size_t n = b.lo.size();
+  Bins bins{std::vector<std::size_t>(g.cells() + 1, 0),
+            {},
+            std::vector<std::array<int, 3>>(n),
+            std::vector<std::array<int, 3>>(n)};
+  for (std::size_t t = 0; t < n; ++t) {
+    bins.cell_lo[t] = g.cell_of(b.lo[t]);
+    bins.cell_hi[t] = g.cell_of(b.hi[t]);
+    for_cells(bins.cell_lo[t], bins.cell_hi[t],
+              [&](const auto& c) { ++bins.start[g.linear(c) + 1]; });
+  }
+  for (std::size_t c = 0; c < g.cells(); ++c) bins.start[c + 1] += bins.start[c];
+  bins.entries.resize(bins.start.back());
+  std::vector<std::size_t> fill(bins.start.begin(), bins.start.end() - 1);
+  for (std::size_t t = 0; t < n; ++t)
+    for_cells(bins.cell_lo[t], bins.cell_hi[t],
+              [&](const auto& c) { bins.entries[fill[g.linear(c)]++] = static_cast<int>(t); });
+  return bins;
+}
+
+// 1. the boxes, 2. a grid about their size, 3. the triangles binned, 4. each pair of boxes
+// sharing a cell tested once, in the lowest cell of their common range: the lowest
+// intersecting pair is reported.
+void check_self_intersection(const TriangleMesh& mesh, const std::string& key, Scalar eps) {
+  const Boxes boxes = triangle_boxes(mesh, eps);
+  const Grid grid = choose_grid(boxes);
+  const Bins bins = bin(grid, boxes);
   std::optional<std::pair<int, int>> first;
-  for (int z = 0; z < dims[2]; ++z)
-    for (int y = 0; y < dims[1]; ++y)
-      for (int x = 0; x < dims[0]; ++x) {
-        const std::size_t c = linear(x, y, z);
-        for (std::size_t i = start[c]; i < start[c + 1]; ++i)
-          for (std::size_t j = i + 1; j < start[c + 1]; ++j) {
-            const int s = entries[i], t = entries[j];
-            const std::array<int, 3> here = {x, y, z};
-            bool lowest = true;
-            for (int k = 0; k < 3; ++k)
-              lowest = lowest && std::max(cell_lo[s][k], cell_lo[t][k]) == here[k];
-            if (!lowest) continue;
-            if ((lo[s].array() > hi[t].array()).any() || (lo[t].array() > hi[s].array()).any())
-              continue;
-            if (first && std::make_pair(s, t) > *first) continue;
-            if (mesh_triangles_meet(mesh, s, t, eps)) first = {s, t};
-          }
+  for_cells({0, 0, 0}, {grid.dims[0] - 1, grid.dims[1] - 1, grid.dims[2] - 1}, [&](const auto& c) {
+    const std::size_t cell = grid.linear(c);
+    for (std::size_t i = bins.start[cell]; i < bins.start[cell + 1]; ++i)
+      for (std::size_t j = i + 1; j < bins.start[cell + 1]; ++j) {
+        const int s = bins.entries[i], t = bins.entries[j];
+        bool lowest = true;
+        for (int k = 0; k < 3; ++k)
+          lowest = lowest && std::max(bins.cell_lo[s][k], bins.cell_lo[t][k]) == c[k];
+        if (!lowest || (first && std::make_pair(s, t) > *first)) continue;
+        if ((boxes.lo[s].array() > boxes.hi[t].array()).any() ||
+            (boxes.lo[t].array() > boxes.hi[s].array()).any())
+          continue;
+        if (mesh_triangles_meet(mesh, s, t, eps)) first = {s, t};
       }
+  });
   if (first)
     throw InvalidScene(indexed(key, "triangles", first->first),
                        "intersects " + indexed(key, "triangles", first->second));
