@@ -120,6 +120,12 @@ std::pair<Scalar, Scalar> cut_interval(const std::array<Vec3, 3>& t, const std::
 // Segment pq against triangle t, touching included.
 bool segment_meets_triangle(const Vec3& p, const Vec3& q, const std::array<Vec3, 3>& t,
                             Scalar eps) {
+  // Disjoint boxes first: around a fan's centre nearly every pair shares its vertex, and this
+  // rejects them at the cost of a few comparisons.
+  const Vec3 t_lo = t[0].cwiseMin(t[1]).cwiseMin(t[2]), t_hi = t[0].cwiseMax(t[1]).cwiseMax(t[2]);
+  if ((p.cwiseMin(q).array() > t_hi.array() + eps).any() ||
+      (p.cwiseMax(q).array() < t_lo.array() - eps).any())
+    return false;
   const Vec3 n = unit_normal(t);
   const auto d = plane_distances<2>({p, q}, n, t[0], eps);
   if (d[0] * d[1] > 0) return false;
