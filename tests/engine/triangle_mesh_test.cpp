@@ -400,6 +400,20 @@ TEST(TriangleMesh, RefusesTrianglesMeetingAtASharedVertex) {
   EXPECT_EQ(r.what, "wall.triangles[0]: intersects wall.triangles[4]");
 }
 
+TEST(TriangleMesh, RefusesAFaceFoldedOntoItsNeighbour) {
+  // A square pyramid, then its apex laid in the base plane at (1.5, 0.5, 0): the side face
+  // (0, 1, 4) folds onto base triangle 0 (0, 2, 1) across their shared edge (0, 1).
+  TriangleMesh pyramid;
+  pyramid.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0),
+                      Vec3(0.5, 0.5, 1)};
+  pyramid.triangles = {{0, 2, 1}, {0, 3, 2}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
+  EXPECT_NO_THROW(check_mesh(pyramid, "wall", kLimit));
+  EXPECT_WITHIN(enclosed_volume(pyramid), 1.0 / 3.0, tol::kRoundOff);
+  pyramid.vertices[4] = Vec3(1.5, 0.5, 0);
+  const Refusal r = refusal(pyramid);
+  EXPECT_EQ(r.what, "wall.triangles[0]: intersects wall.triangles[2]");
+}
+
 TEST(TriangleMesh, RefusesAnInsideOutBox) {
   TriangleMesh box = unit_box();
   for (auto& f : box.triangles) std::swap(f[1], f[2]);
