@@ -1,4 +1,4 @@
-// The closed triangle mesh of the 3D mesh walls (issue #13): the generators pass check_mesh and
+// The closed triangle mesh of the 3D mesh walls: the generators pass check_mesh and
 // enclose their exact volumes, the winding-number inside test and the point-mesh distance
 // against exact values, and every refusal of check_mesh with its exact key and index.
 #include "geometry/triangle_mesh.hpp"

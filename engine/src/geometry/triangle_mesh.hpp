@@ -1,5 +1,5 @@
 #pragma once
-// A closed, oriented triangle mesh: the 3D wall of issue #13 ("wall": {"type": "mesh", ...}).
+// A closed, oriented triangle mesh: the 3D wall ("wall": {"type": "mesh", ...}).
 // Triangles are counter-clockwise seen from outside the enclosed volume, so the right-hand
 // normal (b - a) x (c - a) points out (as in STL and OBJ). check_mesh refuses what is not such a
 // mesh, naming the offending entry; the queries assume a mesh that passed it.
