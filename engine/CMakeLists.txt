@@ -44,6 +44,7 @@ add_library(sphbim_engine
   src/geometry/wall_geometry.cpp
   src/geometry/plane_geometry.cpp
   src/geometry/polygon_geometry.cpp
+  src/geometry/mesh_wall_factor.cpp
   src/numerics/quadrature.cpp
   src/numerics/polar_integrator.cpp
   src/numerics/references.cpp
