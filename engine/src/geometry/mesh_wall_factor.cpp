@@ -130,55 +130,79 @@ struct NearTriangle {
 };
 
 struct EdgeResult {
-  Vec2 value;  ///< scaled: (first, psi) integrals of the edge divided by the scales
-  Scalar error = 0;
+  Vec2 value;  ///< d times the (first, psi) integrals along the edge
+  Vec2 error;  ///< their estimated absolute errors
 };
 
-/// int over the edge s in [s_a, s_b] (d the signed in-plane distance of the edge's line from
-/// the foot of x) of the divided differences [P(r) - P(eta)] / rho^2, rho^2 = d^2 + s^2,
-/// r^2 = eta^2 + rho^2, for P' = Phi' (or T / t^2) and Psi'. In u = asinh(s / q), q^2 = eta^2
-/// + d^2, r = q cosh u: the integrand's scale q (an edge passing near x) becomes 1.
+/// d times the integral over the edge s in [s_a, s_b] (d the signed in-plane distance of the
+/// edge's line from the foot of x, d ds / rho^2 the angle it subtends there) of the divided
+/// differences [P(r) - P(eta)] / rho^2, rho^2 = d^2 + s^2, r^2 = eta^2 + rho^2, for P' = Phi'
+/// (or T / t^2) and Psi'.
+///
+/// Inside the support sphere, adaptive Gauss-Kronrod in u = asinh(s / q), q^2 = eta^2 + d^2,
+/// r = q cosh u: the integrand's scale q (an edge passing near x) becomes 1. Beyond it P(r) -
+/// P(eta) is K - 1/(4 pi r) (Phi, K = int_eta^1 Phi' + 1/(4 pi)) or a constant (T / t^2, Psi),
+/// and the two angles are closed:
+///   d int ds / rho^2 = atan(s / d),  d int ds / (r rho^2) = atan(eta s / (d r)) / eta,
+/// their differences formed as the angle between two vectors (no cancellation of atans).
 EdgeResult integrate_edge(const RadialProfile& profile, const NearTriangle& t, bool tail_route,
                           Scalar d, Scalar s_a, Scalar s_b) {
   const Scalar eta = t.eta;
-  const Scalar q = std::sqrt(eta * eta + d * d);
-  const Scalar u_a = std::asinh(s_a / q), u_b = std::asinh(s_b / q);
-  std::vector<Scalar> breaks{u_a};
-  if (q < 1.0) {  // split where the edge crosses the support sphere r = 1
-    const Scalar u_c = std::acosh(1.0 / q);
-    if (-u_c > u_a && -u_c < u_b) breaks.push_back(-u_c);
-    if (u_c > u_a && u_c < u_b) breaks.push_back(u_c);
+  const Scalar q2 = eta * eta + d * d, q = std::sqrt(q2);
+  EdgeResult out{Vec2::Zero(), Vec2::Zero()};
+  // The part beyond the support: [s1, s2] with r >= 1 throughout.
+  auto beyond = [&](Scalar s1, Scalar s2) {
+    if (!(s2 > s1)) return;
+    const Scalar r1 = std::sqrt(q2 + s1 * s1), r2 = std::sqrt(q2 + s2 * s2);
+    const Scalar angle = std::atan2(d * (s2 - s1), d * d + s1 * s2);
+    Scalar first = t.first_to_edge * angle;
+    if (!tail_route) {
+      // The Coulomb part's angle seen from x; with eta = 0 it is multiplied by h = 0.
+      const Scalar coulomb = eta > 0 ? std::atan2(d * eta * (r1 * s2 - r2 * s1),
+                                                  d * d * r1 * r2 + eta * eta * s1 * s2) /
+                                           eta
+                                     : 0.0;
+      first += kInvFourPi * (angle - coulomb);
+    }
+    out.value += Vec2(first, t.psi_to_edge * angle);
+  };
+  Scalar in_a = s_a, in_b = s_b;  // the part inside the support sphere
+  if (q < 1.0) {
+    const Scalar s_c = std::sqrt((1.0 - q) * (1.0 + q));
+    beyond(s_a, std::min(s_b, -s_c));
+    beyond(std::max(s_a, s_c), s_b);
+    in_a = std::max(s_a, -s_c);
+    in_b = std::min(s_b, s_c);
+  } else {
+    beyond(s_a, s_b);
+    in_b = in_a;
   }
-  breaks.push_back(u_b);
+  if (!(in_b > in_a)) return out;
+
   const Scalar first_scale = 1.0 / t.first_scale, psi_scale = 1.0 / t.psi_scale;
   auto integrand = [&](Scalar u) -> Vec2 {
-    const Scalar ch = std::cosh(u), s = q * std::sinh(u);
-    const Scalar r = q * ch, rho2 = d * d + s * s;
-    Vec2 b;
-    if (r < 1.0) {
-      // [P(r) - P(eta)] / rho^2 = mean of P' on [eta, r] / (r + eta): no cancellation. The
-      // means are taken over the gaps [1 - r, 1 - eta].
-      const Scalar e_r = 1.0 - r;
-      const Scalar first =
-          tail_route ? mean_over(
-                           gl12(), [&](Scalar e) { return profile.tail_over_t2(e); }, e_r, t.gap)
-                     : mean_over(
-                           gl7(), [&](Scalar e) { return profile.phi_prime(e); }, e_r, t.gap);
-      const Scalar psi = mean_over(
-          gl7(), [&](Scalar e) { return profile.psi_prime(e); }, e_r, t.gap);
-      b = Vec2(first, psi) / (r + eta);
-    } else {
-      // Beyond the support P' is 1/(4 pi r^2) (Phi) or 0 (T / t^2, Psi).
-      const Scalar first =
-          tail_route ? t.first_to_edge : t.first_to_edge + (r - 1.0) * kInvFourPi / r;
-      b = Vec2(first, t.psi_to_edge) / rho2;
-    }
-    return Vec2(b[0] * first_scale, b[1] * psi_scale) * (q * ch);
+    const Scalar ch = std::cosh(u);
+    const Scalar r = std::min(q * ch, 1.0);
+    // [P(r) - P(eta)] / rho^2 = mean of P' on [eta, r] / (r + eta): no cancellation. The
+    // means are taken over the gaps [1 - r, 1 - eta].
+    const Scalar e_r = 1.0 - r;
+    const Scalar first =
+        tail_route ? mean_over(
+                         gl12(), [&](Scalar e) { return profile.tail_over_t2(e); }, e_r, t.gap)
+                   : mean_over(
+                         gl7(), [&](Scalar e) { return profile.phi_prime(e); }, e_r, t.gap);
+    const Scalar psi = mean_over(
+        gl7(), [&](Scalar e) { return profile.psi_prime(e); }, e_r, t.gap);
+    return Vec2(first * first_scale, psi * psi_scale) * (q * ch / (r + eta));
   };
-  const auto result = integrate_adaptive_panels(integrand, breaks, kEdgeTolerance);
+  const Scalar u_a = std::asinh(in_a / q), u_b = std::asinh(in_b / q);
+  const auto result =
+      integrate_adaptive_panels(integrand, std::vector<Scalar>{u_a, u_b}, kEdgeTolerance);
   if (!result.converged)
     throw NumericalError("mesh wall factor: an edge integral did not converge");
-  return {result.value, result.error_estimate};
+  out.value += d * Vec2(result.value[0] * t.first_scale, result.value[1] * t.psi_scale);
+  out.error = std::abs(d) * result.error_estimate * Vec2(t.first_scale, t.psi_scale);
+  return out;
 }
 
 }  // namespace
@@ -286,10 +310,10 @@ MeshWallFactor mesh_wall_factor(const Kernel& unit_kernel, std::span<const Vec3>
       // An edge whose line passes through the foot subtends no angle from it.
       if (e.d == 0.0) continue;
       const EdgeResult r = integrate_edge(profile, t, tail_route, e.d, e.s_a, e.s_b);
-      first += e.d * r.value[0] * t.first_scale;
-      psi += e.d * r.value[1] * t.psi_scale;
-      first_error += std::abs(e.d) * r.error * t.first_scale;
-      psi_error += std::abs(e.d) * r.error * t.psi_scale;
+      first += r.value[0];
+      psi += r.value[1];
+      first_error += r.error[0];
+      psi_error += r.error[1];
     }
     near_sum.add(t.h * first);
     magnitude += std::abs(t.h * first);
