@@ -184,15 +184,18 @@ EdgeResult integrate_edge(const RadialProfile& profile, const NearTriangle& t, b
     const Scalar ch = std::cosh(u);
     const Scalar r = std::min(q * ch, 1.0);
     // [P(r) - P(eta)] / rho^2 = mean of P' on [eta, r] / (r + eta): no cancellation. The
-    // means are taken over the gaps [1 - r, 1 - eta].
+    // means are taken over the gaps [1 - r, 1 - eta], both at the same nodes.
     const Scalar e_r = 1.0 - r;
-    const Scalar first =
-        tail_route ? mean_over(
-                         gl12(), [&](Scalar e) { return profile.tail_over_t2(e); }, e_r, t.gap)
-                   : mean_over(
-                         gl7(), [&](Scalar e) { return profile.phi_prime(e); }, e_r, t.gap);
-    const Scalar psi = mean_over(
-        gl7(), [&](Scalar e) { return profile.psi_prime(e); }, e_r, t.gap);
+    const GaussRule& rule = tail_route ? gl12() : gl7();
+    const Scalar c = 0.5 * (e_r + t.gap), half = 0.5 * (t.gap - e_r);
+    Scalar first = 0, psi = 0;
+    for (std::size_t k = 0; k < rule.nodes.size(); ++k) {
+      const Scalar e = c + half * rule.nodes[k];
+      first += rule.weights[k] * (tail_route ? profile.tail_over_t2(e) : profile.phi_prime(e));
+      psi += rule.weights[k] * profile.psi_prime(e);
+    }
+    first *= 0.5;
+    psi *= 0.5;
     return Vec2(first * first_scale, psi * psi_scale) * (q * ch / (r + eta));
   };
   const Scalar u_a = std::asinh(in_a / q), u_b = std::asinh(in_b / q);
