@@ -1,9 +1,10 @@
 // The wall factor of a closed triangle mesh against exact facts, for each Wendland kernel:
 // 1 far inside; the plane's closed form at the middle of a big box's face (with the error
-// estimate bounding the actual error); 1/4 on an edge and 1/8 on a vertex; continuity 1e-14
-// from a face, an edge and a vertex; an independent spherical-coordinates integration near an
-// edge, a corner and in a box smaller than the support; grad gamma against central
-// differences; the cube's symmetry and translation invariance.
+// estimate bounding the actual error); 1/4 on an edge and 1/8 on a vertex, and a regular
+// tetrahedron's dihedral and vertex solid angles; continuity 1e-14 from a face, an edge and a
+// vertex; an independent nested Cartesian quadrature near an edge, a corner and in a box
+// smaller than the support; grad gamma against central differences; the cube's symmetry, a
+// generic rotation and translation invariance.
 #include "geometry/mesh_wall_factor.hpp"
 
 #include <gtest/gtest.h>
@@ -288,6 +289,47 @@ TEST_P(MeshWallFactorTest, KeepsOneMinusGammaRelativeNearTheSupportsEdge) {
   const MeshWallFactor g = factor(kernel_, big_box(), true, x);
   ASSERT_GT(plane.one_minus_gamma, 0.0);
   EXPECT_NEAR(g.one_minus_gamma / plane.one_minus_gamma, 1.0, 1e-10);
+}
+
+TEST_P(MeshWallFactorTest, IsInvariantUnderARotation) {
+  // A generic rotation: no face, edge or diagonal stays axis-aligned.
+  const Eigen::Matrix3d rotation =
+      (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(-1.1, Vec3::UnitX()))
+          .toRotationMatrix();
+  Mesh turned = big_box();
+  for (Vec3& v : turned.vertices) v = rotation * v;
+  for (const Vec3& x : {Vec3(-9.7, -9.45, -9.2), Vec3(0.3, -9.6, 2), Vec3(0.1, 0.2, -9.9)}) {
+    for (bool inside : {true, false}) {
+      const MeshWallFactor a = factor(kernel_, big_box(), inside, x);
+      const MeshWallFactor b = factor(kernel_, turned, inside, rotation * x);
+      EXPECT_NEAR(b.gamma, a.gamma, 1e-13);
+      EXPECT_LE((b.grad_gamma - rotation * a.grad_gamma).cwiseAbs().maxCoeff(), 1e-13);
+    }
+  }
+}
+
+TEST_P(MeshWallFactorTest, IsTheDihedralAngleOnATetrahedronsEdgeAndTheSolidAngleOnItsVertex) {
+  // A regular tetrahedron of edge 40: dihedral angle acos(1/3), vertex solid angle acos(23/27).
+  const Scalar s = 40.0 / std::sqrt(8.0);
+  const Mesh tetra{{Vec3(s, s, s), Vec3(s, -s, -s), Vec3(-s, s, -s), Vec3(-s, -s, s)},
+                   {{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}}}};
+  // Outward: each face's normal points away from the centroid (the origin).
+  for (const auto& t : tetra.triangles) {
+    const Vec3 &a = tetra.vertices[t[0]], &b = tetra.vertices[t[1]], &c = tetra.vertices[t[2]];
+    ASSERT_GT((b - a).cross(c - a).dot(a + b + c), 0.0);
+  }
+  const Scalar dihedral = std::acos(1.0 / 3.0) / (2.0 * kPi);
+  const Scalar vertex = std::acos(23.0 / 27.0) / (4.0 * kPi);
+  const Vec3 edge_middle = 0.5 * (tetra.vertices[0] + tetra.vertices[1]);
+  EXPECT_NEAR(factor(kernel_, tetra, true, edge_middle).gamma, dihedral, kExactFraction);
+  EXPECT_NEAR(factor(kernel_, tetra, false, edge_middle).gamma, 1.0 - dihedral, kExactFraction);
+  EXPECT_NEAR(factor(kernel_, tetra, true, tetra.vertices[2]).gamma, vertex, kExactFraction);
+  EXPECT_NEAR(factor(kernel_, tetra, false, tetra.vertices[2]).gamma, 1.0 - vertex, kExactFraction);
+  // And the limit 1e-14 inside, towards the centroid.
+  const Vec3 in = edge_middle - 1e-14 * edge_middle.normalized();
+  EXPECT_NEAR(factor(kernel_, tetra, true, in).gamma, dihedral, kContinuity);
+  const Vec3 in_vertex = tetra.vertices[2] - 1e-14 * tetra.vertices[2].normalized();
+  EXPECT_NEAR(factor(kernel_, tetra, true, in_vertex).gamma, vertex, kContinuity);
 }
 
 TEST(MeshWallFactor, RejectsAKernelOfTheWrongSupportOrDimensionAndBadIndices) {
