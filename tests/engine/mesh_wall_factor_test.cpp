@@ -291,6 +291,31 @@ TEST_P(MeshWallFactorTest, KeepsOneMinusGammaRelativeNearTheSupportsEdge) {
   EXPECT_NEAR(g.one_minus_gamma / plane.one_minus_gamma, 1.0, 1e-10);
 }
 
+TEST_P(MeshWallFactorTest, IsContinuousWhereItSwitchesToTheTailRoute) {
+  // gamma is the winding number minus the tail once every near plane is R/2 away, and the sum
+  // of the near triangles' kernel integrals and the far ones' solid angles before: both sides
+  // of depth 1/2 below a face and near a corner agree with the plane and with each other.
+  for (Scalar d : {0.5 - 1e-13, 0.5 + 1e-13}) {
+    const Vec3 x(0.3, -0.2, -10 + d);
+    const WallFactor plane = plane_wall_factor(kernel_, x.z() + 10);
+    const MeshWallFactor g = factor(kernel_, big_box(), true, x);
+    EXPECT_NEAR(g.gamma, plane.gamma, 1e-15);
+    EXPECT_NEAR(g.one_minus_gamma, plane.one_minus_gamma, 1e-15);
+    EXPECT_NEAR(g.grad_gamma.z(), plane.grad_gamma_normal, 1e-15);
+  }
+  // One ulp either side of 1/2 from the face x = -10 (the other two near planes are farther).
+  const Scalar x_below = std::nextafter(-9.5, -10.0), x_above = std::nextafter(-9.5, 0.0);
+  ASSERT_LT(x_below + 10, 0.5);
+  ASSERT_GT(x_above + 10, 0.5);
+  const MeshWallFactor below = factor(kernel_, big_box(), true, Vec3(x_below, -9.4, -9.3));
+  const MeshWallFactor above = factor(kernel_, big_box(), true, Vec3(x_above, -9.4, -9.3));
+  // The true change over the 2 ulps is ~1e-15; a route mismatch would show far more.
+  EXPECT_NEAR(below.gamma, above.gamma, 3e-15);
+  EXPECT_NEAR(below.one_minus_gamma, above.one_minus_gamma, 3e-15);
+  EXPECT_LE((below.grad_gamma - above.grad_gamma).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LE(below.error_estimate, 1e-13);
+}
+
 TEST_P(MeshWallFactorTest, IsInvariantUnderARotation) {
   // A generic rotation: no face, edge or diagonal stays axis-aligned.
   const Eigen::Matrix3d rotation =
