@@ -12,11 +12,12 @@
 // n_T = (b - a) x (c - a) / |...| pointing out of the enclosed volume. A triangle at distance
 // >= 1 contributes its solid angle / 4 pi (solid_angle.hpp); a nearer one is integrated in
 // polar coordinates about the foot of x in its plane: the radial integral is closed (a
-// polynomial's divided difference, exact by Gauss-Legendre), the remaining one along each edge
-// is adaptive Gauss-Kronrod in u = asinh(s / q) (q the distance from x to the edge's line, so
-// an edge through or near x costs no more than one far away), split where the edge crosses
-// the support sphere. f is bounded at r = 0, so nothing is singular on a face, an edge or a
-// vertex: gamma is continuous there (1/2, alpha / 2 pi, the solid angle's share).
+// polynomial's divided difference, exact by Gauss-Legendre), and so is the remaining one along
+// each edge beyond the support sphere (two angles); inside it the edge integral is adaptive
+// Gauss-Kronrod in u = asinh(s / q) (q the distance from x to the edge's line, so an edge
+// through or near x costs no more than one far away). f is bounded at r = 0, so nothing is
+// singular on a face, an edge or a vertex: gamma is continuous there (1/2, alpha / 2 pi, the
+// solid angle's share).
 //
 // When every near triangle's plane is at least 1/2 from x, gamma is instead formed as the
 // (integer) winding number minus the kernel's tail beyond the mesh, so 1 - gamma keeps its
