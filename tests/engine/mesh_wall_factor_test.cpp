@@ -180,6 +180,12 @@ TEST_P(MeshWallFactorTest, IsAQuarterOnAnEdgeAndAnEighthOnAVertex) {
   EXPECT_NEAR(factor(kernel_, big_box(), false, edge).gamma, 0.75, kExactFraction);
   EXPECT_NEAR(factor(kernel_, big_box(), true, vertex).gamma, 0.125, kExactFraction);
   EXPECT_NEAR(factor(kernel_, big_box(), false, vertex).gamma, 0.875, kExactFraction);
+  // Within 1e-200 of an edge and a vertex at the origin (offsets a box at +-10 cannot hold).
+  const Mesh at_origin = box(Vec3(0, 0, 0), Vec3(20, 20, 20));
+  EXPECT_NEAR(factor(kernel_, at_origin, true, Vec3(10, 1e-200, 1e-200)).gamma, 0.25,
+              kExactFraction);
+  EXPECT_NEAR(factor(kernel_, at_origin, true, Vec3(1e-200, 2e-200, 1e-200)).gamma, 0.125,
+              kExactFraction);
   // By symmetry grad gamma points along the edge's and the vertex's bisectors.
   const Vec3 g_edge = factor(kernel_, big_box(), true, edge).grad_gamma;
   EXPECT_NEAR(g_edge.x(), 0.0, 1e-14);

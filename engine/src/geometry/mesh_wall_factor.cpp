@@ -310,8 +310,10 @@ MeshWallFactor mesh_wall_factor(const Kernel& unit_kernel, std::span<const Vec3>
     if (!(t.psi_scale > 0)) t.psi_scale = 1;
     Scalar first = 0, psi = 0, first_error = 0, psi_error = 0;
     for (const Edge& e : entry.edges) {
-      // An edge whose line passes through the foot subtends no angle from it.
-      if (e.d == 0.0) continue;
+      // An edge whose line passes through the foot subtends no angle from it; its share is
+      // O(d) (bounded integrand inside the support, an angle O(d) beyond), so below 1e-150
+      // it is nothing, and asinh(s / q) stays finite.
+      if (std::abs(e.d) < 1e-150) continue;
       const EdgeResult r = integrate_edge(profile, t, tail_route, e.d, e.s_a, e.s_b);
       first += r.value[0];
       psi += r.value[1];
