@@ -46,6 +46,7 @@ add_library(sphbim_engine
   src/geometry/polygon_geometry.cpp
   src/geometry/triangle_mesh.cpp
   src/geometry/mesh_generators.cpp
+  src/geometry/mesh_wall_factor.cpp
   src/numerics/quadrature.cpp
   src/numerics/triangle_rules.cpp
   src/numerics/polar_integrator.cpp
