@@ -79,7 +79,7 @@ Scalar brute_force_box_gamma(const Kernel& kernel, const Vec3& lo, const Vec3& h
   const Vec3 l = lo - x, u = hi - x;  // the box relative to x
   auto W = [&](Scalar r) { return std::visit([&](const auto& k) { return k.W(r); }, kernel); };
   // Breaks of [a, b]: 0 and +-sqrt(c) for each c > 0 given, inside (a, b).
-  auto breaks = [](Scalar a, Scalar b, std::initializer_list<Scalar> squares) {
+  auto breaks = [](Scalar a, Scalar b, const std::vector<Scalar>& squares) {
     std::vector<Scalar> br{a, b};
     if (a < 0 && b > 0) br.push_back(0);
     for (Scalar c : squares) {
@@ -115,15 +115,7 @@ Scalar brute_force_box_gamma(const Kernel& kernel, const Vec3& lo, const Vec3& h
   std::vector<Scalar> squares;
   for (Scalar c1 : {0.0, l[0] * l[0], u[0] * u[0]})
     for (Scalar c2 : {0.0, l[1] * l[1], u[1] * u[1]}) squares.push_back(1 - c1 - c2);
-  std::vector<Scalar> br{a, b};
-  if (a < 0 && b > 0) br.push_back(0);
-  for (Scalar c : squares) {
-    if (c <= 0) continue;
-    for (Scalar v : {-std::sqrt(c), std::sqrt(c)})
-      if (v > a && v < b) br.push_back(v);
-  }
-  std::sort(br.begin(), br.end());
-  return integrate(middle, br, 1e-11);
+  return integrate(middle, breaks(a, b, squares), 1e-11);
 }
 
 class MeshWallFactorTest : public ::testing::TestWithParam<KernelType> {
