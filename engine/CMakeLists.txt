@@ -51,6 +51,7 @@ add_library(sphbim_engine
   src/numerics/triangle_rules.cpp
   src/numerics/polar_integrator.cpp
   src/numerics/references.cpp
+  src/numerics/mesh_boundary_reference.cpp
   src/numerics/sums.cpp
   src/numerics/disorder.cpp
   src/pipeline/task_team.cpp)
