@@ -8,12 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
 
 #include "geometry/mesh_generators.hpp"
+#include "geometry/mesh_wall_factor.hpp"
 #include "numerics/quadrature.hpp"
 
 namespace sphbim::test {
@@ -53,7 +55,10 @@ std::vector<Field> fields() {
   s.A = 1.5;
   s.k = Vec3Param(1.3, 0.7, -2.1);
   s.p = 0.3;
-  return {AffineField{}, q, s};
+  ExponentialField e;
+  e.A = 0.7;
+  e.k = Vec3Param(-1.2, 0.4, 0.9);
+  return {AffineField{}, q, s, e};
 }
 
 /// A bound of |phi| within 2 of the origin (the supports of the tests' probes; translated
@@ -207,6 +212,44 @@ TEST(MeshBoundaryReference, MatchesACartesianIntegralNearAnEdgeAndACorner) {
   }
 }
 
+// --- a constant field: minus grad gamma ------------------------------------------------------
+
+TEST(MeshBoundaryReference, OfAConstantIsMinusGradGammaOnAnySurface) {
+  // With c = 1, B = sum_T n_out int_T W dS = -grad gamma, which mesh_wall_factor integrates by
+  // another route (edge integrals of closed radial antiderivatives). The icosphere's and the
+  // rotated box's triangles meet the support at every angle, their feet mostly outside them.
+  Mat3Param rotation;
+  rotation = Eigen::AngleAxis<Scalar>(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  TriangleMesh rotated = detail::mesh_box(Vec3(0, 0, 0), Vec3(3, 2, 2.5));
+  for (Vec3& v : rotated.vertices) v = rotation * v;
+  const std::vector<std::pair<TriangleMesh, std::vector<Vec3>>> cases = {
+      {detail::mesh_sphere(1.5, 2),
+       {Vec3(0.2, -0.3, 0.4), Vec3(0.9, 0.8, 0.1), Vec3(1.2, 0.6, -0.5), Vec3(0, 0, 1.5)}},
+      {rotated,
+       {rotation * Vec3(0.3, 0.2, 0.4), rotation * Vec3(0.0, 0.0, 0.7),
+        rotation * Vec3(2.9, 1.5, 0.2), rotation * Vec3(1.5, 1.0, 1.2)}}};
+  AffineField one;
+  one.c = 1.0;
+  one.g.setZero();
+  for (const KernelType type : kKernels) {
+    const Kernel k = unit_kernel(type);
+    for (const auto& [mesh, probes] : cases) {
+      for (const Vec3& x : probes) {
+        for (const bool inside : {true, false}) {
+          SCOPED_TRACE(testing::Message() << to_string(type) << " x = " << x.transpose());
+          const ReferenceValue b = reference(k, one, Operator::plain, mesh, inside, x);
+          const detail::MeshWallFactor w =
+              detail::mesh_wall_factor(k, mesh.vertices, mesh.triangles, inside, x);
+          EXPECT_LE(max_difference(b.value, -w.grad_gamma), kPlane * scale_bound(k, one))
+              << b.value.transpose() << " vs " << -w.grad_gamma.transpose();
+          EXPECT_LE(max_difference(b.value, -w.grad_gamma),
+                    b.error_estimate + w.grad_error_estimate);
+        }
+      }
+    }
+  }
+}
+
 // --- invariances ------------------------------------------------------------------------------
 
 /// The field phi(y - shift): the same values about the shifted probe.
@@ -221,6 +264,8 @@ Field shifted(const Field& field, const Vec3& shift) {
           f.g -= f.H * shift;
         } else if constexpr (std::is_same_v<F, SineField>) {
           f.p -= f.k.dot(shift);
+        } else {
+          f.A *= std::exp(-f.k.dot(shift));
         }
         return f;
       },

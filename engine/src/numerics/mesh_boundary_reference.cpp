@@ -51,18 +51,20 @@ Variation variation_of(const ExponentialField& f) {
 
 /// The magnitude of the terms that value(y) sums within the support of x (|y| <= |x| + 1): its
 /// rounding is eps times that, which no refinement removes (far from the origin it exceeds
-/// eps |phi|: a sine's phase, an affine field's offset).
-Scalar value_magnitude(const AffineField& f, Scalar y) {
-  return std::abs(f.c) + f.g.norm() * y;
+/// eps |phi|: a sine's phase, an affine field's offset, an exponential's exponent).
+Scalar value_magnitude(const AffineField& f, const Vec3& x) {
+  return std::abs(f.c) + f.g.norm() * (x.norm() + 1.0);
 }
-Scalar value_magnitude(const QuadraticField& f, Scalar y) {
+Scalar value_magnitude(const QuadraticField& f, const Vec3& x) {
+  const Scalar y = x.norm() + 1.0;
   return std::abs(f.c) + f.g.norm() * y + f.H.norm() * y * y;
 }
-Scalar value_magnitude(const SineField& f, Scalar y) {
-  return std::abs(f.A) * (1.0 + f.k.norm() * y + std::abs(f.p));
+Scalar value_magnitude(const SineField& f, const Vec3& x) {
+  return std::abs(f.A) * (1.0 + f.k.norm() * (x.norm() + 1.0) + std::abs(f.p));
 }
-Scalar value_magnitude(const ExponentialField& f, Scalar y) {
-  return std::abs(f.A) * std::exp(f.k.norm() * y) * (1.0 + f.k.norm() * y);
+Scalar value_magnitude(const ExponentialField& f, const Vec3& x) {
+  const Scalar k = f.k.norm();
+  return std::abs(f.A) * std::exp(f.k.dot(x) + k) * (1.0 + k * (x.norm() + 1.0));
 }
 
 /// One signed piece of a triangle's part in the support (see the header): a fan over s in
@@ -162,7 +164,7 @@ class MeshBoundary {
         op_(op),
         x_(x),
         phi_i_(field.value(x.x(), x.y(), x.z())),
-        magnitude_((op == Operator::plain ? 1.0 : 2.0) * value_magnitude(field, x.norm() + 1.0)),
+        magnitude_((op == Operator::plain ? 1.0 : 2.0) * value_magnitude(field, x)),
         v_(variation_of(field)) {}
 
   /// The scale pass: per piece the integrals of |c W| and of W (with |Jacobian|).
