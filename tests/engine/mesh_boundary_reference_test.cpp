@@ -25,12 +25,12 @@ using detail::mesh_boundary_reference;
 using detail::ReferenceValue;
 using detail::TriangleMesh;
 
-/// Tolerances relative to the bound of the integral of |c W| (max |c| times int W dS): the
-/// plane's reference and the invariances to the references' accuracy; the independent
-/// Cartesian quadrature and continuity (x moved 1e-14 changes B by O(1e-14)) looser.
+/// Tolerances relative to the bound of the integral of |c W| (max |c| times int W dS), all the
+/// references' accuracy: the plane's reference and the invariances; the independent Cartesian
+/// quadrature (measured within 2e-16); continuity (x moved 1e-14 changes B by O(1e-14)).
 constexpr Scalar kPlane = 1e-12;
 constexpr Scalar kInvariance = 1e-12;
-constexpr Scalar kBruteForce = 1e-10;
+constexpr Scalar kBruteForce = 1e-12;
 constexpr Scalar kContinuity = 1e-12;
 
 const std::array<KernelType, 3> kKernels = {KernelType::wendland_c2, KernelType::wendland_c4,
