@@ -1,7 +1,8 @@
 // The boundary reference of a closed triangle mesh against exact facts, for each Wendland
 // kernel: the 3D plane's own reference (detail::references on the plane's section) at the middle
 // of a big box's face, with the error estimate bounding the actual error; an independent nested
-// Cartesian quadrature over the faces' rectangles near an edge and a corner; translation
+// Cartesian quadrature over the faces' rectangles near an edge and a corner; for a constant
+// field, minus mesh_wall_factor's grad gamma on an icosphere and a rotated box; translation
 // invariance, the box's axis permutations, the flip of the fluid's side; continuity 1e-14 from a
 // face, an edge and a vertex; and bad input.
 #include "numerics/mesh_boundary_reference.hpp"
