@@ -143,8 +143,10 @@ void runs_in_balls(const Lattice& lattice, std::span<const Ball> balls, const Fl
       wanted.push_back(first);
       wanted.push_back(last);
       const Scalar c = b.centre[last_axis];
-      lo = std::min(lo, c - half);
-      hi = std::max(hi, c + half);
+      // Plain comparisons: std::min's reference to the temporary reads to GCC 12 as a dangling
+      // pointer once a geometry's intervals() is inlined below.
+      if (c - half < lo) lo = c - half;
+      if (c + half > hi) hi = c + half;
     }
     if (wanted.empty()) return;
     merge_intervals(wanted);
