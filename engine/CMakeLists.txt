@@ -47,6 +47,7 @@ add_library(sphbim_engine
   src/geometry/triangle_mesh.cpp
   src/geometry/mesh_generators.cpp
   src/geometry/mesh_wall_factor.cpp
+  src/geometry/mesh_lattice.cpp
   src/numerics/quadrature.cpp
   src/numerics/triangle_rules.cpp
   src/numerics/polar_integrator.cpp
@@ -77,6 +78,10 @@ endif()
 # is fused on one path and not the other: GCC contracts to FMA under -march=native even with
 # -std=c++20 (numerics/disorder.hpp).
 set_source_files_properties(src/numerics/disorder.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# A mesh's face points are those of for_each_subdivision_point wherever that is compiled, and its
+# exact orientation filter's error bound assumes rounded products (geometry/mesh_lattice.hpp).
+set_source_files_properties(src/geometry/mesh_lattice.cpp PROPERTIES COMPILE_OPTIONS
+                                                                    -ffp-contract=off)
 
 # --- install: the library, include/sphbim/ whole, and the package sphbim ---------------------
 # A consumer: find_package(sphbim REQUIRED), target_link_libraries(app PRIVATE sphbim::engine),
