@@ -378,36 +378,47 @@ TEST(MeshFaces, BoundHoldsForProbesEverywhere) {
   }
 }
 
-// The cost of one probe's sites near a box corner at R/dx = 32, and of its face points at
-// R/dl = 8 (printed; the notes quote it).
-TEST(MeshLattice, CostPerProbeNearABoxCorner) {
-  const TriangleMesh box = detail::mesh_box(Vec3(-2, -2, -2), Vec3(2, 2, 2));
-  const MeshLattice g(box, false);
-  const Lattice lattice = lattice_of(1.0 / 32.0, Vec3(0.5, 0.5, 0.5));
-  const std::vector<Ball> balls = {{Vec3(2.2, 2.1, 2.15), 1.0}};
-  const int repeats = 20;
-  std::size_t sites = 0, runs = 0;
-  auto t0 = std::chrono::steady_clock::now();
-  for (int r = 0; r < repeats; ++r) {
-    g.visit_site_runs(lattice, balls, [&](std::span<const SiteRun> chunk) {
-      runs += chunk.size();
-      for (const SiteRun& s : chunk) sites += static_cast<std::size_t>(s.count);
-    });
-  }
-  auto t1 = std::chrono::steady_clock::now();
-  std::size_t points = 0;
-  const MeshFaceRule rule{1.0 / 8.0, 3, 4096};
-  for (int r = 0; r < repeats; ++r)
-    g.face_points(rule, balls[0].centre, [&](std::span<const FacePoint> c) { points += c.size(); });
-  auto t2 = std::chrono::steady_clock::now();
-  const auto us = [&](auto a, auto b) {
-    return std::chrono::duration<double, std::micro>(b - a).count() / repeats;
+// The cost of one probe's sites at R/dx = 32 and of its face points at R/dl = 8, near a box
+// corner (12 triangles) and near an icosphere of radius 3 (20480 triangles); printed, the notes
+// quote it.
+TEST(MeshLattice, CostPerProbe) {
+  struct Probe {
+    std::string name;
+    TriangleMesh mesh;
+    Vec3 x;
   };
-  EXPECT_GT(sites, 0u);
-  EXPECT_GT(points, 0u);
-  std::cout << "[ mesh cost ] sites " << sites / repeats << " in " << runs / repeats
-            << " runs: " << us(t0, t1) << " us/probe; face points " << points / repeats << ": "
-            << us(t1, t2) << " us/probe\n";
+  const std::vector<Probe> probes = {
+      {"box corner", detail::mesh_box(Vec3(-2, -2, -2), Vec3(2, 2, 2)), Vec3(2.2, 2.1, 2.15)},
+      {"sphere", detail::mesh_sphere(3.0, 5), Vec3(1.8, 1.7, 1.6)}};
+  const Lattice lattice = lattice_of(1.0 / 32.0, Vec3(0.5, 0.5, 0.5));
+  const MeshFaceRule rule{1.0 / 8.0, 3, 4096};
+  const int repeats = 20;
+  for (const Probe& p : probes) {
+    const MeshLattice g(p.mesh, false);
+    const std::vector<Ball> balls = {{p.x, 1.0}};
+    std::size_t sites = 0, runs = 0, points = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeats; ++r) {
+      g.visit_site_runs(lattice, balls, [&](std::span<const SiteRun> chunk) {
+        runs += chunk.size();
+        for (const SiteRun& s : chunk) sites += static_cast<std::size_t>(s.count);
+      });
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeats; ++r)
+      g.face_points(rule, p.x, [&](std::span<const FacePoint> c) { points += c.size(); });
+    const auto t2 = std::chrono::steady_clock::now();
+    const auto us = [&](auto a, auto b) {
+      return std::chrono::duration<double, std::micro>(b - a).count() / repeats;
+    };
+    EXPECT_GT(sites, 0u);
+    EXPECT_GT(points, 0u);
+    EXPECT_LE(points / repeats, g.face_points_bound(rule, p.x));
+    std::cout << "[ mesh cost ] " << p.name << ": sites " << sites / repeats << " in "
+              << runs / repeats << " runs, " << us(t0, t1) << " us/probe; face points "
+              << points / repeats << " (bound " << g.face_points_bound(rule, p.x) << "), "
+              << us(t1, t2) << " us/probe\n";
+  }
 }
 
 }  // namespace

@@ -41,11 +41,45 @@ int exact_sign_of_sum(const std::array<Scalar, N>& terms) {
   return n == 0 ? 0 : (e[n - 1] > 0.0 ? 1 : -1);
 }
 
-// The side of the line (X + e, Y + e^2), e -> 0+, against u -> v (u the lower vertex index):
-// the exact orientation, or when it vanishes the perturbation's, -dy e + dx e^2. `on_line`
-// says the unperturbed point is on the edge's line. u and v must differ in (x, y).
+// The exact orientation where the filter cannot tell: each difference is two doubles, each
+// product of two such four exact products of two doubles (fma gives the rounding error), 16
+// terms in all. Kept out of line: the lines' loop rarely needs it.
+[[gnu::noinline]] int orient2d_tail(const Vec3& u, const Vec3& v, Scalar px, Scalar py) {
+  Scalar a[2], b[2], c[2], d[2];
+  two_diff(v.x(), u.x(), a[0], a[1]);
+  two_diff(py, u.y(), b[0], b[1]);
+  two_diff(v.y(), u.y(), c[0], c[1]);
+  two_diff(px, u.x(), d[0], d[1]);
+  std::array<Scalar, 16> terms{};
+  std::size_t n = 0;
+  for (int p = 0; p < 2; ++p) {
+    for (int q = 0; q < 2; ++q) {
+      const Scalar ab = a[p] * b[q], cd = c[p] * d[q];
+      terms[n++] = ab;
+      terms[n++] = std::fma(a[p], b[q], -ab);
+      terms[n++] = -cd;
+      terms[n++] = -std::fma(c[p], d[q], -cd);
+    }
+  }
+  return exact_sign_of_sum(terms);
+}
+
+// orient2d_exact, the filter inlined into the line's loop and the exact tail out of it.
+inline int orient2d(const Vec3& u, const Vec3& v, Scalar px, Scalar py) {
+  const Scalar left = (v.x() - u.x()) * (py - u.y()), right = (v.y() - u.y()) * (px - u.x());
+  const Scalar det = left - right;
+  // Shewchuk's first filter, (3 + 16 eps) eps (|left| + |right|), rounded up.
+  const Scalar bound = 3.3306690738754730e-16 * (std::abs(left) + std::abs(right));
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  return orient2d_tail(u, v, px, py);
+}
+
+// The side of the line (X + e, Y + e^2), e -> 0+, against u -> v: the exact orientation, or
+// when it vanishes the perturbation's, -dy e + dx e^2. `on_line` says the unperturbed point is
+// on the edge's line. u and v must differ in (x, y).
 int perturbed_side(const Vec3& u, const Vec3& v, Scalar X, Scalar Y, bool& on_line) {
-  const int s = orient2d_exact(u, v, X, Y);
+  const int s = orient2d(u, v, X, Y);
   on_line = s == 0;
   if (s != 0) return s;
   if (v.y() != u.y()) return v.y() > u.y() ? -1 : 1;
@@ -81,31 +115,7 @@ void append_interval(std::int64_t k0, std::int64_t k1, std::vector<std::int64_t>
 }  // namespace
 
 int orient2d_exact(const Vec3& u, const Vec3& v, Scalar px, Scalar py) {
-  const Scalar left = (v.x() - u.x()) * (py - u.y()), right = (v.y() - u.y()) * (px - u.x());
-  const Scalar det = left - right;
-  // Shewchuk's first filter, (3 + 16 eps) eps (|left| + |right|), rounded up.
-  const Scalar bound = 3.3306690738754730e-16 * (std::abs(left) + std::abs(right));
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
-  // Exactly: each difference is two doubles, each product of two such four exact products of
-  // two doubles (fma gives the rounding error), 16 terms in all.
-  Scalar a[2], b[2], c[2], d[2];
-  two_diff(v.x(), u.x(), a[0], a[1]);
-  two_diff(py, u.y(), b[0], b[1]);
-  two_diff(v.y(), u.y(), c[0], c[1]);
-  two_diff(px, u.x(), d[0], d[1]);
-  std::array<Scalar, 16> terms{};
-  std::size_t n = 0;
-  for (int p = 0; p < 2; ++p) {
-    for (int q = 0; q < 2; ++q) {
-      const Scalar ab = a[p] * b[q], cd = c[p] * d[q];
-      terms[n++] = ab;
-      terms[n++] = std::fma(a[p], b[q], -ab);
-      terms[n++] = -cd;
-      terms[n++] = -std::fma(c[p], d[q], -cd);
-    }
-  }
-  return exact_sign_of_sum(terms);
+  return orient2d(u, v, px, py);
 }
 
 MeshLattice::MeshLattice(TriangleMesh mesh, bool fluid_inside)
@@ -122,7 +132,7 @@ MeshLattice::MeshLattice(TriangleMesh mesh, bool fluid_inside)
     t.y_hi = std::max({a.y(), b.y(), c.y()});
     t.z_lo = std::min({a.z(), b.z(), c.z()});
     t.z_hi = std::max({a.z(), b.z(), c.z()});
-    t.orientation = orient2d_exact(a, b, c.x(), c.y());
+    t.orientation = orient2d(a, b, c.x(), c.y());
     t.normal = (b - a).cross(c - a);
     t.area = 0.5 * t.normal.norm();
     t.longest_edge = longest_edge(a, b, c);
@@ -146,7 +156,7 @@ void MeshLattice::build_grid() {
   // triangles per cell on average, at most 1024 per side.
   const Scalar width = grid_x1_ - grid_x0_, height = grid_y1_ - grid_y0_;
   const auto count = static_cast<Scalar>(triangles_.size());
-  cell_ = std::max(extent / count, std::sqrt(width * height / (0.5 * count)));
+  cell_ = std::max(0.5 * extent / count, std::sqrt(width * height / (0.5 * count)));
   cell_ = std::max({cell_, width / 1024.0, height / 1024.0});
   if (!(cell_ > 0.0)) cell_ = 1.0;
   nx_ = std::clamp(static_cast<int>(std::ceil(width / cell_)), 1, 1024);
@@ -169,14 +179,14 @@ void MeshLattice::build_grid() {
           if (pass == 0) {
             ++cell_start_[c + 1];
           } else {
-            cell_triangles_[cell_start_[c]++] = static_cast<int>(n);
+            cell_entries_[cell_start_[c]++] = {t.x_lo, t.x_hi, t.y_lo, t.y_hi, static_cast<int>(n)};
           }
         }
       }
     }
     if (pass == 0) {
       for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-      cell_triangles_.assign(static_cast<std::size_t>(cell_start_.back()), 0);
+      cell_entries_.assign(static_cast<std::size_t>(cell_start_.back()), CellEntry{});
     } else {
       // The second pass advanced each start to the next cell's: shift back.
       for (std::size_t c = cell_start_.size() - 1; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
@@ -185,12 +195,12 @@ void MeshLattice::build_grid() {
   }
 }
 
-std::span<const int> MeshLattice::candidates(Scalar X, Scalar Y) const {
+std::span<const MeshLattice::CellEntry> MeshLattice::candidates(Scalar X, Scalar Y) const {
   if (!(X >= grid_x0_ && X <= grid_x1_ && Y >= grid_y0_ && Y <= grid_y1_)) return {};
   const int cx = std::clamp(static_cast<int>(std::floor((X - grid_x0_) / cell_)), 0, nx_ - 1);
   const int cy = std::clamp(static_cast<int>(std::floor((Y - grid_y0_) / cell_)), 0, ny_ - 1);
   const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
-  return {cell_triangles_.data() + cell_start_[c],
+  return {cell_entries_.data() + cell_start_[c],
           static_cast<std::size_t>(cell_start_[c + 1] - cell_start_[c])};
 }
 
@@ -198,9 +208,9 @@ void MeshLattice::cut_line(Scalar X, Scalar Y) const {
   crossings_.clear();
   excluded_.clear();
   const auto& V = mesh_.vertices;
-  for (const int n : candidates(X, Y)) {
-    const Triangle& t = triangles_[static_cast<std::size_t>(n)];
-    if (X < t.x_lo || X > t.x_hi || Y < t.y_lo || Y > t.y_hi) continue;
+  for (const CellEntry& entry : candidates(X, Y)) {
+    if (X < entry.x_lo || X > entry.x_hi || Y < entry.y_lo || Y > entry.y_hi) continue;
+    const Triangle& t = triangles_[static_cast<std::size_t>(entry.triangle)];
     if (t.orientation == 0) {
       // A vertical triangle: never crossed by the perturbed line; the unperturbed one lies in
       // it along [z_lo, z_hi] of its edges' points there, when (X, Y) is on its projection.
@@ -211,7 +221,7 @@ void MeshLattice::cut_line(Scalar X, Scalar Y) const {
           if (u.x() != X || u.y() != Y) continue;
           lo = std::min({lo, u.z(), v.z()});
           hi = std::max({hi, u.z(), v.z()});
-        } else if (orient2d_exact(u, v, X, Y) == 0 && in_edge_box(u, v, X, Y)) {
+        } else if (orient2d(u, v, X, Y) == 0 && in_edge_box(u, v, X, Y)) {
           const Scalar z = z_on_edge(u, v, X, Y);
           lo = std::min(lo, z);
           hi = std::max(hi, z);
@@ -225,18 +235,21 @@ void MeshLattice::cut_line(Scalar X, Scalar Y) const {
     }
     bool crossed = true;
     for (int e = 0; e < 3; ++e) {
-      const int p = t.v[e], q = t.v[(e + 1) % 3];
-      // One direction per edge, so that its two triangles see the same side.
-      const Vec3 &u = V[std::min(p, q)], &v = V[std::max(p, q)];
+      // Exact, and perturbed by the line alone: the edge's other triangle, which runs it the
+      // other way, gets exactly the opposite side.
+      const Vec3 &u = V[t.v[e]], &v = V[t.v[(e + 1) % 3]];
       bool on_line = false;
-      int side = perturbed_side(u, v, X, Y, on_line);
-      if (p > q) side = -side;
+      const int side = perturbed_side(u, v, X, Y, on_line);
       if (on_line && in_edge_box(u, v, X, Y)) {
         const Scalar z = z_on_edge(u, v, X, Y);
         excluded_.push_back(z);
         excluded_.push_back(z);
       }
-      crossed = crossed && side == t.orientation;
+      // Strictly outside one edge is outside the closed triangle, off its other edges too.
+      if (side != t.orientation) {
+        crossed = false;
+        if (!on_line) break;
+      }
     }
     if (!crossed) continue;
     // The plane's z at (X, Y) from the vertex nearest in (x, y): exact at that vertex, and on

@@ -9,10 +9,11 @@
 // candidates. Whether the line crosses a triangle is decided with exact orientation predicates
 // on the projected triangle (a floating-point filter, then an exact expansion), and a point of
 // the line on a projected edge or vertex is resolved by simulation of simplicity: the line is
-// moved to (X + e, Y + e^2) for an infinitesimal e > 0. Each edge is evaluated in one
-// canonical direction (lower vertex index first), so its two triangles always agree, and the
-// perturbed line meets the mesh an exact, consistent number of times: no crossing is counted
-// twice or missed at an edge or a vertex, and the winding along the line is exact.
+// moved to (X + e, Y + e^2) for an infinitesimal e > 0. The signs being exact and the
+// perturbation the line's alone, an edge's two triangles always see the line on opposite sides
+// of it, and the perturbed line, which meets no edge or vertex, crosses the mesh an exact,
+// consistent number of times: no crossing is counted twice or missed at an edge or a vertex,
+// and the winding along the line is exact.
 //
 // A site on the wall is not strictly inside the fluid and is excluded:
 //  - on a face crossed by the line: the crossing's z (exact for a horizontal face, and at a
@@ -102,6 +103,12 @@ class MeshLattice {
     int sign = 0;  ///< +1 entering the enclosed volume going up, -1 leaving it
   };
 
+  /// A triangle in a cell of the grid, with its (x, y) box: a line rejects most candidates
+  /// reading one cell's entries in order.
+  struct CellEntry {
+    Scalar x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+    int triangle = 0;
+  };
   void build_grid();
   /// The crossings (sorted by z) and the wall's z's on the unperturbed line (X, Y), into the
   /// scratch crossings_ and excluded_.
@@ -113,16 +120,17 @@ class MeshLattice {
   /// The line's fluid site intervals whose z lies in [lo, hi], from cut_line's scratch.
   void line_intervals(const Lattice& lattice, Scalar lo, Scalar hi,
                       std::vector<std::int64_t>& out) const;
-  std::span<const int> candidates(Scalar X, Scalar Y) const;
+  std::span<const CellEntry> candidates(Scalar X, Scalar Y) const;
 
   TriangleMesh mesh_;
   bool fluid_inside_ = true;
   std::vector<Triangle> triangles_;
-  // The grid of the triangles' (x, y) boxes: cell (cx, cy) lists cell_triangles_[cell_start_[c]
+  // The grid of the triangles' (x, y) boxes: cell (cx, cy) lists cell_entries_[cell_start_[c]
   // .. cell_start_[c + 1]), c = cy * nx_ + cx.
   Scalar grid_x0_ = 0, grid_y0_ = 0, grid_x1_ = 0, grid_y1_ = 0, cell_ = 1;
   int nx_ = 1, ny_ = 1;
-  std::vector<int> cell_start_, cell_triangles_;
+  std::vector<int> cell_start_;
+  std::vector<CellEntry> cell_entries_;
 
   // Scratch of the queries (one geometry per thread, as the other geometries).
   mutable std::vector<Crossing> crossings_;
