@@ -1,10 +1,10 @@
 // The lattice sites and face points of a closed triangle mesh wall: the site runs against a
 // brute force (every site of the balls tested with the winding number and the point-mesh
 // distance) on boxes with faces, edges and vertices on lattice planes, lines and sites, a
-// rotated box through a site, an L prism, a cylinder whose fan centres are sites, an icosphere,
-// for the fluid inside and outside; the exact counts of a box on the lattice; a big sphere's
-// count against its volume; the face points against a direct enumeration, their area, normals
-// and bound; the signed distance and the linear bound.
+// rotated box through a site, an octahedron with sites on its tilted faces, an L prism, a cylinder
+// whose fan centres are sites, an icosphere, for the fluid inside and outside; the exact counts of
+// a box on the lattice; a big sphere's count against its volume; the face points against a direct
+// enumeration, their area, normals and bound; the signed distance and the linear bound.
 #include "geometry/mesh_lattice.hpp"
 
 #include <gtest/gtest.h>
@@ -110,6 +110,27 @@ TriangleMesh transformed(TriangleMesh mesh, const Eigen::Matrix3d& rotation, con
   return mesh;
 }
 
+// The octahedron |x| + |y| + |z| < 1: on the lattice of spacing 1/8 through the origin its tilted
+// faces hold sites exactly (x + y + z = 1 in eighths), its edges lie over lattice lines, and
+// its vertices are sites, with non-vertical triangles on both sides of every edge.
+TriangleMesh octahedron() {
+  TriangleMesh mesh;
+  mesh.vertices = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                   Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
+  for (const int sx : {0, 1}) {
+    for (const int sy : {2, 3}) {
+      for (const int sz : {4, 5}) {
+        // (+x, +y, +z) is counter-clockwise from outside; each sign flip mirrors the order.
+        const bool mirrored = ((sx == 1) + (sy == 3) + (sz == 5)) % 2 == 1;
+        mesh.triangles.push_back(mirrored ? std::array<int, 3>{sx, sz, sy}
+                                          : std::array<int, 3>{sx, sy, sz});
+      }
+    }
+  }
+  detail::check_mesh(mesh, "wall", 1e6);
+  return mesh;
+}
+
 std::vector<Case> cases() {
   std::vector<Case> out;
   const Scalar h = 0.125;
@@ -136,6 +157,7 @@ std::vector<Case> cases() {
                  transformed(detail::mesh_cylinder(0.8, 1.0, 24), Eigen::Matrix3d::Identity(),
                              Vec3(0.0, 0.0, -0.5)),
                  lattice_of(h, Vec3::Zero()), Vec3(0.0, 0.3, 0.5)});
+  out.push_back({"octahedron", octahedron(), lattice_of(h, Vec3::Zero()), Vec3(0.25, 0.375, 0.5)});
   out.push_back(
       {"icosphere", detail::mesh_sphere(0.9, 3), lattice_of(h, Vec3::Zero()), Vec3(0.3, 0.5, 0.6)});
   return out;
