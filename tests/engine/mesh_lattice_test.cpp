@@ -259,6 +259,31 @@ TEST(MeshLattice, ContainsAndSignedDistance) {
   }
 }
 
+// Shewchuk's near-degenerate grid: P = (0.5 + i u, 0.5 + j u), u the ulp of 0.5, against the
+// line through (12, 12) and (24, 24), where the rounded determinant gets the sign wrong. The
+// exact sign from 128-bit integers (every coordinate is an integer multiple of u, and the
+// products stay below 2^120).
+TEST(MeshLattice, ExactOrientationOnANearDegenerateGrid) {
+  __extension__ using Int128 = __int128;
+  const Scalar u = std::ldexp(1.0, -53);
+  const Vec3 a(12.0, 12.0, 0.0), b(24.0, 24.0, 0.0);
+  auto units = [&](Scalar v) { return static_cast<Int128>(std::ldexp(v, 53)); };
+  int rounded_wrong = 0;
+  for (int i = 0; i < 64; ++i) {
+    for (int j = 0; j < 64; ++j) {
+      const Scalar px = 0.5 + i * u, py = 0.5 + j * u;
+      const Int128 det = (units(b.x()) - units(a.x())) * (units(py) - units(a.y())) -
+                         (units(b.y()) - units(a.y())) * (units(px) - units(a.x()));
+      const int expected = det > 0 ? 1 : (det < 0 ? -1 : 0);
+      EXPECT_EQ(detail::orient2d_exact(a, b, px, py), expected) << i << " " << j;
+      EXPECT_EQ(detail::orient2d_exact(b, a, px, py), -expected) << i << " " << j;
+      const Scalar rounded = (b.x() - a.x()) * (py - a.y()) - (b.y() - a.y()) * (px - a.x());
+      rounded_wrong += (rounded > 0 ? 1 : (rounded < 0 ? -1 : 0)) != expected;
+    }
+  }
+  EXPECT_GT(rounded_wrong, 0);  // the grid does defeat plain doubles
+}
+
 // The bound is never below k . y on a fluid point of the ball, and it is reached (to the
 // sampling's resolution) when the ball's top point x + radius k / |k| is in the fluid.
 TEST(MeshLattice, MaxLinearInBallBoundsTheFluid) {

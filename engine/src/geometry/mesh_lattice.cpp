@@ -445,10 +445,11 @@ void MeshLattice::face_points(const MeshFaceRule& rule, const Vec3& x, FaceSink 
 
 namespace {
 
-// Sub-triangles of a triangle that can reach a unit ball (see face_points_bound).
-std::size_t reaching_subtriangles(int n, Scalar area, Scalar w) {
+// Sub-triangles of a triangle that can reach a unit ball (see face_points_bound), `disc2` the
+// squared radius of the disc of the triangle's plane they lie in.
+std::size_t reaching_subtriangles(int n, Scalar area, Scalar disc2) {
   const auto all = static_cast<Scalar>(n) * n;
-  const Scalar in_disc = std::ceil(kPi * (1.0 + w) * (1.0 + w) * all / area) + 1.0;
+  const Scalar in_disc = std::ceil(kPi * disc2 * all / area) + 1.0;
   return static_cast<std::size_t>(std::min(all, in_disc));
 }
 
@@ -463,7 +464,12 @@ std::size_t MeshLattice::face_points_bound(const MeshFaceRule& rule, const Vec3&
     const Scalar bz = std::max({t.z_lo - x.z(), 0.0, x.z() - t.z_hi});
     if (!(bx * bx + by * by + bz * bz < 1.0)) continue;
     const int n = subdivisions_for(t.longest_edge, rule.w, rule.max_subdivisions);
-    count += reaching_subtriangles(n, t.area, rule.w) * m;
+    // The ball of radius 1 + w cuts the triangle's plane, at distance delta, in a disc of
+    // squared radius (1 + w)^2 - delta^2 (delta's round-off is far below w's margin).
+    const Scalar reach = 1.0 + rule.w;
+    const Scalar delta = std::abs(t.normal.dot(x - mesh_.vertices[t.v[0]])) / (2.0 * t.area);
+    const Scalar disc2 = std::max(0.0, (reach - delta) * (reach + delta));
+    count += reaching_subtriangles(n, t.area, disc2) * m;
   }
   return count;
 }
@@ -473,7 +479,7 @@ std::size_t MeshLattice::face_points_bound(const MeshFaceRule& rule) const {
   std::size_t count = 0;
   for (const Triangle& t : triangles_) {
     const int n = subdivisions_for(t.longest_edge, rule.w, rule.max_subdivisions);
-    count += reaching_subtriangles(n, t.area, rule.w) * m;
+    count += reaching_subtriangles(n, t.area, (1.0 + rule.w) * (1.0 + rule.w)) * m;
   }
   return count;
 }

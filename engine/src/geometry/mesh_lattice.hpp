@@ -80,10 +80,10 @@ class MeshLattice {
   void face_points(const MeshFaceRule& rule, const Vec3& x, FaceSink sink) const;
 
   /// An upper bound of the number of face points about x: over the triangles whose box reaches
-  /// the unit ball, min(n^2, ceil(pi (1 + w)^2 n^2 / area)) sub-triangles (a sub-triangle
-  /// reaching the unit ball lies in the ball of radius 1 + w, whose plane section is a disc of
-  /// radius at most 1 + w, and the sub-triangles are disjoint of area area / n^2), times the
-  /// rule's points.
+  /// the unit ball, min(n^2, ceil(pi ((1 + w)^2 - delta^2) n^2 / area) + 1) sub-triangles, delta
+  /// the distance from x to the triangle's plane (a sub-triangle reaching the unit ball lies in
+  /// the ball of radius 1 + w, whose section by that plane is a disc of that squared radius, and
+  /// the sub-triangles are disjoint of area area / n^2), times the rule's points.
   std::size_t face_points_bound(const MeshFaceRule& rule, const Vec3& x) const;
 
   /// The same bound valid for every probe: the sum over all triangles (pessimistic for a mesh
