@@ -323,8 +323,9 @@ void MeshLattice::line_intervals(const Lattice& lattice, Scalar lo, Scalar hi,
   // The wall's points on the line that no crossing marks (vertical faces, edges and vertices
   // the unperturbed line passes through): their sites [e0, e1] are taken out.
   for (std::size_t e = 0; e < excluded_.size(); e += 2) {
-    const Scalar z_lo = excluded_[e], z_hi = excluded_[e + 1];
-    if (z_hi < lo || z_lo > hi) continue;
+    // Clamped to [lo, hi], where the intervals lie: a tall face's ends stay far from overflow.
+    const Scalar z_lo = std::max(excluded_[e], lo), z_hi = std::min(excluded_[e + 1], hi);
+    if (z_lo > z_hi) continue;
     auto e0 = static_cast<std::int64_t>(std::ceil(z_lo / h - oz));
     auto e1 = static_cast<std::int64_t>(std::floor(z_hi / h - oz));
     while (site(e0 - 1) >= z_lo) --e0;
