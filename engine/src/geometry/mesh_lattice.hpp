@@ -17,8 +17,9 @@
 //
 // A site on the wall is not strictly inside the fluid and is excluded:
 //  - on a face crossed by the line: the crossing's z (exact for a horizontal face, and at a
-//    vertex, where it is the vertex's own z; rounded on a tilted face, where a site within
-//    round-off of the face takes the rounded crossing's side);
+//    vertex, where it is the vertex's own z, and on a tilted face whose plane's z is exact in
+//    doubles; otherwise rounded, and a site within round-off of a tilted face takes the
+//    rounded crossing's side);
 //  - on a vertical face, a vertical edge, or an edge or vertex the line passes through (the
 //    unperturbed (X, Y) exactly on the projection): the z's of the wall on the line there are
 //    excluded explicitly, so a box face on a lattice plane keeps its sites out of both the
