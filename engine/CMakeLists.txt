@@ -52,6 +52,7 @@ add_library(sphbim_engine
   src/numerics/polar_integrator.cpp
   src/numerics/references.cpp
   src/numerics/mesh_boundary_reference.cpp
+  src/numerics/mesh_fluid_reference.cpp
   src/numerics/sums.cpp
   src/numerics/disorder.cpp
   src/pipeline/task_team.cpp)

@@ -27,7 +27,8 @@ add_executable(engine_tests
   triangle_rules_test.cpp
   triangle_mesh_test.cpp
   mesh_wall_factor_test.cpp
-  mesh_boundary_reference_test.cpp)
+  mesh_boundary_reference_test.cpp
+  mesh_fluid_reference_test.cpp)
 # Some suites check internal headers of the engine (engine/src: the quadrature, the disorder
 # generator, the geometries and the sums). sphbim::verification gives the suites the exact sum,
 # the independent 1D references, the scene builders and the order fit the stability catalogue

@@ -1,0 +1,60 @@
+#pragma once
+// The fluid and smoothed references of a closed triangle mesh at a probe x, in units of R
+// (support radius 1) with the field scaled to them, not divided by gamma (as references.hpp
+// defines them):
+//
+//   F(x) = int_{fluid, |y - x| < 1} c(phi(y), phi_i) grad_x W(|x - y|) dy
+//   S(x) = int_{fluid, |y - x| < 1} W(|x - y|) grad phi(y) dy
+//
+// By signed cones: the indicator of the enclosed volume is the sum over the triangles T of
+// sign(h_T) times the cone from x over T up to T (h_T = (a_T - x) . n_T; a ray from x crosses
+// the mesh outward where h > 0 and inward where h < 0). Every direction through the mesh
+// carries the winding number w(x) of x, so with FULL the integral over the whole unit ball,
+//
+//   inside(x) = w(x) FULL - sum_T sign(h_T) int_{directions through T} int_{r_T}^{1} ... r^2 dr,
+//
+// r_T = |h_T| / cos theta the distance to T's plane along the direction, theta its angle from
+// the foot's direction: only triangles that reach into the unit ball count, and of those only
+// the part within the disc of radius rho_c = sqrt(1 - h^2) about the foot. That part is split
+// as mesh_boundary_reference splits it: signed triangles of the foot and each edge, a fan where
+// the edge is inside the disc (theta up to the edge, atan(|d| / (|h| cos phi)) at azimuth phi
+// from the edge's normal) and a sector where it is beyond (theta up to acos |h|). Azimuth,
+// polar angle and radius are nested adaptive Gauss-Kronrod (quadrature.hpp); the integrand is
+// smooth in each. FULL is the same nesting over the whole sphere of directions. The fluid
+// outside the mesh is FULL minus the inside.
+//
+// A probe on the wall (x in the plane of a triangle that holds it; w(x) is then a fraction)
+// gets the limit from the fluid's side: w = 1 (inside) or 0 (outside), and every triangle whose
+// plane holds x is taken as h = 0 on the fluid's side (its cone's axis points out of the fluid).
+// F and S are continuous in x, so the limit is their value there.
+//
+// The tolerance policy is the polar integrator's and mesh_boundary_reference's: a first pass
+// measures the scale, the sum over the pieces of the integral of |integrand|; every piece gets
+// a share of kReferenceTolerance times that scale (plus the floor of its data's rounding). A
+// level's estimate is its own rule's plus its length times the largest estimate of the level
+// inside it, so it bounds the propagated error; the estimates add over the pieces.
+
+#include <array>
+#include <span>
+
+#include "numerics/references.hpp"
+
+namespace sphbim::detail {
+
+/// F at x for the closed mesh (vertices, triangles counter-clockwise seen from outside, in
+/// units of R), the fluid inside or outside it, for the unit kernel (support 1, dimension 3) and
+/// the field in units of R. The estimate bounds the max norm of the error. Throws
+/// std::invalid_argument for another kernel or a vertex index out of range, NumericalError when
+/// a piece does not reach its share of the budget. Zero-area triangles contribute nothing.
+ReferenceValue mesh_fluid_reference(const Kernel& unit_kernel, const Field& unit_field, Operator op,
+                                    std::span<const Vec3> vertices,
+                                    std::span<const std::array<int, 3>> triangles,
+                                    bool fluid_inside, const Vec3& x);
+
+/// S at x, as mesh_fluid_reference takes its arguments.
+ReferenceValue mesh_smoothed_reference(const Kernel& unit_kernel, const Field& unit_field,
+                                       std::span<const Vec3> vertices,
+                                       std::span<const std::array<int, 3>> triangles,
+                                       bool fluid_inside, const Vec3& x);
+
+}  // namespace sphbim::detail
