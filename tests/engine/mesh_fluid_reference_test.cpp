@@ -12,6 +12,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -152,6 +153,184 @@ TEST(MeshFluidReference, MatchesThePlaneAtAFaceOfABigBox) {
       }
     }
   }
+}
+
+// --- the identity F + B = S near and on an edge and a corner ----------------------------------
+
+Scalar W_of(const Kernel& k, Scalar r) {
+  return std::visit([&](const auto& kk) { return kk.W(r); }, k);
+}
+
+/// A bound of B: |c| times int W dS over three discs through the probe.
+Scalar boundary_scale(const Kernel& k, const Field& f) {
+  const Scalar disc =
+      2.0 * kPi *
+      integrate_adaptive([&](Scalar r) { return W_of(k, r) * r; }, 0.0, 1.0, 1e-14).value;
+  return 2.0 * value_bound(f) * 3.0 * disc;
+}
+
+Scalar identity_scale(const Kernel& k, const Field& f) {
+  return fluid_scale(k, f) + boundary_scale(k, f) + smoothed_scale(k, f);
+}
+
+/// Probes near and on the edge x = y = 0 and the corner of [0, 20]^3, in it and out of it.
+const std::vector<Vec3>& corner_probes() {
+  static const std::vector<Vec3> probes = {
+      Vec3(0.3, 0.25, 5.0),  Vec3(0.0, 0.0, 5.0),    Vec3(-0.2, 0.4, 5.0),  Vec3(0.3, 0.2, 0.4),
+      Vec3(0.05, 0.6, 0.02), Vec3(0.0, 0.0, 0.0),    Vec3(0.0, 0.3, 0.2),   Vec3(0.0, 0.0, 0.45),
+      Vec3(-0.3, 0.2, 0.4),  Vec3(-0.2, -0.3, -0.1), Vec3(-0.5, -0.5, -0.5)};
+  return probes;
+}
+
+TEST(MeshFluidReference, FluidPlusBoundaryIsSmoothedNearAnEdgeAndACorner) {
+  // Integrating c grad_x W = -c grad_y W by parts over the fluid in the support (W vanishes on
+  // the support's sphere): F = -B + int W grad_y c, and grad_y c = grad phi for every operator.
+  const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
+  for (const KernelType type : kKernels) {
+    const Kernel k = unit_kernel(type);
+    for (const Field& f : {Field(affine()), Field(sine())}) {
+      for (const bool inside : {true, false}) {
+        for (const Vec3& x : corner_probes()) {
+          const ReferenceValue s = smoothed(k, f, box, inside, x);
+          const Scalar scale = identity_scale(k, f);
+          if (const auto* a = std::get_if<AffineField>(&f)) {
+            // For an affine field S = grad phi gamma.
+            const detail::MeshWallFactor w =
+                detail::mesh_wall_factor(k, box.vertices, box.triangles, inside, x);
+            const Vec3 g = a->g;
+            EXPECT_LE(max_difference(s.value, g * w.gamma), kIdentity * scale)
+                << to_string(type) << " inside " << inside << " x " << x.transpose();
+          }
+          for (const Operator op : kOperators) {
+            SCOPED_TRACE(testing::Message()
+                         << to_string(type) << " " << field_type_name(f) << " " << to_string(op)
+                         << " inside " << inside << " x " << x.transpose());
+            const ReferenceValue F = fluid(k, f, op, box, inside, x);
+            const ReferenceValue B =
+                detail::mesh_boundary_reference(k, f, op, box.vertices, box.triangles, inside, x);
+            const Scalar error = max_difference(F.value + B.value, s.value);
+            EXPECT_LE(error, kIdentity * scale);
+            EXPECT_LE(error, F.error_estimate + B.error_estimate + s.error_estimate);
+          }
+        }
+      }
+    }
+  }
+}
+
+// --- inside and outside, translation, continuity ----------------------------------------------
+
+TEST(MeshFluidReference, InsideAndOutsideMakeTheWholeBall) {
+  // The whole ball as the fluid inside a box whose walls are beyond the support.
+  const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
+  const TriangleMesh big = detail::mesh_box(Vec3(-10, -10, -10), Vec3(30, 30, 30));
+  const Kernel k = unit_kernel(KernelType::wendland_c4);
+  for (const Field& f : {Field(affine()), Field(sine())}) {
+    for (const Vec3& x : corner_probes()) {
+      SCOPED_TRACE(testing::Message() << field_type_name(f) << " x " << x.transpose());
+      for (const Operator op : kOperators) {
+        const Vec3 in = fluid(k, f, op, box, true, x).value;
+        const Vec3 out = fluid(k, f, op, box, false, x).value;
+        const Vec3 full = fluid(k, f, op, big, true, x).value;
+        EXPECT_LE(max_difference(in + out, full), kIdentity * fluid_scale(k, f)) << to_string(op);
+      }
+      const Vec3 in = smoothed(k, f, box, true, x).value;
+      const Vec3 out = smoothed(k, f, box, false, x).value;
+      const Vec3 full = smoothed(k, f, big, true, x).value;
+      EXPECT_LE(max_difference(in + out, full), kIdentity * smoothed_scale(k, f));
+    }
+  }
+}
+
+TEST(MeshFluidReference, IsInvariantUnderTranslation) {
+  const Vec3 t(3.7, -2.1, 5.3);
+  const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
+  const TriangleMesh moved = detail::mesh_box(t, t + Vec3(20, 20, 20));
+  // phi'(y) = phi(y - t).
+  AffineField a = affine(), a_moved = a;
+  a_moved.c = a.c - Vec3(a.g).dot(t);
+  SineField s = sine(), s_moved = s;
+  s_moved.p = s.p - Vec3(s.k).dot(t);
+  const Kernel k = unit_kernel(KernelType::wendland_c2);
+  for (const auto& [f, f_moved] : {std::pair<Field, Field>{a, a_moved}, {s, s_moved}}) {
+    for (const bool inside : {true, false}) {
+      for (const Vec3& x : {Vec3(0.3, 0.2, 0.4), Vec3(0.0, 0.0, 0.0), Vec3(-0.2, 0.4, 5.0)}) {
+        SCOPED_TRACE(testing::Message()
+                     << field_type_name(f) << " inside " << inside << " x " << x.transpose());
+        for (const Operator op : kOperators) {
+          EXPECT_LE(max_difference(fluid(k, f, op, box, inside, x).value,
+                                   fluid(k, f_moved, op, moved, inside, x + t).value),
+                    kInvariance * fluid_scale(k, f))
+              << to_string(op);
+        }
+        EXPECT_LE(max_difference(smoothed(k, f, box, inside, x).value,
+                                 smoothed(k, f_moved, moved, inside, x + t).value),
+                  kInvariance * smoothed_scale(k, f));
+      }
+    }
+  }
+}
+
+TEST(MeshFluidReference, IsContinuousAtAFaceAnEdgeAndAVertex) {
+  // On the wall the references are the limits from the fluid's side; F and S are continuous
+  // in x on both sides of the wall, so the probe 1e-14 off it, in and out, agrees with it.
+  const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
+  const Kernel k = unit_kernel(KernelType::wendland_c6);
+  const Field f = sine();
+  const Scalar eps = 1e-14;
+  for (const Vec3& on :
+       {Vec3(0.0, 0.3, 0.45), Vec3(0.0, 0.0, 0.45), Vec3(0.0, 0.0, 0.0), Vec3(0.0, 5.0, 5.0)}) {
+    for (const Vec3& off : {Vec3(eps, eps, eps), Vec3(-eps, -eps, -eps), Vec3(-eps, eps, eps),
+                            Vec3(eps, 0.0, 0.0), Vec3(-eps, 0.0, 0.0)}) {
+      for (const bool inside : {true, false}) {
+        SCOPED_TRACE(testing::Message() << "on " << on.transpose() << " off " << off.transpose()
+                                        << " inside " << inside);
+        for (const Operator op : {Operator::difference, Operator::plain}) {
+          EXPECT_LE(max_difference(fluid(k, f, op, box, inside, on).value,
+                                   fluid(k, f, op, box, inside, on + off).value),
+                    kContinuity * fluid_scale(k, f))
+              << to_string(op);
+        }
+        EXPECT_LE(max_difference(smoothed(k, f, box, inside, on).value,
+                                 smoothed(k, f, box, inside, on + off).value),
+                  kContinuity * smoothed_scale(k, f));
+      }
+    }
+  }
+}
+
+TEST(MeshFluidReference, CostNearACorner) {
+  // Not a bound: the measured cost per probe, for the notes.
+  const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
+  for (const KernelType type : kKernels) {
+    const Kernel k = unit_kernel(type);
+    for (const Field& f : {Field(affine()), Field(sine())}) {
+      const auto start = std::chrono::steady_clock::now();
+      int n = 0;
+      for (const Vec3& x : {Vec3(0.3, 0.2, 0.4), Vec3(0.05, 0.6, 0.02), Vec3(0.0, 0.0, 0.0)}) {
+        fluid(k, f, Operator::difference, box, true, x);
+        ++n;
+      }
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count();
+      std::printf("F near a corner, %s %s: %.1f ms per probe\n", to_string(type),
+                  field_type_name(f), ms / n);
+    }
+  }
+}
+
+TEST(MeshFluidReference, RejectsBadInput) {
+  const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  EXPECT_THROW(detail::mesh_fluid_reference(make_kernel(KernelType::wendland_c2, 2.0, 3), affine(),
+                                            Operator::plain, box.vertices, box.triangles, true,
+                                            Vec3(0.5, 0.5, 0.5)),
+               std::invalid_argument);
+  std::vector<std::array<int, 3>> bad = box.triangles;
+  bad[3][1] = 8;
+  EXPECT_THROW(detail::mesh_smoothed_reference(unit_kernel(KernelType::wendland_c2), affine(),
+                                               box.vertices, bad, true, Vec3(0.5, 0.5, 0.5)),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "geometry/solid_angle.hpp"
 #include "numerics/polar_integrator.hpp"
 #include "numerics/quadrature.hpp"
 
@@ -74,15 +73,17 @@ Vec2 data_magnitude(const ExponentialField& f, const Vec3& x) {
 
 /// One signed piece (see the header): directions x + r (cos theta axis + sin theta e(phi)),
 /// e(phi) = cos phi nu + sin phi tau, phi in [lo, hi]; theta up to the edge (fan), to the
-/// support's rim on the plane (sector) or to pi (the whole ball, about any axis); r from the
-/// plane (|h| / cos theta) or from 0 (the ball) to 1.
-enum class Kind { fan, sector, ball };
+/// support's rim on the plane (sector) or to a fixed cap (pi for the whole ball, pi / 2 for a
+/// half); r from the plane (|h| / cos theta) or, for the limit on the wall, from 0 to 1.
+enum class Kind { fan, sector, cap };
 struct Piece {
   Kind kind = Kind::fan;
+  bool from_apex = false;  ///< r from 0: the plane holds x
   Vec3 axis, nu, tau;
-  Scalar h = 0;  ///< |h|
+  Scalar h = 0;  ///< |h| (for a limit on the wall, the virtual probe's height)
   Scalar d = 0;  ///< |d|, the foot's distance from the edge's line
   Scalar rho_c = 0;
+  Scalar cap = kPi;
   Scalar sign = 1;
   Scalar lo = 0, hi = 0;
 
@@ -92,12 +93,12 @@ struct Piece {
         return std::atan2(d, h * std::cos(phi));
       case Kind::sector:
         return std::atan2(rho_c, h);
-      case Kind::ball:
+      case Kind::cap:
         break;
     }
-    return kPi;
+    return cap;
   }
-  Scalar r_min(Scalar theta) const { return kind == Kind::ball ? 0.0 : h / std::cos(theta); }
+  Scalar r_min(Scalar theta) const { return from_apex ? 0.0 : h / std::cos(theta); }
 };
 
 /// [a, b] with the field's panels along a line varying at `rate`.
@@ -107,29 +108,41 @@ std::vector<Scalar> panels(Scalar a, Scalar b, Scalar rate, bool oscillates) {
   return breaks;
 }
 
-/// The pieces of the triangle (a, b, c) (outward unit normal n) about x, if it reaches into
-/// the support, with the sign `outer_sign` times its cone's. `plane_sign` is the sign of h for
-/// a plane through x (the fluid's side).
-void add_pieces(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n, const Vec3& x,
-                Scalar plane_sign, Scalar outer_sign, std::vector<Piece>& out) {
-  const Scalar h = (a - x).dot(n);
+/// An edge A -> B of a triangle (unit normal n) about x: its direction tau, m = tau x n, the
+/// foot's signed distance d from its line (> 0 on the triangle's side) and the ends' places s
+/// along it from the foot of x. Computed in the order of the vertices' indices, then turned, so
+/// the two triangles on an edge see the same numbers up to sign: their cones about it cancel
+/// however near x the edge passes (a rounding of d alone would leave a sliver of directions).
+struct EdgeFrame {
+  Vec3 tau, m;
+  Scalar d, s_a, s_b;
+};
+EdgeFrame edge_frame(const Vec3& x, const Vec3& n, const Vec3& A, const Vec3& B, bool forward) {
+  const Vec3 &P = forward ? A : B, &Q = forward ? B : A;
+  const Vec3 p = P - x, q = Q - x;
+  const Vec3 tau = (Q - P).normalized();
+  const Vec3 m = tau.cross(n);
+  const Scalar d = p.dot(m), s_p = p.dot(tau), s_q = q.dot(tau);
+  if (forward) return {tau, m, d, s_p, s_q};
+  return {-tau, -m, -d, -s_q, -s_p};
+}
+
+/// The pieces of the triangle v (vertex indices `index`, outward unit normal n, plane at h from
+/// x, h != 0) about x, if it reaches into the support, with the sign `outer_sign` times its
+/// cone's.
+void add_pieces(const std::array<Vec3, 3>& v, const std::array<int, 3>& index, const Vec3& n,
+                const Vec3& x, Scalar h, Scalar outer_sign, std::vector<Piece>& out) {
   if (!(std::abs(h) < 1.0)) return;
-  const Scalar cone_sign = h > 0 ? 1.0 : h < 0 ? -1.0 : plane_sign;
+  const Scalar cone_sign = h > 0 ? 1.0 : -1.0;
   const Scalar rho_c = std::sqrt((1.0 - h) * (1.0 + h));
-  const std::array<const Vec3*, 4> v = {&a, &b, &c, &a};
-  struct Edge {
-    Vec3 tau, m;
-    Scalar d, s_a, s_b;
-  };
-  std::array<Edge, 3> edges;
+  std::array<EdgeFrame, 3> edges;
   bool foot_inside = true;
   Scalar distance2 = std::numeric_limits<Scalar>::infinity();
   for (int e = 0; e < 3; ++e) {
-    const Vec3 pa = *v[e] - x, pb = *v[e + 1] - x;
-    const Vec3 tau = (pb - pa).normalized();
-    const Vec3 m = tau.cross(n);
-    edges[e] = {tau, m, pa.dot(m), pa.dot(tau), pb.dot(tau)};
+    const int f = (e + 1) % 3;
+    edges[e] = edge_frame(x, n, v[e], v[f], index[e] < index[f]);
     if (edges[e].d < 0) foot_inside = false;
+    const Vec3 pa = v[e] - x, pb = v[f] - x;
     const Scalar edge_distance2 = (edges[e].s_a <= 0 && edges[e].s_b >= 0)
                                       ? h * h + edges[e].d * edges[e].d
                                       : std::min(pa.squaredNorm(), pb.squaredNorm());
@@ -137,7 +150,7 @@ void add_pieces(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n, cons
   }
   // A triangle beyond the support whose foot is outside it has pieces that cancel exactly.
   if (!(foot_inside || distance2 < 1.0)) return;
-  for (const Edge& e : edges) {
+  for (const EdgeFrame& e : edges) {
     if (e.d == 0.0) continue;  // the foot on the edge's line: the signed triangle is empty
     Piece base;
     base.axis = cone_sign * n;
@@ -164,6 +177,60 @@ void add_pieces(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n, cons
       piece(Kind::sector, e.s_a, e.s_b);
     }
   }
+}
+
+/// The tangent wedge at x of a triangle whose plane holds x: its rays along a and then, turning
+/// by alpha counter-clockwise about n, along b (alpha = 2 pi, no rays, when x is inside it).
+struct Wedge {
+  Vec3 a, b;
+  Scalar alpha = 2.0 * kPi;
+  bool rays = false;
+};
+
+/// The limit on the wall of the cone of a triangle whose plane holds x, seen from x + delta v as
+/// delta -> 0: the cone from the virtual probe P = x + v over the triangle's tangent wedge, r
+/// from 0 (the cone shrinks to x, scale-free). By the signed decomposition about P's foot p of
+/// the wedge truncated far away: the fans of its two rays (to the direction parallel to them,
+/// phi = pi / 2) and the far edge's half-ball sector over the wedge's directions.
+void add_wall_pieces(const Wedge& w, const Vec3& n, const Vec3& v, Scalar outer_sign,
+                     std::vector<Piece>& out) {
+  const Scalar vn = v.dot(n);
+  if (vn == 0.0) return;                         // P in the plane: the cone is empty
+  const Scalar cone_sign = vn < 0 ? 1.0 : -1.0;  // the sign of h = (x - P) . n
+  const Vec3 from_foot = -(v - vn * n);          // x - p
+  Piece base;
+  base.axis = cone_sign * n;
+  base.h = std::abs(vn);
+  base.from_apex = true;
+  base.sign = outer_sign * cone_sign;
+  Piece far = base;
+  far.kind = Kind::cap;
+  far.cap = 0.5 * kPi;
+  far.nu = w.a;
+  far.tau = n.cross(w.a);
+  far.lo = 0.0;
+  far.hi = w.alpha;
+  out.push_back(far);
+  if (!w.rays) return;
+  // The ray out along a (s from x's place on it to infinity) and the ray in along b (tau = -b,
+  // s from minus infinity to x's place).
+  auto fan = [&](const Vec3& tau, bool outgoing) {
+    const Vec3 m = tau.cross(n);
+    const Scalar d = from_foot.dot(m);
+    if (d == 0.0) return;  // p on the ray's line: the signed triangle is empty
+    Piece p = base;
+    p.kind = Kind::fan;
+    p.d = std::abs(d);
+    p.nu = (d > 0 ? 1.0 : -1.0) * m;
+    p.tau = tau;
+    p.sign *= d > 0 ? 1.0 : -1.0;
+    const Scalar phi_x = std::atan2(from_foot.dot(tau), p.d);
+    p.lo = outgoing ? phi_x : -0.5 * kPi;
+    p.hi = outgoing ? 0.5 * kPi : phi_x;
+    if (p.hi > p.lo) out.push_back(p);
+  };
+  fan(w.a, true);
+  fan(-w.b, false);
 }
 
 /// What is integrated: F's integrand c(phi(y), phi_i) grad_x W or S's W grad phi(y).
@@ -203,8 +270,9 @@ class MeshFluid {
         .value;
   }
 
-  /// The value pass: the piece's signed integral to the absolute `share`.
-  ReferenceValue value_of(const Piece& p, Scalar share) const {
+  /// The value pass: the piece's signed integral to the absolute `share` (`piece_scale` its
+  /// integral of |integrand| from the scale pass).
+  ReferenceValue value_of(const Piece& p, Scalar share, Scalar piece_scale) const {
     auto what = [&](const Vec3& omega, Scalar r) -> Vec3 {
       const Vec3 y = x_ + r * omega;
       if (target_ == Target::fluid) {
@@ -221,7 +289,9 @@ class MeshFluid {
                                    {0.0, kPolarShare * share / length, kPolarIntervals},
                                    {0.0, kAzimuthShare * share, kAzimuthIntervals}, worst);
     const Scalar estimate = q.error_estimate + length * worst;
-    const Scalar allowed = share + length * kPi * line_noise;
+    // Each of the three levels stops at its round-off floor, 50 eps of its integral of
+    // |integrand|, which a small share need not cover.
+    const Scalar allowed = share + length * kPi * line_noise + 150.0 * kEpsilon * piece_scale;
     if (!(estimate <= allowed))
       throw NumericalError("mesh fluid reference did not reach its tolerance (estimated error " +
                            sci(estimate) + " against a share of " + sci(allowed) + ")");
@@ -322,7 +392,7 @@ ReferenceValue integrate(const K& kernel, const F& field, Operator op, Target ta
   const Scalar n = static_cast<Scalar>(pieces.size());
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     const Scalar share = budget * (0.5 * (scale > 0 ? scales[i] / scale : 1.0 / n) + 0.5 / n);
-    const ReferenceValue q = mf.value_of(pieces[i], share);
+    const ReferenceValue q = mf.value_of(pieces[i], share, scales[i]);
     sum.add(q.value);
     estimate += q.error_estimate;
   }
@@ -342,11 +412,14 @@ ReferenceValue mesh_integral(const Kernel& unit_kernel, const Field& unit_field,
   if (support != 1.0 || dimension != 3)
     throw std::invalid_argument(std::string(name) + ": the kernel must have support 1 in 3D");
   const int n_vertices = static_cast<int>(vertices.size());
-  // The fluid's side: inside = w FULL - sum of the cones' parts beyond the planes; outside is
-  // FULL minus that. A plane through x counts on the fluid's side.
-  const Scalar plane_sign = fluid_inside ? 1.0 : -1.0;
+  // inside = w FULL - sum of the cones' parts beyond the planes; outside is FULL minus that.
   const Scalar outer_sign = fluid_inside ? -1.0 : 1.0;
   std::vector<Piece> pieces;
+  struct WallTriangle {
+    Vec3 n;
+    Wedge wedge;
+  };
+  std::vector<WallTriangle> wall;
   Scalar solid_angle = 0;
   for (std::size_t i = 0; i < triangles.size(); ++i) {
     const auto& tri = triangles[i];
@@ -355,24 +428,73 @@ ReferenceValue mesh_integral(const Kernel& unit_kernel, const Field& unit_field,
         throw std::invalid_argument(std::string(name) + ": triangles[" + std::to_string(i) +
                                     "] has a vertex index out of range");
     }
-    const Vec3 &a = vertices[tri[0]], &b = vertices[tri[1]], &c = vertices[tri[2]];
-    const Vec3 normal = (b - a).cross(c - a);
+    const std::array<Vec3, 3> v = {vertices[tri[0]], vertices[tri[1]], vertices[tri[2]]};
+    const Vec3 normal = (v[1] - v[0]).cross(v[2] - v[0]);
     const Scalar area2 = normal.norm();
     if (area2 == 0.0) continue;
     const Vec3 n = normal / area2;
-    // A triangle whose plane holds x subtends no solid angle (atan2 of 0 on it is undefined).
-    if ((a - x).dot(n) != 0.0) solid_angle += triangle_solid_angle(a, b, c, x);
-    add_pieces(a, b, c, n, x, plane_sign, outer_sign, pieces);
+    const Scalar h = (v[0] - x).dot(n);
+    if (h != 0.0) {
+      // The solid angle's sign is h's (its triple product is h |normal| exactly), so the
+      // winding number agrees with the cones' signs however near the plane x is.
+      const Vec3 p = v[0] - x, q = v[1] - x, r = v[2] - x;
+      const Scalar lp = p.norm(), lq = q.norm(), lr = r.norm();
+      solid_angle +=
+          2.0 * std::atan2(h * area2, lp * lq * lr + p.dot(q) * lr + q.dot(r) * lp + r.dot(p) * lq);
+      add_pieces(v, tri, n, x, h, outer_sign, pieces);
+      continue;
+    }
+    // x in the plane: its place in the closed triangle, by the same exact test of the sign as
+    // the plane's (a tolerance would move x for this triangle and not for its neighbours).
+    std::array<bool, 3> on{};
+    bool outside = false;
+    for (int e = 0; e < 3; ++e) {
+      const int f = (e + 1) % 3;
+      const Scalar d = edge_frame(x, n, v[e], v[f], tri[e] < tri[f]).d;
+      on[e] = d == 0.0;
+      outside = outside || d < 0.0;
+    }
+    if (outside) continue;  // the cone of a triangle beside x vanishes in the limit
+    Wedge w;
+    w.a = (v[1] - v[0]).normalized();
+    const int n_on = on[0] + on[1] + on[2];
+    if (n_on == 1) {
+      const int e = on[0] ? 0 : on[1] ? 1 : 2;
+      w = {(v[(e + 1) % 3] - v[e]).normalized(), (v[e] - v[(e + 1) % 3]).normalized(), kPi, true};
+    } else if (n_on == 2) {
+      // The vertex between the two edges: k with edges k-1 -> k and k -> k+1 on.
+      const int k = !on[0] ? 2 : !on[1] ? 0 : 1;
+      const Vec3 a = (v[(k + 1) % 3] - v[k]).normalized(), b = (v[(k + 2) % 3] - v[k]).normalized();
+      w = {a, b, std::atan2(a.cross(b).norm(), a.dot(b)), true};
+    }
+    wall.push_back({n, w});
   }
-  // Off the wall the winding number is an integer; on it the fraction of the fluid's side,
-  // which the limit from the fluid replaces by 1 (inside) or 0.
-  const Scalar raw = solid_angle / (4.0 * kPi);
-  const Scalar rounded = std::round(raw);
-  const Scalar winding = std::abs(raw - rounded) < 0.25 ? rounded : (fluid_inside ? 1.0 : 0.0);
+  Scalar winding = 0;
+  if (!wall.empty()) {
+    // On the wall: the limit from x - delta N, N the angle-weighted normal of the triangles
+    // about x (inside the mesh for small delta), where the winding number is 1.
+    Vec3 N = Vec3::Zero();
+    for (const WallTriangle& t : wall) N += t.wedge.alpha * t.n;
+    if (!(N.norm() > 0.0))
+      throw NumericalError(std::string(name) + ": the mesh's normals about the probe cancel");
+    const Vec3 v = -N.normalized();
+    for (const WallTriangle& t : wall) add_wall_pieces(t.wedge, t.n, v, outer_sign, pieces);
+    winding = 1.0;
+  } else {
+    const Scalar raw = solid_angle / (4.0 * kPi);
+    winding = std::round(raw);
+    // Within a rounding of an edge the solid angles lose digits (their denominators cancel):
+    // only the integer is used.
+    if (!(std::abs(raw - winding) < 0.25))
+      throw NumericalError(std::string(name) + ": the winding number about the probe is " +
+                           sci(raw) + ", not an integer: is the mesh closed?");
+  }
   const Scalar full_weight = fluid_inside ? winding : 1.0 - winding;
   if (full_weight != 0.0) {
     Piece ball;
-    ball.kind = Kind::ball;
+    ball.kind = Kind::cap;
+    ball.from_apex = true;
+    ball.cap = kPi;
     ball.axis = Vec3::UnitZ();
     ball.nu = Vec3::UnitX();
     ball.tau = Vec3::UnitY();
