@@ -218,6 +218,28 @@ TEST(MeshFluidReference, FluidPlusBoundaryIsSmoothedNearAnEdgeAndACorner) {
   }
 }
 
+TEST(MeshFluidReference, FluidPlusBoundaryIsSmoothedNearAnIcosphere) {
+  // Triangles off the axes, several in the support: F + B = grad phi gamma for an affine field.
+  const TriangleMesh sphere = detail::mesh_sphere(3.0, 2);
+  const Kernel k = unit_kernel(KernelType::wendland_c4);
+  const AffineField a = affine();
+  for (const bool inside : {true, false}) {
+    for (const Vec3& x : {Vec3(0.3, -0.5, 2.6), Vec3(1.9, 1.1, -2.2), Vec3(-0.4, 0.2, 3.2)}) {
+      const detail::MeshWallFactor w =
+          detail::mesh_wall_factor(k, sphere.vertices, sphere.triangles, inside, x);
+      for (const Operator op : kOperators) {
+        SCOPED_TRACE(testing::Message()
+                     << to_string(op) << " inside " << inside << " x " << x.transpose());
+        const ReferenceValue F = fluid(k, a, op, sphere, inside, x);
+        const ReferenceValue B =
+            detail::mesh_boundary_reference(k, a, op, sphere.vertices, sphere.triangles, inside, x);
+        EXPECT_LE(max_difference(F.value + B.value, Vec3(a.g) * w.gamma),
+                  kIdentity * identity_scale(k, a));
+      }
+    }
+  }
+}
+
 // --- inside and outside, translation, continuity ----------------------------------------------
 
 TEST(MeshFluidReference, InsideAndOutsideMakeTheWholeBall) {

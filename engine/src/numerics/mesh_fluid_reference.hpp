@@ -23,10 +23,20 @@
 // smooth in each. FULL is the same nesting over the whole sphere of directions. The fluid
 // outside the mesh is FULL minus the inside.
 //
-// A probe on the wall (x in the plane of a triangle that holds it; w(x) is then a fraction)
-// gets the limit from the fluid's side: w = 1 (inside) or 0 (outside), and every triangle whose
-// plane holds x is taken as h = 0 on the fluid's side (its cone's axis points out of the fluid).
-// F and S are continuous in x, so the limit is their value there.
+// A probe on the wall (the plane of a triangle that holds it computes to h = 0 exactly) is
+// taken as the limit from x - delta N, N the angle-weighted normal of the triangles about x
+// (inside the mesh as delta -> 0, winding 1): such a triangle's cone shrinks to the cone from
+// the virtual probe x - N over its tangent wedge at x (the whole plane, a half plane or the
+// angle at a vertex), r from 0; by the signed decomposition about that probe's foot it is the
+// fans of the wedge's rays and the half-ball over the wedge's directions. F and S are
+// continuous in x, so the limit is their value there (for the fluid outside too: FULL minus
+// the inside). An edge's distance from the foot is computed in the order of its vertices'
+// indices, so the two triangles on it cancel exactly however near x it passes.
+//
+// Cones do not shrink with the distance from x to an edge: a rounding of the edge's line of
+// eps times the mesh's size seen from dist away moves its cone's face by eps size / dist.
+// Where the arithmetic is not exact (a mesh off the axes) a probe within about
+// 1e4 eps size of an edge or vertex that is not in it loses digits accordingly.
 //
 // The tolerance policy is the polar integrator's and mesh_boundary_reference's: a first pass
 // measures the scale, the sum over the pieces of the integral of |integrand|; every piece gets
