@@ -294,7 +294,7 @@ TEST(MeshFluidReference, IsInvariantUnderTranslation) {
 }
 
 TEST(MeshFluidReference, IsContinuousAtAFaceAnEdgeAndAVertex) {
-  // On the wall the references are the limits from the fluid's side; F and S are continuous
+  // On the wall the references are the limits from inside; F and S are continuous
   // in x on both sides of the wall, so the probe 1e-14 off it, in and out, agrees with it.
   const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
   const Kernel k = unit_kernel(KernelType::wendland_c6);
