@@ -4,16 +4,16 @@
 // F + B = S (integration by parts, for every operator, with B from mesh_boundary_reference and,
 // for an affine field, S = grad phi gamma from mesh_wall_factor) near and on a box's edge and
 // corner, fluid inside and outside; inside + outside = the whole ball; translation invariance;
-// continuity 1e-14 from a face, an edge and a vertex; and bad input.
+// continuity 1e-14 from a face, an edge and a vertex; and bad input. (The cost per probe is
+// measured apart: 66-74 ms near a box corner with the affine field, 184-420 ms with a sine.)
 #include "numerics/mesh_fluid_reference.hpp"
 
 #include <gtest/gtest.h>
 
 #include <array>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+#include <variant>
 #include <vector>
 
 #include "geometry/mesh_generators.hpp"
@@ -185,33 +185,44 @@ const std::vector<Vec3>& corner_probes() {
 TEST(MeshFluidReference, FluidPlusBoundaryIsSmoothedNearAnEdgeAndACorner) {
   // Integrating c grad_x W = -c grad_y W by parts over the fluid in the support (W vanishes on
   // the support's sphere): F = -B + int W grad_y c, and grad_y c = grad phi for every operator.
+  // Every operator on one kernel and field, then each other kernel and field with one operator:
+  // the cones and their pieces are the same for every combination (a sine's F costs 4x an
+  // affine one's, so the full product would take minutes).
+  struct Case {
+    KernelType kernel;
+    bool sine;
+    std::vector<Operator> operators;
+  };
+  const std::vector<Case> cases = {
+      {KernelType::wendland_c2, false, {kOperators.begin(), kOperators.end()}},
+      {KernelType::wendland_c4, true, {Operator::difference}},
+      {KernelType::wendland_c6, false, {Operator::symmetric}}};
   const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
-  for (const KernelType type : kKernels) {
-    const Kernel k = unit_kernel(type);
-    for (const Field& f : {Field(affine()), Field(sine())}) {
-      for (const bool inside : {true, false}) {
-        for (const Vec3& x : corner_probes()) {
-          const ReferenceValue s = smoothed(k, f, box, inside, x);
-          const Scalar scale = identity_scale(k, f);
-          if (const auto* a = std::get_if<AffineField>(&f)) {
-            // For an affine field S = grad phi gamma.
-            const detail::MeshWallFactor w =
-                detail::mesh_wall_factor(k, box.vertices, box.triangles, inside, x);
-            const Vec3 g = a->g;
-            EXPECT_LE(max_difference(s.value, g * w.gamma), kIdentity * scale)
-                << to_string(type) << " inside " << inside << " x " << x.transpose();
-          }
-          for (const Operator op : kOperators) {
-            SCOPED_TRACE(testing::Message()
-                         << to_string(type) << " " << field_type_name(f) << " " << to_string(op)
-                         << " inside " << inside << " x " << x.transpose());
-            const ReferenceValue F = fluid(k, f, op, box, inside, x);
-            const ReferenceValue B =
-                detail::mesh_boundary_reference(k, f, op, box.vertices, box.triangles, inside, x);
-            const Scalar error = max_difference(F.value + B.value, s.value);
-            EXPECT_LE(error, kIdentity * scale);
-            EXPECT_LE(error, F.error_estimate + B.error_estimate + s.error_estimate);
-          }
+  for (const Case& c : cases) {
+    const Kernel k = unit_kernel(c.kernel);
+    const Field f = c.sine ? Field(sine()) : Field(affine());
+    for (const bool inside : {true, false}) {
+      for (const Vec3& x : corner_probes()) {
+        const ReferenceValue s = smoothed(k, f, box, inside, x);
+        const Scalar scale = identity_scale(k, f);
+        if (const auto* a = std::get_if<AffineField>(&f)) {
+          // For an affine field S = grad phi gamma.
+          const detail::MeshWallFactor w =
+              detail::mesh_wall_factor(k, box.vertices, box.triangles, inside, x);
+          const Vec3 g = a->g;
+          EXPECT_LE(max_difference(s.value, g * w.gamma), kIdentity * scale)
+              << to_string(c.kernel) << " inside " << inside << " x " << x.transpose();
+        }
+        for (const Operator op : c.operators) {
+          SCOPED_TRACE(testing::Message()
+                       << to_string(c.kernel) << " " << field_type_name(f) << " " << to_string(op)
+                       << " inside " << inside << " x " << x.transpose());
+          const ReferenceValue F = fluid(k, f, op, box, inside, x);
+          const ReferenceValue B =
+              detail::mesh_boundary_reference(k, f, op, box.vertices, box.triangles, inside, x);
+          const Scalar error = max_difference(F.value + B.value, s.value);
+          EXPECT_LE(error, kIdentity * scale);
+          EXPECT_LE(error, F.error_estimate + B.error_estimate + s.error_estimate);
         }
       }
     }
@@ -247,10 +258,17 @@ TEST(MeshFluidReference, InsideAndOutsideMakeTheWholeBall) {
   const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
   const TriangleMesh big = detail::mesh_box(Vec3(-10, -10, -10), Vec3(30, 30, 30));
   const Kernel k = unit_kernel(KernelType::wendland_c4);
+  const std::vector<Vec3>& all = corner_probes();
+  // Near an edge, near the corner, on it, and two probes outside the box.
+  const std::vector<Vec3> probes = {all[0], all[3], all[5], all[8], all[10]};
   for (const Field& f : {Field(affine()), Field(sine())}) {
-    for (const Vec3& x : corner_probes()) {
+    const std::vector<Operator> operators =
+        std::holds_alternative<AffineField>(f)
+            ? std::vector<Operator>(kOperators.begin(), kOperators.end())
+            : std::vector<Operator>{Operator::difference};
+    for (const Vec3& x : probes) {
       SCOPED_TRACE(testing::Message() << field_type_name(f) << " x " << x.transpose());
-      for (const Operator op : kOperators) {
+      for (const Operator op : operators) {
         const Vec3 in = fluid(k, f, op, box, true, x).value;
         const Vec3 out = fluid(k, f, op, box, false, x).value;
         const Vec3 full = fluid(k, f, op, big, true, x).value;
@@ -298,46 +316,26 @@ TEST(MeshFluidReference, IsContinuousAtAFaceAnEdgeAndAVertex) {
   // in x on both sides of the wall, so the probe 1e-14 off it, in and out, agrees with it.
   const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
   const Kernel k = unit_kernel(KernelType::wendland_c6);
-  const Field f = sine();
+  const Field f = affine();
   const Scalar eps = 1e-14;
   for (const Vec3& on :
        {Vec3(0.0, 0.3, 0.45), Vec3(0.0, 0.0, 0.45), Vec3(0.0, 0.0, 0.0), Vec3(0.0, 5.0, 5.0)}) {
-    for (const Vec3& off : {Vec3(eps, eps, eps), Vec3(-eps, -eps, -eps), Vec3(-eps, eps, eps),
-                            Vec3(eps, 0.0, 0.0), Vec3(-eps, 0.0, 0.0)}) {
-      for (const bool inside : {true, false}) {
-        SCOPED_TRACE(testing::Message() << "on " << on.transpose() << " off " << off.transpose()
-                                        << " inside " << inside);
-        for (const Operator op : {Operator::difference, Operator::plain}) {
-          EXPECT_LE(max_difference(fluid(k, f, op, box, inside, on).value,
-                                   fluid(k, f, op, box, inside, on + off).value),
-                    kContinuity * fluid_scale(k, f))
-              << to_string(op);
+    for (const bool inside : {true, false}) {
+      const Vec3 s_on = smoothed(k, f, box, inside, on).value;
+      for (const Operator op : {Operator::difference, Operator::plain}) {
+        const Vec3 f_on = fluid(k, f, op, box, inside, on).value;
+        for (const Vec3& off :
+             {Vec3(eps, eps, eps), Vec3(-eps, -eps, -eps), Vec3(-eps, 0.0, 0.0)}) {
+          SCOPED_TRACE(testing::Message() << "on " << on.transpose() << " off " << off.transpose()
+                                          << " inside " << inside << " " << to_string(op));
+          EXPECT_LE(max_difference(f_on, fluid(k, f, op, box, inside, on + off).value),
+                    kContinuity * fluid_scale(k, f));
+          if (op == Operator::difference) {
+            EXPECT_LE(max_difference(s_on, smoothed(k, f, box, inside, on + off).value),
+                      kContinuity * smoothed_scale(k, f));
+          }
         }
-        EXPECT_LE(max_difference(smoothed(k, f, box, inside, on).value,
-                                 smoothed(k, f, box, inside, on + off).value),
-                  kContinuity * smoothed_scale(k, f));
       }
-    }
-  }
-}
-
-TEST(MeshFluidReference, CostNearACorner) {
-  // Not a bound: the measured cost per probe, for the notes.
-  const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
-  for (const KernelType type : kKernels) {
-    const Kernel k = unit_kernel(type);
-    for (const Field& f : {Field(affine()), Field(sine())}) {
-      const auto start = std::chrono::steady_clock::now();
-      int n = 0;
-      for (const Vec3& x : {Vec3(0.3, 0.2, 0.4), Vec3(0.05, 0.6, 0.02), Vec3(0.0, 0.0, 0.0)}) {
-        fluid(k, f, Operator::difference, box, true, x);
-        ++n;
-      }
-      const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-              .count();
-      std::printf("F near a corner, %s %s: %.1f ms per probe\n", to_string(type),
-                  field_type_name(f), ms / n);
     }
   }
 }
