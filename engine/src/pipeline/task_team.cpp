@@ -86,6 +86,7 @@ void TaskTeam::run_erased(std::size_t tasks, void* work, Call call) {
     call_ = call;
     error_ = nullptr;
     ++generation_;
+    open_ = true;
   }
   wake_.notify_all();
   take_tasks(0);
@@ -93,6 +94,8 @@ void TaskTeam::run_erased(std::size_t tasks, void* work, Call call) {
   // Every task was taken, and each taker finishes its task before it leaves: once no worker is
   // inside this run, every task is done (and its slot visible here, through the lock).
   done_.wait(lock, [this] { return busy_ == 0; });
+  // Closed: a worker that wakes only now must not enter it (the next run rewrites its fields).
+  open_ = false;
 #ifdef __linux__
   set_cores(callers);
 #endif
@@ -105,7 +108,7 @@ void TaskTeam::serve(int member) {
   [[maybe_unused]] int pinned = -1;
   std::unique_lock lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+    wake_.wait(lock, [&] { return stop_ || (open_ && generation_ != seen); });
     if (stop_) return;
     seen = generation_;
     ++busy_;
@@ -121,7 +124,8 @@ void TaskTeam::serve(int member) {
 }
 
 void TaskTeam::take_tasks(int member) {
-  // tasks_, work_ and call_ were set before this run's generation, seen under the lock.
+  // tasks_, work_ and call_ were set before the run opened, seen under the lock, and are not
+  // written again until every member that entered it has left and it is closed.
   for (;;) {
     const std::size_t task = next_.fetch_add(1, std::memory_order_relaxed);
     if (task >= tasks_) return;

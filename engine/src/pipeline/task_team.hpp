@@ -60,7 +60,8 @@ class TaskTeam {
   // contended mutex per task costs more than a task on a virtual machine's two cores).
   std::size_t generation_ = 0, tasks_ = 0;
   std::atomic<std::size_t> next_{0};
-  int busy_ = 0;  ///< workers inside the current run
+  int busy_ = 0;       ///< workers inside the current run
+  bool open_ = false;  ///< a run is on and may be entered: from its start until busy_ is 0
   void* work_ = nullptr;
   Call call_ = nullptr;
   std::exception_ptr error_;
