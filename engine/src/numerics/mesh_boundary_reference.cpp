@@ -10,6 +10,7 @@
 
 #include "numerics/polar_integrator.hpp"
 #include "numerics/quadrature.hpp"
+#include "numerics/reference_terms.hpp"
 
 namespace sphbim::detail {
 namespace {
@@ -20,52 +21,6 @@ constexpr Scalar kInnerShare = 0.05;
 constexpr Scalar kOuterShare = 0.8;
 constexpr int kInnerIntervals = 400;
 constexpr int kOuterIntervals = 4000;
-
-Scalar combine(Operator op, Scalar phi_j, Scalar phi_i) {
-  switch (op) {
-    case Operator::difference:
-      return phi_j - phi_i;
-    case Operator::symmetric:
-      return phi_j + phi_i;
-    case Operator::plain:
-      break;
-  }
-  return phi_j;
-}
-
-/// How the field varies along a line of direction e: like exp(k . e s) or exp(i k . e s).
-struct Variation {
-  Vec3 k = Vec3::Zero();
-  bool oscillates = false;
-};
-template <class F>
-Variation variation_of(const F&) {
-  return {};
-}
-Variation variation_of(const SineField& f) {
-  return {f.k, true};
-}
-Variation variation_of(const ExponentialField& f) {
-  return {f.k, false};
-}
-
-/// The magnitude of the terms that value(y) sums within the support of x (|y| <= |x| + 1): its
-/// rounding is eps times that, which no refinement removes (far from the origin it exceeds
-/// eps |phi|: a sine's phase, an affine field's offset, an exponential's exponent).
-Scalar value_magnitude(const AffineField& f, const Vec3& x) {
-  return std::abs(f.c) + f.g.norm() * (x.norm() + 1.0);
-}
-Scalar value_magnitude(const QuadraticField& f, const Vec3& x) {
-  const Scalar y = x.norm() + 1.0;
-  return std::abs(f.c) + f.g.norm() * y + f.H.norm() * y * y;
-}
-Scalar value_magnitude(const SineField& f, const Vec3& x) {
-  return std::abs(f.A) * (1.0 + f.k.norm() * (x.norm() + 1.0) + std::abs(f.p));
-}
-Scalar value_magnitude(const ExponentialField& f, const Vec3& x) {
-  const Scalar k = f.k.norm();
-  return std::abs(f.A) * std::exp(f.k.dot(x) + k) * (1.0 + k * (x.norm() + 1.0));
-}
 
 /// One signed piece of a triangle's part in the support (see the header): a fan over s in
 /// [lo, hi] or a sector over phi in [lo, hi]. Positions are relative to x: the foot is h n,
@@ -164,7 +119,7 @@ class MeshBoundary {
         op_(op),
         x_(x),
         phi_i_(field.value(x.x(), x.y(), x.z())),
-        magnitude_((op == Operator::plain ? 1.0 : 2.0) * value_magnitude(field, x)),
+        magnitude_((op == Operator::plain ? 1.0 : 2.0) * data_magnitude(field, x).x()),
         v_(variation_of(field)) {}
 
   /// The scale pass: per piece the integrals of |c W| and of W (with |Jacobian|).

@@ -10,6 +10,7 @@
 
 #include "numerics/polar_integrator.hpp"
 #include "numerics/quadrature.hpp"
+#include "numerics/reference_terms.hpp"
 
 namespace sphbim::detail {
 namespace {
@@ -23,53 +24,6 @@ constexpr Scalar kAzimuthShare = 0.6;
 constexpr int kRadialIntervals = 400;
 constexpr int kPolarIntervals = 1000;
 constexpr int kAzimuthIntervals = 2000;
-
-Scalar combine(Operator op, Scalar phi_j, Scalar phi_i) {
-  switch (op) {
-    case Operator::difference:
-      return phi_j - phi_i;
-    case Operator::symmetric:
-      return phi_j + phi_i;
-    case Operator::plain:
-      break;
-  }
-  return phi_j;
-}
-
-/// How the field varies along a line of direction e: like exp(k . e s) or exp(i k . e s).
-struct Variation {
-  Vec3 k = Vec3::Zero();
-  bool oscillates = false;
-};
-template <class F>
-Variation variation_of(const F&) {
-  return {};
-}
-Variation variation_of(const SineField& f) {
-  return {f.k, true};
-}
-Variation variation_of(const ExponentialField& f) {
-  return {f.k, false};
-}
-
-/// The magnitude of the terms that value(y) and gradient(y) sum within the support of x
-/// (|y| <= |x| + 1): their rounding is eps times that, which no refinement removes.
-Vec2 data_magnitude(const AffineField& f, const Vec3& x) {
-  return Vec2(std::abs(f.c) + f.g.norm() * (x.norm() + 1.0), 0.0);
-}
-Vec2 data_magnitude(const QuadraticField& f, const Vec3& x) {
-  const Scalar y = x.norm() + 1.0;
-  return Vec2(std::abs(f.c) + f.g.norm() * y + f.H.norm() * y * y, f.g.norm() + f.H.norm() * y);
-}
-Vec2 data_magnitude(const SineField& f, const Vec3& x) {
-  const Scalar phase = 1.0 + f.k.norm() * (x.norm() + 1.0) + std::abs(f.p);
-  return Vec2(std::abs(f.A) * phase, std::abs(f.A) * f.k.norm() * phase);
-}
-Vec2 data_magnitude(const ExponentialField& f, const Vec3& x) {
-  const Scalar k = f.k.norm();
-  const Scalar v = std::abs(f.A) * std::exp(f.k.dot(x) + k) * (1.0 + k * (x.norm() + 1.0));
-  return Vec2(v, v * k);
-}
 
 /// One signed piece (see the header): directions x + r (cos theta axis + sin theta e(phi)),
 /// e(phi) = cos phi nu + sin phi tau, phi in [lo, hi]; theta up to the edge (fan), to the

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "numerics/polar_integrator.hpp"
+#include "numerics/reference_terms.hpp"
 
 namespace sphbim::detail {
 namespace {
@@ -102,20 +103,6 @@ Scalar grad_moment(const K& kernel, bool three_d) {
       },
       0.0, 1.0, 1e-13);
   return three_d ? 4.0 * kPi * q.value : 2.0 * kPi * q.value;
-}
-
-/// The operator's combination c(phi_j, phi_i), chosen at run time: the integrands are not the
-/// hot loops of the engine, and one instantiation per kernel and field keeps this file small.
-Scalar combine(Operator op, Scalar phi_j, Scalar phi_i) {
-  switch (op) {
-    case Operator::difference:
-      return phi_j - phi_i;
-    case Operator::symmetric:
-      return phi_j + phi_i;
-    case Operator::plain:
-      break;
-  }
-  return phi_j;
 }
 
 /// c(phi_j, phi_i) carries the rounding of phi_i, eps |phi_i| per term, which no refinement
