@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -31,6 +32,14 @@ void require_positive(Scalar v, Key key) {
   require_finite(v, key);
   if (!(v > 0.0)) throw InvalidScene(key.text(), "must be positive");
 }
+/// A count or a power of ten for a message: whole up to 1e15, else three digits ("6.17e+93"),
+/// never a conversion that overflows.
+std::string approximate_number(Scalar v) {
+  char text[32];
+  std::snprintf(text, sizeof text, std::abs(v) < 1e15 ? "%.0f" : "%.3g", v);
+  return text;
+}
+
 template <class M>
 void require_finite_all(const M& m, Key key) {
   if (!m.allFinite()) throw InvalidScene(key.text(), "must be finite numbers");
@@ -270,8 +279,7 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
   const Scalar sites = estimated_sites(s, reach);
   if (sites > static_cast<Scalar>(limits.max_particles)) {
     const std::string per = std::holds_alternative<PointProbes>(s.probes) ? " per probe" : "";
-    throw InvalidScene("particles.R_over_dx", "needs about " +
-                                                  std::to_string(static_cast<long long>(sites)) +
+    throw InvalidScene("particles.R_over_dx", "needs about " + approximate_number(sites) +
                                                   " particles" + per + ", above the limit of " +
                                                   std::to_string(limits.max_particles));
   }
@@ -294,6 +302,24 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
   for (int c = 0; c < q.count; ++c) {
     const std::string_view key = q.keys[c];
     const Field unit = field_in_units_of(*q.fields[c], s.kernel.R);
+    if (const auto* sine = std::get_if<SineField>(&unit)) {
+      const Scalar kR = s.dimension == 3 ? sine->k.norm() : sine->k.head<2>().norm();
+      if (kR > kMaxOscillationKR)
+        throw InvalidScene(std::string(key) + ".k",
+                           "|k| R = " + approximate_number(kR) + " exceeds " +
+                               approximate_number(kMaxOscillationKR) +
+                               ": too many oscillations in the support to resolve");
+    }
+    if (const auto* layer = std::get_if<ExponentialField>(&unit)) {
+      // Component by component first: the norm of a huge k would overflow to infinity.
+      const Vec3 k = s.dimension == 3 ? Vec3(layer->k) : Vec3(layer->k.x(), layer->k.y(), 0.0);
+      if (k.cwiseAbs().maxCoeff() > kMaxLayerKR || k.norm() > kMaxLayerKR)
+        throw InvalidScene(std::string(key) + ".k",
+                           "|k| R exceeds " + approximate_number(kMaxLayerKR) +
+                               ": a layer thinner than R / " + approximate_number(kMaxLayerKR) +
+                               " is beyond the references and every lattice under the "
+                               "particle cap");
+    }
     Scalar log_bound = log_field_bound(unit, lo, hi);
     if (const auto* e = std::get_if<ExponentialField>(&unit)) {
       Scalar top = -std::numeric_limits<Scalar>::infinity();
@@ -303,19 +329,14 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
       log_bound = std::log(std::abs(e->A)) + top;
     }
     if (!(log_bound <= std::log(kMaxFieldMagnitude))) {
-      throw InvalidScene(std::string(key),
-                         "|phi| reaches about 1e" +
-                             std::to_string(static_cast<long long>(log_bound / std::log(10.0))) +
-                             " within the kernel supports, above the limit of 1e250 (the "
-                             "sums would overflow)");
-    }
-    if (const auto* sine = std::get_if<SineField>(&unit)) {
-      const Scalar kR = s.dimension == 3 ? sine->k.norm() : sine->k.head<2>().norm();
-      if (kR > kMaxOscillationKR)
-        throw InvalidScene(std::string(key) + ".k",
-                           "|k| R = " + std::to_string(kR) + " exceeds " +
-                               std::to_string(static_cast<int>(kMaxOscillationKR)) +
-                               ": too many oscillations in the support to resolve");
+      throw InvalidScene(
+          std::string(key),
+          "|phi| reaches " +
+              (log_bound < 1e15
+                   ? "about 1e" + approximate_number(std::floor(log_bound / std::log(10.0)))
+                   : std::string("beyond 1e308")) +
+              " within the kernel supports, above the limit of 1e250 (the "
+              "sums would overflow)");
     }
     if (!(log_bound - std::log(s.kernel.R) <= std::log(kMaxTermMagnitude)))
       throw InvalidScene("kernel.R",

@@ -61,11 +61,12 @@ TEST_P(ExponentialLayer, ReferencesMatchA1DClosedFormWithinTheirEstimates) {
   EXPECT_WITHIN(error_value(p.E_smooth), p.exact_gradient - T / p.gamma, (Tolerance{1e-13, 1e-10}));
 }
 
-INSTANTIATE_TEST_SUITE_P(LambdaDownTo1e3, ExponentialLayer,
+INSTANTIATE_TEST_SUITE_P(LambdaDownTo1e4, ExponentialLayer,
                          ::testing::Values(StiffCase{1e-1, 0.0}, StiffCase{1e-2, 0.0},
                                            StiffCase{1e-3, 0.0}, StiffCase{1e-3, 1e-14},
                                            StiffCase{1e-3, 0.25}, StiffCase{1e-2, 0.5},
-                                           StiffCase{1e-1, 0.9}));
+                                           StiffCase{1e-1, 0.9}, StiffCase{1.0 / 9999, 0.0},
+                                           StiffCase{1.0 / 9999, 0.01}));
 
 class Oscillation : public ::testing::TestWithParam<StiffCase> {};
 
@@ -125,6 +126,27 @@ TEST(StiffFields, FieldsThatOverflowOrCannotBeResolvedAreRefusedWithTheirKey) {
     EXPECT_EQ(e.key(), "field.k");
   }
   s.quantity = Gradient{SineField{1.0, Vec3Param(0, 999, 0), 0}};
+  EXPECT_NO_THROW(validate(s));
+}
+
+// A layer thinner than R / 1e4 is refused by its key (the layer suite above evaluates one at
+// the limit). |k| = 1e300 once reached the references, whose panels graded from 1 / |k| = 0 never
+// ended: the plane's bound saw nothing through the overflowed norm.
+TEST(Limits, LayersThinnerThanTheLimitAreRefusedByTheirKey) {
+  Scene s;
+  for (const Vec3Param& k :
+       {Vec3Param(-10001, 0, 0), Vec3Param(-9999, 500, 0), Vec3Param(1e300, 0, 0),
+        Vec3Param(-1e300, 0, 0), Vec3Param(-1e200, 1e200, 0)}) {
+    s.quantity = Gradient{ExponentialField{1.0, k}};
+    try {
+      validate(s);
+      ADD_FAILURE() << "k = " << k.transpose() << " accepted";
+    } catch (const InvalidScene& e) {
+      EXPECT_EQ(e.key(), "field.k");
+    }
+  }
+  // In 2D the z component of k plays no part.
+  s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-9999, 0.5, 1e300)}};
   EXPECT_NO_THROW(validate(s));
 }
 

@@ -136,6 +136,37 @@ TEST(Validation, ParticleCapIsCheckedBeforeAnyWork) {
   EXPECT_NO_THROW(evaluator.evaluate(scene));
 }
 
+/// The message of the InvalidScene `f` throws, or "(nothing thrown)".
+std::string thrown_message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InvalidScene& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+// Estimates far beyond any integer type are written in three digits (a fuzzer found the
+// conversion of 6e93 sites to an integer, which is undefined).
+TEST(Validation, EstimatesBeyondIntegersAreWrittenInThreeDigits) {
+  Scene scene;
+  scene.particles.R_over_dx = 5.5e46;
+  const std::string sites = thrown_message([&] { validate(scene); });
+  EXPECT_NE(sites.find("particles.R_over_dx: needs about 6."), std::string::npos) << sites;
+  EXPECT_NE(sites.find("e+93 particles"), std::string::npos) << sites;
+  scene.particles.R_over_dx = 100;  // ~2e4 sites, written whole
+  Limits limits;
+  limits.max_particles = 1000;
+  const std::string whole = thrown_message([&] { validate(scene, limits); });
+  EXPECT_NE(whole.find("needs about 2"), std::string::npos) << whole;
+  EXPECT_EQ(whole.find("e+"), std::string::npos) << whole;
+  // |phi| = e^1000 = 1e434 in the support of the wall probe.
+  scene.particles.R_over_dx = 10;
+  scene.quantity = Gradient{ExponentialField{1.0, Vec3Param(1000, 0, 0)}};
+  const std::string field = thrown_message([&] { validate(scene); });
+  EXPECT_NE(field.find("|phi| reaches about 1e434 "), std::string::npos) << field;
+}
+
 TEST(Validation, AcceptsValidScenes) {
   Scene scene;
   EXPECT_NO_THROW(validate(scene));

@@ -152,6 +152,10 @@ struct Limits {
 /// Largest |k| R of a sine field: the references resolve every oscillation in the support, at a
 /// cost growing like (kR)^2 (about 0.1 s per probe at kR = 100).
 inline constexpr Scalar kMaxOscillationKR = 1000;
+/// Largest |k| R of an exponential field: the references grade their panels down to a layer's
+/// thickness 1 / |k|, and reach their tolerance up to |k| R of about 2e4 (measured on the plane);
+/// a thinner layer is finer than any lattice the particle cap allows.
+inline constexpr Scalar kMaxLayerKR = 1e4;
 /// Largest |phi| accepted where the sums and references reach (the supports of the probes):
 /// beyond it, phi times the kernel and its gradient could overflow to infinity.
 inline constexpr Scalar kMaxFieldMagnitude = 1e250;
