@@ -48,6 +48,7 @@ add_library(sphbim_engine
   src/geometry/mesh_generators.cpp
   src/geometry/mesh_wall_factor.cpp
   src/geometry/mesh_lattice.cpp
+  src/geometry/mesh_geometry.cpp
   src/numerics/quadrature.cpp
   src/numerics/triangle_rules.cpp
   src/numerics/polar_integrator.cpp

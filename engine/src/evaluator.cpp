@@ -387,13 +387,13 @@ struct Evaluator::Impl {
       std::unique_lock lock(mutex);
       await(lock, ref.init);
     }
-    detail::Section section;
-    ws.geometry->section(x, section);
+    std::array<detail::ReferenceSet, std::tuple_size_v<PerField>> sets;
+    ws.geometry->references(unit.kernel, unit.fields, s.op, x, request, ref.wall.gamma,
+                            std::span(sets).first(unit.fields.size()));
     PerField fluid_values{}, boundary_values{}, smoothed_values{};
     Scalar fluid_error = 0, boundary_error = 0;
     for (std::size_t c = 0; c < unit.fields.size(); ++c) {
-      const detail::ReferenceSet r = detail::references(section, unit.kernel, unit.fields[c], s.op,
-                                                        x, request, ref.wall.gamma);
+      const detail::ReferenceSet& r = sets[c];
       if (r.fluid) fluid_values[c] = r.fluid->value, fluid_error += r.fluid->error_estimate;
       if (r.boundary)
         boundary_values[c] = r.boundary->value, boundary_error += r.boundary->error_estimate;
@@ -454,14 +454,7 @@ struct Evaluator::Impl {
   void ordered_terms_over_team(const Scene& s, Workspace& ws) {
     const UnitScene& unit = ws.unit;
     detail::TaskTeam& members = *ws.split.team;
-    ws.member_geometries.resize(static_cast<std::size_t>(members.size() - 1));
-    for (auto& g : ws.member_geometries) {
-      if (!g.wall || !g.wall->same_as(s)) {
-        g.wall.reset();
-        g.geometry = detail::make_geometry(s, options.plane_as_polygon);
-        g.wall = detail::WallIdentity::of(s);
-      }
-    }
+    make_member_geometries(s, ws, members);
     ws.largest_first = ws.missing;
     std::stable_sort(ws.largest_first.begin(), ws.largest_first.end(),
                      [&](std::size_t a, std::size_t b) {
@@ -469,9 +462,7 @@ struct Evaluator::Impl {
                               std::min<Scalar>(ws.geometry->signed_distance(unit.probes[b]), 1);
                      });
     members.run(ws.largest_first.size(), [&](std::size_t m, int member) {
-      const detail::WallGeometry& geometry =
-          member == 0 ? *ws.geometry
-                      : *ws.member_geometries[static_cast<std::size_t>(member - 1)].geometry;
+      const detail::WallGeometry& geometry = geometry_of(ws, member);
       const std::size_t p = ws.largest_first[m];
       store(*ws.fluid_found[p].entry, timed_term(unit, [&](std::size_t c) {
         return detail::fluid_sum(unit.kernel, unit.fields[c], s.op, geometry, unit.lattice,
@@ -486,6 +477,23 @@ struct Evaluator::Impl {
         ++counters.fluid_discrete;
       }
     });
+  }
+
+  /// A geometry for each other member of the team, made before the team runs: a geometry keeps
+  /// scratch, so each member queries its own.
+  void make_member_geometries(const Scene& s, Workspace& ws, const detail::TaskTeam& members) {
+    ws.member_geometries.resize(static_cast<std::size_t>(members.size() - 1));
+    for (auto& g : ws.member_geometries) {
+      if (!g.wall || !g.wall->same_as(s)) {
+        g.wall.reset();
+        g.geometry = detail::make_geometry(s, options.plane_as_polygon);
+        g.wall = detail::WallIdentity::of(s);
+      }
+    }
+  }
+  static const detail::WallGeometry& geometry_of(const Workspace& ws, int member) {
+    return member == 0 ? *ws.geometry
+                       : *ws.member_geometries[static_cast<std::size_t>(member - 1)].geometry;
   }
 
   /// A computed term into its entry, all but the state: other scenes read that under the lock.
@@ -519,9 +527,8 @@ struct Evaluator::Impl {
     return d;
   }
 
-  /// One realization r into its own slots, with member `member`'s cloud: the team's members
-  /// draw different realizations at once. displace_cloud reads the shared geometry through
-  /// its const queries only (contains, is_half_space), which keep no scratch.
+  /// One realization r into its own slots, with member `member`'s cloud and geometry: the
+  /// team's members draw different realizations at once (a mesh's contains() keeps scratch).
   void realization(const Scene& s, Workspace& ws, std::vector<Discrete>& computed, int r,
                    int member) {
     const UnitScene& unit = ws.unit;
@@ -529,7 +536,7 @@ struct Evaluator::Impl {
         member == 0 ? ws.cloud : ws.member_clouds[static_cast<std::size_t>(member - 1)];
     const detail::DisorderDraw draw{unit.sigma, s.particles.disorder.seed,
                                     static_cast<std::uint64_t>(r)};
-    detail::displace_cloud(*ws.geometry, unit.lattice, draw, unit.fields, cloud);
+    detail::displace_cloud(geometry_of(ws, member), unit.lattice, draw, unit.fields, cloud);
     ws.realization_sizes[static_cast<std::size_t>(r)] = static_cast<std::int64_t>(cloud.size());
     const std::size_t missing = ws.missing.size();
     for (std::size_t m = 0; m < missing; ++m) {
@@ -560,7 +567,10 @@ struct Evaluator::Impl {
     ws.realization_runs.resize(ws.realization_points.size());
     ws.realization_sizes.resize(static_cast<std::size_t>(realizations));
     detail::TaskTeam* const split_team = ws.split.team;
-    if (split_team) ws.member_clouds.resize(static_cast<std::size_t>(split_team->size() - 1));
+    if (split_team) {
+      ws.member_clouds.resize(static_cast<std::size_t>(split_team->size() - 1));
+      make_member_geometries(s, ws, *split_team);
+    }
     std::int64_t generated = 0;
     const detail::Timed t = detail::time_repeated(options.timing, [&] {
       generated = 0;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "geometry/mesh_geometry.hpp"
 #include "geometry/wall_geometry.hpp"
 #include "numerics/disorder.hpp"
 #include "numerics/references.hpp"
@@ -103,7 +104,23 @@ void check_quantity(const Scene& s) {
   for (int c = 0; c < q.count; ++c) check_field(*q.fields[c], q.keys[c]);
 }
 
+void check_mesh_wall(const Scene& s) {
+  if (s.faces.offset != 0.0)
+    throw InvalidScene("faces.offset",
+                       "a mesh wall's faces tile each triangle from its vertices; the offset "
+                       "applies to the plane only (use 0)");
+  if (s.faces.points_per_face > detail::kMaxMeshPointsPerFace)
+    throw InvalidScene("faces.points_per_face",
+                       "must be between 1 and 4 on a mesh wall (the triangle rules of degree "
+                       "1, 3, 5 and 7)");
+  if (!std::holds_alternative<PointProbes>(s.probes))
+    throw InvalidScene("probes",
+                       "a mesh wall has no single normal line: give probes.points or "
+                       "probes.segment");
+}
+
 void check_wall(const Scene& s) {
+  if (std::holds_alternative<MeshSpec>(s.wall)) return check_mesh_wall(s);
   const auto* polygon = std::get_if<PolygonSpec>(&s.wall);
   if (polygon == nullptr) return;
   if (s.faces.offset != 0.0)
@@ -143,11 +160,11 @@ void check_probes(const Scene& s) {
   // a face index would lose its exactness long before a coordinate overflows.
   const Scalar far = kMaxCoordinateOverR * s.kernel.R;
   for (std::size_t p = 0; p < points.size(); ++p) {
-    if (points[p].allFinite() && points[p].z() == 0.0 && points[p].cwiseAbs().maxCoeff() <= far)
-      continue;
+    const bool fits_dimension = s.dimension == 3 || points[p].z() == 0.0;
+    if (points[p].allFinite() && fits_dimension && points[p].cwiseAbs().maxCoeff() <= far) continue;
     const std::string key = "probes.points[" + std::to_string(p) + "]";
     require_finite_all(points[p], {key.c_str()});
-    if (points[p].z() != 0.0) throw InvalidScene(key, "has two components in 2D");
+    if (!fits_dimension) throw InvalidScene(key, "has two components in 2D");
     throw InvalidScene(key, kFarReason);
   }
 }
@@ -198,7 +215,7 @@ Scalar estimated_sites(const Scene& s, Scalar reach) {
     return columns * (2.0 * reach / h + 2.0);
   }
   const Scalar r = reach / h + 1.5;
-  return kPi * r * r;
+  return s.dimension == 3 ? 4.0 / 3.0 * kPi * r * r * r : kPi * r * r;
 }
 
 /// log of a bound of |phi| over the box [lo, hi] (per axis; the z extent 0 in 2D).
@@ -239,6 +256,8 @@ bool WallIdentity::same_as(const Scene& s) const {
   if (dimension != s.dimension || wall.index() != s.wall.index()) return false;
   if (const auto* p = std::get_if<PolygonSpec>(&s.wall))
     return R == s.kernel.R && std::get<PolygonSpec>(wall) == *p;
+  if (const auto* m = std::get_if<MeshSpec>(&s.wall))
+    return R == s.kernel.R && std::get<MeshSpec>(wall) == *m;
   return true;
 }
 
@@ -250,11 +269,15 @@ void check_values(const Scene& s, const Limits& limits) {
     throw InvalidScene("kernel.R", "must lie in [1e-300, 1e300]: R and 1/R must be representable");
   require_finite(s.origin_along_wall, "origin_along_wall");
   // The combinations this engine version evaluates in 3D, before the values they hold.
+  if (s.dimension == 2 && std::holds_alternative<MeshSpec>(s.wall))
+    throw InvalidScene("wall.type", "mesh walls are 3D (\"dimension\": 3)");
   if (s.dimension != 2) {
     if (std::holds_alternative<PolygonSpec>(s.wall))
       throw InvalidScene("wall.type", "polygon walls are 2D only in this engine version");
-    if (std::holds_alternative<PointProbes>(s.probes))
-      throw InvalidScene("probes.points", "point probes are 2D only in this engine version");
+    if (std::holds_alternative<PointProbes>(s.probes) && std::holds_alternative<PlaneWall>(s.wall))
+      throw InvalidScene("probes.points",
+                         "probes on the 3D plane lie on its normal line in this engine version "
+                         "(probes.d_over_R); a mesh wall takes points");
     if (std::holds_alternative<Divergence>(s.quantity))
       throw InvalidScene("quantity", "the divergence is 2D only in this engine version");
   }
@@ -283,10 +306,12 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
                                                   " particles" + per + ", above the limit of " +
                                                   std::to_string(limits.max_particles));
   }
-  if (geometry.face_points_bound(1.0 / s.faces.R_over_dl, s.faces.points_per_face) >
-      static_cast<Scalar>(limits.max_faces))
-    throw InvalidScene("faces.R_over_dl",
-                       "needs more faces than the limit of " + std::to_string(limits.max_faces));
+  for_each_probe(s, [&](std::size_t, const Vec3& x) {
+    if (geometry.face_points_bound(1.0 / s.faces.R_over_dl, s.faces.points_per_face, x) >
+        static_cast<Scalar>(limits.max_faces))
+      throw InvalidScene("faces.R_over_dl",
+                         "needs more faces than the limit of " + std::to_string(limits.max_faces));
+  });
   // 3. |phi| where the sums and references reach: a polynomial bound over the box of the
   // supports on the fluid side, and for an exponential the exact largest exponent over the
   // fluid in each support (a boundary layer decays into the fluid and would overflow only

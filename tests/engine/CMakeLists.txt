@@ -29,6 +29,7 @@ add_executable(engine_tests
   mesh_wall_factor_test.cpp
   mesh_boundary_reference_test.cpp
   mesh_lattice_test.cpp
+  mesh_wall_test.cpp
   mesh_fluid_reference_test.cpp)
 # Some suites check internal headers of the engine (engine/src: the quadrature, the disorder
 # generator, the geometries and the sums). sphbim::verification gives the suites the exact sum,

@@ -312,6 +312,15 @@ constexpr const char* kSquareOutside =
     R"("wall": {"type": "polygon", "vertices": [[0, 0], [0, 2], [2, 2], [2, 0]], "closed": true,
                 "fluid": "outside"})";
 
+/// The cube [0, 2]^3 as a mesh wall (counter-clockwise seen from outside), the fluid inside.
+constexpr const char* kCubeInside =
+    R"("dimension": 3,
+       "wall": {"type": "mesh", "fluid": "inside",
+                "vertices": [[0, 0, 0], [2, 0, 0], [2, 2, 0], [0, 2, 0],
+                             [0, 0, 2], [2, 0, 2], [2, 2, 2], [0, 2, 2]],
+                "triangles": [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
+                              [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]]})";
+
 Json scene_text(const std::string& members) {
   return Json::parse("{" + members + "}");
 }
@@ -375,7 +384,14 @@ INSTANTIATE_TEST_SUITE_P(
                               "y": {"type": "affine", "c": 0, "g": [0, 1]}})"},
         TextCase{R"("quantity": "gradient")", R"("probes": {"d_over_R": [0]})"},
         TextCase{R"("dimension": 3, "probes": {"d_over_R": [0.5], "direction": [0, 0.6, -0.8]})",
-                 R"("probes": {"d_over_R": [0.5], "direction": [0, 0.6, -0.8]})"}));
+                 R"("probes": {"d_over_R": [0.5], "direction": [0, 0.6, -0.8]})"},
+        // A mesh wall keeps its vertices, triangles and side; its probes have three components.
+        TextCase{std::string(kCubeInside) + R"(, "probes": {"points": [[1, 1, 0.5]]})",
+                 std::string(kCubeInside) + R"(, "probes": {"points": [[1, 1, 0.5]]})"},
+        TextCase{std::string(kCubeInside) +
+                     R"(, "probes": {"segment": {"from": [0, 1, 1], "to": [1, 1, 1],
+                                                 "count": 3}})",
+                 R"("probes": {"points": [[0, 1, 1], [0.5, 1, 1], [1, 1, 1]]})"}));
 
 TEST(SceneJsonGeneral, DefaultsOfTheNewKeysAreLeftOutOfTheText) {
   const Json j = canonical(scene_text(R"("quantity": "gradient",
@@ -479,9 +495,11 @@ INSTANTIATE_TEST_SUITE_P(
         // The wall.
         RefusalCase{R"({"wall": {"type": "polygon"}})", "wall.vertices", "needs"},
         RefusalCase{R"({"wall": {"type": "plane", "vertices": [[0, 1], [0, -1]]}})",
-                    "wall.vertices", "\"polygon\" only"},
+                    "wall.vertices", "\"polygon\" or \"mesh\" only"},
         RefusalCase{R"({"wall": {"closed": true}})", "wall.closed", "\"polygon\" only"},
-        RefusalCase{R"({"wall": {"fluid": "inside"}})", "wall.fluid", "\"polygon\" only"},
+        RefusalCase{R"({"wall": {"fluid": "inside"}})", "wall.fluid",
+                    "\"polygon\" or \"mesh\" only"},
+        RefusalCase{R"({"wall": {"triangles": [[0, 1, 2]]}})", "wall.triangles", "\"mesh\" only"},
         RefusalCase{R"({"wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]],
                                  "fluid": "inside"}})",
                     "wall.fluid", "closed wall only"},
@@ -550,12 +568,14 @@ INSTANTIATE_TEST_SUITE_P(
                     "probes.segment.from", "expected 2 numbers"},
         RefusalCase{R"({"probes": {"direction": [1]}})", "probes.direction", "expected 2 numbers"},
         RefusalCase{R"({"probes": {"direction": "x"}})", "probes.direction", "expected an array"},
-        // 2D only.
-        RefusalCase{R"({"dimension": 3, "probes": {"points": [[0.5, 0]]}})", "probes.points",
-                    "2D only"},
-        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0], "to": [0.5, 1], "count": 2}},
-                        "dimension": 3})",
-                    "probes.segment", "2D only"},
+        // Points have the scene's dimension; on the 3D plane the probes lie on its normal.
+        RefusalCase{R"({"dimension": 3, "probes": {"points": [[0.5, 0]]}})", "probes.points[0]",
+                    "expected 3 numbers"},
+        RefusalCase{R"({"dimension": 3, "probes": {"points": [[0.5, 0, 0]]}})", "probes.points",
+                    "normal line"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0, 0], "to": [0.5, 1, 0],
+                                               "count": 2}}, "dimension": 3})",
+                    "probes.segment", "normal line"},
         // The direction has the scene's dimension: three components in 3D.
         RefusalCase{R"({"dimension": 3, "probes": {"direction": [1, 0]}})", "probes.direction",
                     "expected 3 numbers"},
@@ -604,7 +624,45 @@ INSTANTIATE_TEST_SUITE_P(
                         "field": {"type": "vector", "x": {"type": "exponential", "k": [900, 0]}}})",
                     "field.x", "overflow"},
         RefusalCase{R"({"dimension": 3, "probes": {"direction": [0, 0.6, 0.6]}})",
-                    "probes.direction", "unit"}));
+                    "probes.direction", "unit"},
+        // Mesh walls: the JSON's shape here, the mesh's defects by the engine, with the index.
+        RefusalCase{R"({"dimension": 3, "wall": {"type": "mesh", "vertices": [[0, 0, 0]]}})",
+                    "wall.triangles", "needs vertices and triangles"},
+        RefusalCase{R"({"dimension": 3, "wall": {"type": "mesh", "triangles": [[0, 1, 2]]}})",
+                    "wall.vertices", "needs vertices and triangles"},
+        RefusalCase{R"({"dimension": 3, "wall": {"type": "mesh", "vertices": [[0, 0]],
+                                                 "triangles": []}})",
+                    "wall.vertices[0]", "expected 3 numbers"},
+        RefusalCase{R"({"dimension": 3, "wall": {"type": "mesh", "vertices": [],
+                                                 "triangles": [[0, 1]]}})",
+                    "wall.triangles[0]", "expected 3 vertex indices"},
+        RefusalCase{R"({"dimension": 3, "wall": {"type": "mesh", "vertices": [],
+                                                 "triangles": [[0, -1, 2]]}})",
+                    "wall.triangles[0][1]", ""},
+        RefusalCase{R"({"dimension": 3, "wall": {"type": "mesh", "vertices": [],
+                                                 "triangles": [], "closed": true}})",
+                    "wall.closed", "unknown key"},
+        RefusalCase{std::string("{") + kCubeInside + R"(, "probes": {"points": [[3, 1, 1]]}})",
+                    "probes.points[0]", "outside the fluid"},
+        RefusalCase{std::string("{") + kCubeInside + R"(, "probes": {"d_over_R": [0.5]}})",
+                    "probes", "probes.points"},
+        RefusalCase{R"({"wall": {"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0],
+                                                              [0, 0, 1]],
+                                 "triangles": [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]]},
+                        "probes": {"points": [[0.1, 0.1]]}})",
+                    "wall.type", "3D"},
+        RefusalCase{R"({"dimension": 3,
+                        "wall": {"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0],
+                                                              [0, 0, 1]],
+                                 "triangles": [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 3]]},
+                        "probes": {"points": [[0.1, 0.1, 0.1]]}})",
+                    "wall.triangles[3]", "degenerate"},
+        RefusalCase{R"({"dimension": 3,
+                        "wall": {"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0],
+                                                              [0, 0, 1]],
+                                 "triangles": [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 2, 3]]},
+                        "probes": {"points": [[0.1, 0.1, 0.1]]}})",
+                    "wall.triangles[3]", "orientations disagree"}));
 
 TEST(SceneJsonGeneral, SelfIntersectingWallIsRefusedUnderWall) {
   // A bow tie: the first and the last segment cross.

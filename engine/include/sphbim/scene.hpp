@@ -11,6 +11,7 @@
 
 #include "sphbim/field.hpp"
 #include "sphbim/kernel.hpp"
+#include "sphbim/mesh_wall.hpp"
 #include "sphbim/polygon_wall.hpp"
 #include "sphbim/types.hpp"
 
@@ -30,7 +31,8 @@ struct PolygonSpec {
   bool operator==(const PolygonSpec&) const = default;
 };
 
-using WallSpec = std::variant<PlaneWall, PolygonSpec>;
+/// The wall: the plane (2D, 3D), a polygon (2D) or a closed triangle mesh (3D, mesh_wall.hpp).
+using WallSpec = std::variant<PlaneWall, PolygonSpec, MeshSpec>;
 
 /// Probes on the plane's normal line at (d, 0[, 0]), d = d_over_R R, each d/R in [0, 1]: the
 /// paper's probes.

@@ -5,6 +5,7 @@
 #include "sphbim/evaluator.hpp"
 #include "sphbim/field.hpp"
 #include "sphbim/kernel.hpp"
+#include "sphbim/mesh_wall.hpp"
 #include "sphbim/polygon_wall.hpp"
 #include "sphbim/result.hpp"
 #include "sphbim/scene.hpp"

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "geometry/faces.hpp"
+#include "numerics/references.hpp"
 #include "sphbim/wall.hpp"
 
 namespace sphbim::detail {
@@ -113,7 +114,7 @@ void PlaneGeometry::face_lines(const FaceLayout& faces, const Vec3& x,
   out.push_back({line, x.y() - L, x.y() + L});
 }
 
-Scalar PlaneGeometry::face_points_bound(Scalar w, int points_per_face) const {
+Scalar PlaneGeometry::face_points_bound(Scalar w, int points_per_face, const Vec3&) const {
   // A chord of 2 R in 2D, a disc of radius R in 3D.
   const Scalar per_side = (2.0 / w + 2.0) * points_per_face;
   return dimension_ == 3 ? per_side * per_side : per_side;
@@ -122,6 +123,14 @@ Scalar PlaneGeometry::face_points_bound(Scalar w, int points_per_face) const {
 WallFactorAt PlaneGeometry::wall_factor(const Kernel& unit_kernel, const Vec3& x) const {
   const WallFactor f = plane_wall_factor(unit_kernel, std::clamp(x.x(), 0.0, 1.0));
   return {f.gamma, f.one_minus_gamma, Vec3(f.grad_gamma_normal, 0.0, 0.0)};
+}
+
+void PlaneGeometry::references(const Kernel& unit_kernel, std::span<const Field> unit_fields,
+                               Operator op, const Vec3& x, ReferenceRequest request, Scalar gamma,
+                               std::span<ReferenceSet> out) const {
+  Section s;
+  section(x, s);
+  references_on_section(s, unit_kernel, unit_fields, op, x, request, gamma, out);
 }
 
 void PlaneGeometry::section(const Vec3& x, Section& out) const {

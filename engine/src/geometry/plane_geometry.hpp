@@ -19,9 +19,13 @@ class PlaneGeometry final : public WallGeometry {
   void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const override;
   void face_lines(const FaceLayout& faces, const Vec3& x,
                   std::vector<FaceLine>& out) const override;
-  Scalar face_points_bound(Scalar w, int points_per_face) const override;
+  Scalar face_points_bound(Scalar w, int points_per_face, const Vec3& x) const override;
   WallFactorAt wall_factor(const Kernel& unit_kernel, const Vec3& x) const override;
-  void section(const Vec3& x, Section& out) const override;
+  void references(const Kernel& unit_kernel, std::span<const Field> unit_fields, Operator op,
+                  const Vec3& x, ReferenceRequest request, Scalar gamma,
+                  std::span<ReferenceSet> out) const override;
+  /// The section about x on which the references are computed (x in the fluid or on the wall).
+  void section(const Vec3& x, Section& out) const;
   bool contains(const Vec3& p) const override { return p.x() > 0.0; }
   Scalar signed_distance(const Vec3& p) const override { return p.x(); }
   bool is_half_space() const override { return true; }

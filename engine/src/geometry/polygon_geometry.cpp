@@ -149,7 +149,7 @@ void PolygonGeometry::face_lines(const FaceLayout& faces, const Vec3& x3,
   }
 }
 
-Scalar PolygonGeometry::face_points_bound(Scalar w, int points_per_face) const {
+Scalar PolygonGeometry::face_points_bound(Scalar w, int points_per_face, const Vec3&) const {
   if (plane_faces_) return (2.0 / w + 2.0) * points_per_face;
   Scalar points = 0;
   for (const WallPiece& piece : wall_.pieces()) {
@@ -173,6 +173,14 @@ WallFactorAt PolygonGeometry::wall_factor(const Kernel& unit_kernel, const Vec3&
   Section s;
   section(x3, s);
   return wall_factor_by_quadrature(unit_kernel, s);
+}
+
+void PolygonGeometry::references(const Kernel& unit_kernel, std::span<const Field> unit_fields,
+                                 Operator op, const Vec3& x, ReferenceRequest request, Scalar gamma,
+                                 std::span<ReferenceSet> out) const {
+  Section s;
+  section(x, s);
+  references_on_section(s, unit_kernel, unit_fields, op, x, request, gamma, out);
 }
 
 void PolygonGeometry::section(const Vec3& x3, Section& out) const {

@@ -25,9 +25,13 @@ class PolygonGeometry final : public WallGeometry {
   void face_points(const FaceLayout& faces, const Vec3& x, FaceSink sink) const override;
   void face_lines(const FaceLayout& faces, const Vec3& x,
                   std::vector<FaceLine>& out) const override;
-  Scalar face_points_bound(Scalar w, int points_per_face) const override;
+  Scalar face_points_bound(Scalar w, int points_per_face, const Vec3& x) const override;
   WallFactorAt wall_factor(const Kernel& unit_kernel, const Vec3& x) const override;
-  void section(const Vec3& x, Section& out) const override;
+  void references(const Kernel& unit_kernel, std::span<const Field> unit_fields, Operator op,
+                  const Vec3& x, ReferenceRequest request, Scalar gamma,
+                  std::span<ReferenceSet> out) const override;
+  /// The section about x on which the references are computed (x in the fluid or on the wall).
+  void section(const Vec3& x, Section& out) const;
   bool contains(const Vec3& p) const override { return wall_.contains(Vec2(p.x(), p.y())); }
   Scalar signed_distance(const Vec3& p) const override {
     return wall_.signed_distance(Vec2(p.x(), p.y()));

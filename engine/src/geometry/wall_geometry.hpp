@@ -4,13 +4,15 @@
 //   - the lattice sites strictly inside the fluid and a union of balls, as runs for SIMD lanes;
 //   - the face quadrature points with their normals and weights;
 //   - gamma and grad gamma at a probe;
-//   - the 2D section about a probe on which the one polar integrator computes the references;
+//   - the continuous references at a probe: the plane and a polygon give the 2D section about
+//     it on which the one polar integrator computes them, a mesh its own cone quadrature;
 //   - whether a point is in the fluid, and which components a disordered particle redraws.
 // The pipeline calls a geometry once per sum, never per particle: the virtual calls stay out of
 // the loops.
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -30,11 +32,12 @@ struct FacePoint {
   Scalar weight = 0;
 };
 
-/// The faces of a scene in units of R: side w = dl / R, the plane's offset, the Gauss-Legendre
-/// rule of each face on [-1, 1].
+/// The faces of a scene in units of R: side w = dl / R, the plane's offset, the points per face
+/// and their Gauss-Legendre rule on [-1, 1] (a mesh picks its triangle rule from the count).
 struct FaceLayout {
   Scalar w = 0.25;
   Scalar offset = 0;
+  int points_per_face = 1;
   std::vector<Scalar> nodes, weights;
 };
 
@@ -56,6 +59,19 @@ struct SectionPiece {
   Vec2 tangent = Vec2::UnitY();
   Vec2 normal = Vec2::UnitX();
   Scalar s_lo = 0, s_hi = 0;
+};
+
+struct ReferenceValue {
+  Vec3 value = Vec3::Zero();
+  Scalar error_estimate = 0;  ///< absolute, max norm
+};
+
+struct ReferenceRequest {
+  bool fluid = false, boundary = false, smoothed = false;
+};
+
+struct ReferenceSet {
+  std::optional<ReferenceValue> fluid, boundary, smoothed;
 };
 
 class WallGeometry;
@@ -93,12 +109,16 @@ class WallGeometry {
   /// its face_points are theirs. A 3D wall has none (`out` empty).
   virtual void face_lines(const FaceLayout& faces, const Vec3& x,
                           std::vector<FaceLine>& out) const = 0;
-  /// Upper bound of the face points in the support of one probe (refused above the limit), for
-  /// faces of side w = dl / R with k Gauss points per direction.
-  virtual Scalar face_points_bound(Scalar w, int points_per_face) const = 0;
+  /// Upper bound of the face points in the support of the probe x (refused above the limit),
+  /// for faces of side w = dl / R and the scene's points per face; InvalidScene naming
+  /// faces.R_over_dl when the faces could not even be laid out.
+  virtual Scalar face_points_bound(Scalar w, int points_per_face, const Vec3& x) const = 0;
   virtual WallFactorAt wall_factor(const Kernel& unit_kernel, const Vec3& x) const = 0;
-  /// The section about x for the references (x in the fluid or on the wall).
-  virtual void section(const Vec3& x, Section& out) const = 0;
+  /// The requested references (numerics/references.hpp defines them) of each field at x, in
+  /// the fluid or on the wall, into out[c]; `gamma` is the wall factor at x.
+  virtual void references(const Kernel& unit_kernel, std::span<const Field> unit_fields,
+                          Operator op, const Vec3& x, ReferenceRequest request, Scalar gamma,
+                          std::span<ReferenceSet> out) const = 0;
   /// Strictly inside the fluid.
   virtual bool contains(const Vec3& p) const = 0;
   /// The distance to the wall, positive in the fluid.

@@ -229,6 +229,13 @@ ReferenceSet references(const Section& section, const Kernel& unit_kernel, const
   return out;
 }
 
+void references_on_section(const Section& section, const Kernel& unit_kernel,
+                           std::span<const Field> unit_fields, Operator op, const Vec3& x,
+                           ReferenceRequest request, Scalar gamma, std::span<ReferenceSet> out) {
+  for (std::size_t c = 0; c < unit_fields.size(); ++c)
+    out[c] = references(section, unit_kernel, unit_fields[c], op, x, request, gamma);
+}
+
 WallFactorAt wall_factor_by_quadrature(const Kernel& unit_kernel, const Section& section) {
   return std::visit(
       [&](const auto& kernel) {

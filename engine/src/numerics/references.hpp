@@ -11,6 +11,7 @@
 // meridian plane with the weight pi |s|.
 
 #include <optional>
+#include <span>
 
 #include "geometry/wall_geometry.hpp"
 #include "sphbim/field.hpp"
@@ -19,24 +20,16 @@
 
 namespace sphbim::detail {
 
-struct ReferenceValue {
-  Vec3 value = Vec3::Zero();
-  Scalar error_estimate = 0;  ///< absolute, max norm
-};
-
-struct ReferenceRequest {
-  bool fluid = false, boundary = false, smoothed = false;
-};
-
-struct ReferenceSet {
-  std::optional<ReferenceValue> fluid, boundary, smoothed;
-};
-
 /// The requested references for the probe x (the section's, in 3D (d, 0, 0)). `gamma` gives
 /// an affine field's smoothed gradient in closed form (grad phi gamma).
 ReferenceSet references(const Section& section, const Kernel& unit_kernel, const Field& unit_field,
                         Operator op, const Vec3& x, ReferenceRequest request, Scalar gamma);
 
+/// references() of each field into out[c]: WallGeometry::references of the walls that give a
+/// section (the plane, a polygon).
+void references_on_section(const Section& section, const Kernel& unit_kernel,
+                           std::span<const Field> unit_fields, Operator op, const Vec3& x,
+                           ReferenceRequest request, Scalar gamma, std::span<ReferenceSet> out);
 /// gamma by the polar quadrature and grad gamma = -int_wall W n_out dS, for any kernel (the
 /// geometries use their closed forms where they exist).
 WallFactorAt wall_factor_by_quadrature(const Kernel& unit_kernel, const Section& section);

@@ -1,6 +1,7 @@
 #include "io/scene_json.hpp"
 
 #include <array>
+#include <limits>
 #include <utility>
 
 #include "io/json_read.hpp"
@@ -23,10 +24,10 @@ constexpr NameTable<Operator, 3> kOperatorNames = {{{"plain", Operator::plain},
 constexpr NameTable<SigmaRelativeTo, 2> kRelativeToNames = {
     {{"R", SigmaRelativeTo::R}, {"dx", SigmaRelativeTo::dx}}};
 /// The JSON's names of the alternatives of the wall and of the quantity.
-enum class WallKind { plane, polygon };
+enum class WallKind { plane, polygon, mesh };
 enum class QuantityKind { gradient, divergence };
-constexpr NameTable<WallKind, 2> kWallNames = {
-    {{"plane", WallKind::plane}, {"polygon", WallKind::polygon}}};
+constexpr NameTable<WallKind, 3> kWallNames = {
+    {{"plane", WallKind::plane}, {"polygon", WallKind::polygon}, {"mesh", WallKind::mesh}}};
 constexpr NameTable<FluidSide, 2> kFluidSideNames = {
     {{"inside", FluidSide::inside}, {"outside", FluidSide::outside}}};
 constexpr NameTable<QuantityKind, 2> kQuantityNames = {
@@ -93,11 +94,14 @@ std::vector<Vec2> read_points(const Json& value, const std::string& path) {
   return points;
 }
 
-/// The same points as probe positions (z = 0).
-std::vector<Vec3> probe_points(const std::vector<Vec2>& points) {
-  std::vector<Vec3> out;
-  for (const Vec2& p : points) out.emplace_back(p.x(), p.y(), 0.0);
-  return out;
+/// A list of points of `dim` numbers each (z = 0 in 2D), each "path[i]".
+std::vector<Vec3> read_points(const Json& value, const std::string& path, int dim) {
+  const Json& array = read_array(value, path);
+  std::vector<Vec3> points;
+  points.reserve(array.size());
+  for (std::size_t i = 0; i < array.size(); ++i)
+    points.push_back(read_vector(array[i], index_key(path, i), dim));
+  return points;
 }
 
 /// n rows of n numbers, symmetric (the quadratic field's Hessian).
@@ -129,9 +133,9 @@ Json points_json(const std::vector<Vec2>& points) {
 }
 
 /// The points of a 2D scene's probes (their z is 0).
-Json probe_points_json(const std::vector<Vec3>& points) {
+Json points_json(const std::vector<Vec3>& points, int dim) {
   Json array = Json::array();
-  for (const Vec3& p : points) array.push_back(vector_json(p, 2));
+  for (const Vec3& p : points) array.push_back(vector_json(p, dim));
   return array;
 }
 
@@ -189,12 +193,49 @@ PolygonSpec read_polygon(const ObjectReader& r) {
 }
 
 /// The wall's type decides which other keys exist, so it is read first (as the field's is).
+/// A closed triangle mesh: its vertices (3 numbers each) and triangles (3 vertex indices each),
+/// both required; the engine checks the mesh itself (wall.triangles[t]: degenerate, ...).
+MeshSpec read_mesh(const ObjectReader& r) {
+  MeshSpec mesh;
+  const auto required = [&](std::string_view key) -> const Json& {
+    const Json* v = r.find(key);
+    if (v == nullptr) throw InputError(r.path_of(key), "a mesh wall needs vertices and triangles");
+    return *v;
+  };
+  mesh.vertices = read_points(required("vertices"), r.path_of("vertices"), 3);
+  const std::string triangles_key = r.path_of("triangles");
+  const Json& triangles = read_array(required("triangles"), triangles_key);
+  mesh.triangles.reserve(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const std::string key = index_key(triangles_key, t);
+    const Json& corners = read_array(triangles[t], key);
+    if (corners.size() != 3) throw InputError(key, "expected 3 vertex indices");
+    std::array<int, 3> triangle{};
+    for (int c = 0; c < 3; ++c)
+      triangle[c] = static_cast<int>(
+          read_integer(corners[c], index_key(key, c), 0, std::numeric_limits<int>::max()));
+    mesh.triangles.push_back(triangle);
+  }
+  r.optional("fluid", [&](const Json& v, const std::string& k) {
+    mesh.fluid = read_name(v, k, kFluidSideNames);
+  });
+  return mesh;
+}
+
 WallSpec read_wall(const Json& value, const std::string& path) {
-  if (read_type_first(value, path, kWallNames, WallKind::plane) == WallKind::plane) {
-    refuse_keys(value, path, {"vertices", "closed", "fluid"},
-                "applies to \"type\": \"polygon\" only");
-    const ObjectReader checks_the_keys(value, path, {"type"});
-    return PlaneWall{};
+  switch (read_type_first(value, path, kWallNames, WallKind::plane)) {
+    case WallKind::plane: {
+      refuse_keys(value, path, {"vertices", "fluid"},
+                  "applies to \"type\": \"polygon\" or \"mesh\" only");
+      refuse_keys(value, path, {"closed"}, "applies to \"type\": \"polygon\" only");
+      refuse_keys(value, path, {"triangles"}, "applies to \"type\": \"mesh\" only");
+      const ObjectReader checks_the_keys(value, path, {"type"});
+      return PlaneWall{};
+    }
+    case WallKind::mesh:
+      return read_mesh(ObjectReader(value, path, {"type", "vertices", "triangles", "fluid"}));
+    case WallKind::polygon:
+      break;
   }
   return read_polygon(ObjectReader(value, path, {"type", "vertices", "closed", "fluid"}));
 }
@@ -339,17 +380,17 @@ FaceSpec read_faces(const Json& value, const std::string& path) {
 constexpr std::int64_t kMaxSegmentProbes = 1'000'000;
 
 /// `count` points evenly spaced from `from` to `to`, both ends included.
-std::vector<Vec2> read_segment(const Json& value, const std::string& path) {
+std::vector<Vec3> read_segment(const Json& value, const std::string& path, int dim) {
   const ObjectReader r(value, path, {"from", "to", "count"});
   const auto required = [&](std::string_view key) -> const Json& {
     const Json* v = r.find(key);
     if (v == nullptr) throw InputError(r.path_of(key), "a segment needs from, to and count");
     return *v;
   };
-  const Vec2 from = read_point(required("from"), r.path_of("from"));
-  const Vec2 to = read_point(required("to"), r.path_of("to"));
+  const Vec3 from = read_vector(required("from"), r.path_of("from"), dim);
+  const Vec3 to = read_vector(required("to"), r.path_of("to"), dim);
   const auto count = read_integer(required("count"), r.path_of("count"), 1, kMaxSegmentProbes);
-  std::vector<Vec2> points;
+  std::vector<Vec3> points;
   for (std::int64_t i = 0; i < count; ++i) {
     const Scalar t = count == 1 ? 0.0 : static_cast<Scalar>(i) / static_cast<Scalar>(count - 1);
     points.push_back((1.0 - t) * from + t * to);  // this form gives both ends exactly
@@ -369,7 +410,7 @@ std::vector<Scalar> read_probe_distances(const Json& value, const std::string& p
 
 /// Refuses a second of the probe kinds d_over_R, points and segment, in 3D the 2D-only keys,
 /// and a direction for the divergence (which has none).
-void check_probe_keys(const ObjectReader& r, int dim, const Quantity& quantity) {
+void check_probe_keys(const ObjectReader& r, const Quantity& quantity) {
   const char* given = nullptr;
   for (const char* kind : {"d_over_R", "points", "segment"}) {
     if (r.find(kind) == nullptr) continue;
@@ -378,10 +419,6 @@ void check_probe_keys(const ObjectReader& r, int dim, const Quantity& quantity) 
                                             given + " is given too)");
     }
     given = kind;
-  }
-  for (const char* key : {"points", "segment"}) {
-    if (dim != 2 && r.find(key) != nullptr)
-      throw InputError(r.path_of(key), "2D only in this engine version (\"dimension\": 2)");
   }
   if (std::holds_alternative<Divergence>(quantity) && r.find("direction") != nullptr)
     throw InputError(r.path_of("direction"),
@@ -392,17 +429,17 @@ void check_probe_keys(const ObjectReader& r, int dim, const Quantity& quantity) 
 /// gradient's direction.
 void read_probes(const Json& value, const std::string& path, Scene& s) {
   const ObjectReader r(value, path, {"d_over_R", "points", "segment", "direction"});
-  check_probe_keys(r, s.dimension, s.quantity);
+  check_probe_keys(r, s.quantity);
   r.optional("d_over_R", [&](const Json& v, const std::string& k) {
     s.probes = NormalProbes{read_probe_distances(v, k)};
   });
   r.optional("points", [&](const Json& v, const std::string& k) {
-    const std::vector<Vec2> points = read_points(v, k);
+    std::vector<Vec3> points = read_points(v, k, s.dimension);
     if (points.empty()) throw InputError(k, "needs at least one probe");
-    s.probes = PointProbes{probe_points(points)};
+    s.probes = PointProbes{std::move(points)};
   });
   r.optional("segment", [&](const Json& v, const std::string& k) {
-    s.probes = PointProbes{probe_points(read_segment(v, k))};
+    s.probes = PointProbes{read_segment(v, k, s.dimension)};
   });
   r.optional("direction", [&](const Json& v, const std::string& k) {
     std::get<Gradient>(s.quantity).direction = read_vector(v, k, s.dimension);
@@ -460,6 +497,14 @@ Json scene_field_json(const Scene& s) {
 }
 
 Json wall_json(const Scene& s) {
+  if (const auto* mesh = std::get_if<MeshSpec>(&s.wall)) {
+    Json triangles = Json::array();
+    for (const auto& t : mesh->triangles) triangles.push_back({t[0], t[1], t[2]});
+    return {{"type", "mesh"},
+            {"vertices", points_json(mesh->vertices, 3)},
+            {"triangles", std::move(triangles)},
+            {"fluid", name_of(mesh->fluid, kFluidSideNames)}};
+  }
   const auto* polygon = std::get_if<PolygonSpec>(&s.wall);
   if (polygon == nullptr) return {{"type", "plane"}};
   Json j = {{"type", "polygon"},
@@ -476,7 +521,7 @@ Json probes_json(const Scene& s) {
   if (const auto* n = std::get_if<NormalProbes>(&s.probes)) {
     j["d_over_R"] = n->d_over_R;
   } else {
-    j["points"] = probe_points_json(std::get<PointProbes>(s.probes).points);
+    j["points"] = points_json(std::get<PointProbes>(s.probes).points, s.dimension);
   }
   if (const auto* g = std::get_if<Gradient>(&s.quantity); g && g->direction != Vec3::UnitX())
     j["direction"] = vector_json(g->direction, s.dimension);
@@ -577,6 +622,7 @@ InputError refusal_of(const std::string& key, const std::string& reason, bool fr
     const std::string index = key.substr(points.size(), key.find(']') - points.size());
     return InputError("probes.segment", "probe " + index + " of the segment " + reason);
   }
+  if (from_segment && key == "probes.points") return InputError("probes.segment", reason);
   return InputError(key, reason);
 }
 
