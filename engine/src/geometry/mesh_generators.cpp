@@ -1,5 +1,7 @@
 #include "geometry/mesh_generators.hpp"
 
+#include "sphbim/mesh_wall.hpp"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <map>
@@ -203,3 +205,24 @@ TriangleMesh mesh_sphere(Scalar radius, int subdivisions) {
 }
 
 }  // namespace sphbim::detail
+
+namespace sphbim {
+namespace {
+MeshSpec spec_of(detail::TriangleMesh mesh, FluidSide fluid) {
+  return {std::move(mesh.vertices), std::move(mesh.triangles), fluid};
+}
+}  // namespace
+
+MeshSpec box_mesh(const Vec3& lo, const Vec3& hi, FluidSide fluid) {
+  return spec_of(detail::mesh_box(lo, hi), fluid);
+}
+MeshSpec prism_mesh(const std::vector<Vec2>& polygon, Scalar z0, Scalar z1, FluidSide fluid) {
+  return spec_of(detail::mesh_prism(polygon, z0, z1), fluid);
+}
+MeshSpec cylinder_mesh(Scalar radius, Scalar height, int segments, FluidSide fluid) {
+  return spec_of(detail::mesh_cylinder(radius, height, segments), fluid);
+}
+MeshSpec sphere_mesh(Scalar radius, int subdivisions, FluidSide fluid) {
+  return spec_of(detail::mesh_sphere(radius, subdivisions), fluid);
+}
+}  // namespace sphbim
