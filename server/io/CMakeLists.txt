@@ -5,6 +5,7 @@ pkg_check_modules(LIBMD REQUIRED IMPORTED_TARGET libmd)  # SHA-256 of the point 
 add_library(sphbim_io
   src/json_input.cpp
   src/json_read.cpp
+  src/mesh_file.cpp
   src/scene_json.cpp
   src/sweep_spec.cpp
   src/result_table.cpp)

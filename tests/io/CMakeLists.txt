@@ -1,6 +1,7 @@
 # The JSON codec: scenes, sweep specs, result tables (pure, no engine work).
 add_executable(test_io
   json_input_test.cpp
+  mesh_file_test.cpp
   scene_json_test.cpp
   sweep_spec_test.cpp
   result_table_test.cpp)
