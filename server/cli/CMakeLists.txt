@@ -18,7 +18,8 @@ add_executable(sphbim
   src/sweep_command.cpp
   src/report_command.cpp
   src/stability_command.cpp
-  src/scene_command.cpp)
+  src/scene_command.cpp
+  src/mesh_command.cpp)
 target_link_libraries(sphbim
   PRIVATE sphbim::cli_core sphbim::report sphbim::io sphbim::engine sphbim::verification
           sphbim::warnings)

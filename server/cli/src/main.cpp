@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   // 1. Every subcommand registers its options; add new ones (bench) to this list.
   const std::array commands = {add_table1_command(app),    add_eval_command(app),
                                add_sweep_command(app),     add_report_command(app),
-                               add_stability_command(app), add_scene_command(app)};
+                               add_stability_command(app), add_scene_command(app),
+                               add_mesh_command(app)};
 
   // 2. A usage error is bad input too: status 2, after CLI11's message (help is status 0).
   try {

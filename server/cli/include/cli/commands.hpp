@@ -12,5 +12,6 @@ Command add_sweep_command(CLI::App& app);      ///< sweep_command.cpp
 Command add_report_command(CLI::App& app);     ///< report_command.cpp
 Command add_stability_command(CLI::App& app);  ///< stability_command.cpp
 Command add_scene_command(CLI::App& app);      ///< scene_command.cpp
+Command add_mesh_command(CLI::App& app);       ///< mesh_command.cpp
 
 }  // namespace sphbim::cli
