@@ -1,13 +1,13 @@
 #include "geometry/mesh_generators.hpp"
 
-#include "sphbim/mesh_wall.hpp"
-
 #include <Eigen/Geometry>
 #include <cmath>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "sphbim/mesh_wall.hpp"
 
 namespace sphbim::detail {
 namespace {
