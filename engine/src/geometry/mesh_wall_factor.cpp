@@ -17,6 +17,9 @@ constexpr Scalar kEps = std::numeric_limits<Scalar>::epsilon();
 constexpr Scalar kInvFourPi = 1.0 / (4.0 * kPi);
 /// Relative tolerance of each edge integral (the integrator's floor is 50 eps of its scale).
 constexpr Scalar kEdgeTolerance = 1e-14;
+/// Each edge's contribution to gamma (or a component of grad gamma) to this absolute error at
+/// least.
+constexpr Scalar kEdgeAbsolute = 1e-17;
 /// Below this t the monomial form of Phi'(t) is well conditioned (sum |c_k| t^k / |Phi'| < 4);
 /// above it 1/(4 pi) - T(1 - t) cancels by at most a factor 3.
 constexpr Scalar kMonomialLimit = 0.3;
@@ -199,8 +202,12 @@ EdgeResult integrate_edge(const RadialProfile& profile, const NearTriangle& t, b
     return Vec2(first * first_scale, psi * psi_scale) * (q * ch / (r + eta));
   };
   const Scalar u_a = std::asinh(in_a / q), u_b = std::asinh(in_b / q);
+  // The edge adds d times the integral: an edge whose line passes within round-off of x (d of
+  // 1e-17 on a tilted mesh) needs the integral only to kEdgeAbsolute / |d|, not to 1e-14 of
+  // itself over a u range of +-40, which no panel count reaches.
+  const Scalar abs_tol = kEdgeAbsolute / (std::abs(d) * std::max(t.first_scale, t.psi_scale));
   const auto result =
-      integrate_adaptive_panels(integrand, std::vector<Scalar>{u_a, u_b}, kEdgeTolerance);
+      integrate_adaptive_panels(integrand, std::vector<Scalar>{u_a, u_b}, kEdgeTolerance, abs_tol);
   if (!result.converged)
     throw NumericalError("mesh wall factor: an edge integral did not converge");
   out.value += d * Vec2(result.value[0] * t.first_scale, result.value[1] * t.psi_scale);
