@@ -344,6 +344,11 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
                                ": a layer thinner than R / " + approximate_number(kMaxLayerKR) +
                                " is beyond the references and every lattice under the "
                                "particle cap");
+      if (std::holds_alternative<MeshSpec>(s.wall) && k.norm() > kMaxMeshLayerKR)
+        throw InvalidScene(std::string(key) + ".k",
+                           "|k| R exceeds " + approximate_number(kMaxMeshLayerKR) +
+                               " on a mesh wall: its fluid reference integrates behind the "
+                               "wall too, where the field grows by e^(|k| R)");
     }
     Scalar log_bound = log_field_bound(unit, lo, hi);
     if (const auto* e = std::get_if<ExponentialField>(&unit)) {
