@@ -58,7 +58,7 @@ TEST(StabilityCatalogueShape, NamesAreUniqueAndEveryKindAndGroupAppears) {
   }
   EXPECT_EQ(kinds.size(), 4u);
   for (const char* g :
-       {"stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d", "walls"})
+       {"stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d", "walls", "walls3d"})
     EXPECT_EQ(groups.count(g), 1u) << g;
 }
 

@@ -673,6 +673,149 @@ void add_wall_cases(Add& add) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// 3D mesh walls: edges, corners, a small obstacle and the mesh's refusals
+
+/// A 3D scene whose wall is `mesh`, the quadratic field of the corner tests.
+Scene mesh_wall_scene(MeshSpec mesh, std::vector<Vec3> probes) {
+  Scene s = default_scene(3);
+  s.wall = std::move(mesh);
+  s.probes = PointProbes{std::move(probes)};
+  s.quantity = Gradient{QuadraticField{1.0, Vec3Param(1, 0.5, -0.3), Mat3Param::Identity()}};
+  s.particles.R_over_dx = 8;
+  s.particles.offset = Vec3(0.5, 0.5, 0.5);
+  s.faces.R_over_dl = 4;
+  return s;
+}
+
+MeshSpec cube_mesh() {
+  return box_mesh(Vec3(0, 0, 0), Vec3(4, 4, 4), FluidSide::inside);
+}
+
+/// The terms at `near` (1e-14 R from `on`) against those at `on`, over |F| + |B| there.
+StabilityOutcome mesh_continuity(const Vec3& on, const Vec3& near, Scalar gamma_on) {
+  const auto p = evaluate(mesh_wall_scene(cube_mesh(), {on, near})).probes;
+  const Scalar scale = std::abs(p[0].fluid.exact.value()) + std::abs(p[0].boundary.exact.value());
+  const Scalar worst =
+      std::max({std::abs(p[1].fluid.exact.value() - p[0].fluid.exact.value()),
+                std::abs(p[1].boundary.exact.value() - p[0].boundary.exact.value()),
+                std::abs(p[1].gamma - p[0].gamma)}) /
+      scale;
+  return {worst <= 1e-10 && std::abs(p[0].gamma - gamma_on) <= 1e-14,
+          "terms 1e-14 R away differ by " + sci(worst, 1) + " of |F| + |B| (gamma " +
+              general(p[0].gamma, 15) + ")"};
+}
+
+StabilityOutcome mesh_integration_by_parts(Scene s) {
+  Scalar worst = 0;
+  for (const ProbeResult& p : evaluate(s).probes) worst = std::max(worst, by_parts_gap(p));
+  return {worst <= 1e-10, "|F + B - smoothed| " + sci(worst, 1) + " of |F| + |B|"};
+}
+
+StabilityOutcome small_sphere() {
+  // An obstacle of radius R/10 (1280 triangles), the fluid around it: probes on a vertex of
+  // the mesh and 0.3 R from the centre.
+  const MeshSpec sphere = sphere_mesh(0.1, 3, FluidSide::outside);
+  Scene s = mesh_wall_scene(sphere, {sphere.vertices[0], Vec3(0.3, 0, 0)});
+  const auto p = evaluate(s).probes;
+  Scalar worst = 0;
+  for (const ProbeResult& q : p) worst = std::max(worst, by_parts_gap(q));
+  const bool gammas =
+      p[0].gamma > 0.97 && p[0].gamma < 1.0 && p[1].gamma > p[0].gamma && p[1].gamma < 1.0;
+  return {worst <= 1e-10 && gammas, "|F + B - smoothed| " + sci(worst, 1) +
+                                        " of |F| + |B|; gamma " + general(p[0].gamma, 6) +
+                                        " on the surface, " + general(p[1].gamma, 6) + " at 0.3 R"};
+}
+
+StabilityOutcome mesh_corner_long_faces() {
+  Scene s = mesh_wall_scene(cube_mesh(), {Vec3(0.25, 0.25, 0.25)});
+  s.faces.R_over_dl = 0.1;  // one face point a triangle, its centroid over 1.3 R from the corner
+  const ProbeResult p = evaluate(s).probes.at(0);
+  const Scalar E = error_value(p.E_dl);
+  return {p.cost.faces == 0 && E == 1.0,
+          std::to_string(p.cost.faces) + " face points in the support, E_dl " + general(E, 15)};
+}
+
+template <class Spoil>
+StabilityOutcome mesh_refused(Spoil spoil, const std::string& key) {
+  return refused(
+      [&](Scene& s) {
+        s = mesh_wall_scene(cube_mesh(), {Vec3(1, 1, 1)});
+        spoil(std::get<MeshSpec>(s.wall));
+      },
+      key);
+}
+
+template <class Add>
+void add_walls3d_cases(Add& add) {
+  using K = ExpectationKind;
+  add("walls3d_sphere_R_over_10", "walls3d", K::value,
+      "a sphere of radius R/10 (1280 triangles), the fluid outside: F + B = int W grad phi / "
+      "gamma to 1e-10 on its surface and 0.3 R from its centre; 0.97 < gamma < 1",
+      [] { return small_sphere(); });
+  add("walls3d_probe_1e-14_from_edge", "walls3d", K::value,
+      "a cube's edge: the terms 1e-14 R from it within 1e-10 of the edge's; gamma 1/4 on it",
+      [] { return mesh_continuity(Vec3(0, 0, 2), Vec3(1e-14, 1e-14, 2), 0.25); });
+  add("walls3d_probe_1e-14_from_vertex", "walls3d", K::value,
+      "a cube's vertex: the terms 1e-14 R from it within 1e-10 of the vertex's; gamma 1/8 on it",
+      [] { return mesh_continuity(Vec3(0, 0, 0), Vec3(1e-14, 1e-14, 1e-14), 0.125); });
+  add("walls3d_corner_exp_layer_0.05", "walls3d", K::value,
+      "a cube's corner, phi = exp(-20 x) (the steepest layer a mesh takes): F + B = int W grad "
+      "phi / gamma to 1e-10, at the corner and 0.25 R from its three faces",
+      [] {
+        Scene s = mesh_wall_scene(cube_mesh(), {Vec3(0, 0, 0), Vec3(0.25, 0.25, 0.25)});
+        s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-20, 0, 0)}};
+        return mesh_integration_by_parts(s);
+      });
+  add("walls3d_steeper_layer_refused", "walls3d", K::refusal,
+      "phi = exp(-21 x) on a mesh: InvalidScene \"field.k\" (behind the wall it grows by e^21, "
+      "beyond the cones' digits)",
+      [] {
+        return refused(
+            [](Scene& s) {
+              s = mesh_wall_scene(cube_mesh(), {Vec3(1, 1, 1)});
+              s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-21, 0, 0)}};
+            },
+            "field.k");
+      });
+  add("walls3d_corner_R_over_dl_0.1", "walls3d", K::value,
+      "a cube's corner, R/dl = 0.1: no face point in the support, E_dl = 1",
+      [] { return mesh_corner_long_faces(); });
+  add("walls3d_edge_E_dl_order_2", "walls3d", K::order,
+      "0.25 R from both faces of a cube's edge: E_dl of order 1.9..2.1 over R/dl = 4, 8, 16, 32 "
+      "(the plane's is 5)",
+      [] {
+        Scene s = mesh_wall_scene(cube_mesh(), {Vec3(0.25, 0.25, 2)});
+        s.outputs = OutputSet{false, false, true, false, false};
+        return order_in_band(s, {4, 8, 16, 32}, set_R_over_dl, &ProbeResult::E_dl, 1.9, 2.1);
+      });
+  add("walls3d_degenerate_triangle_refused", "walls3d", K::refusal,
+      "a triangle with a repeated vertex: InvalidScene \"wall.triangles[3]\"", [] {
+        return mesh_refused([](MeshSpec& m) { m.triangles[3] = {4, 4, 7}; }, "wall.triangles[3]");
+      });
+  add("walls3d_flipped_triangle_refused", "walls3d", K::refusal,
+      "a triangle listed clockwise: InvalidScene \"wall.triangles[5]\"", [] {
+        return mesh_refused([](MeshSpec& m) { std::swap(m.triangles[5][1], m.triangles[5][2]); },
+                            "wall.triangles[5]");
+      });
+  add("walls3d_open_mesh_refused", "walls3d", K::refusal,
+      "a triangle missing (an open edge): InvalidScene \"wall.triangles[1]\", the first "
+      "triangle on an open edge",
+      [] {
+        return mesh_refused([](MeshSpec& m) { m.triangles.pop_back(); }, "wall.triangles[1]");
+      });
+  add("walls3d_nan_vertex_refused", "walls3d", K::refusal,
+      "a NaN coordinate: InvalidScene \"wall.vertices[6]\"", [] {
+        return mesh_refused([](MeshSpec& m) { m.vertices[6].x() = std::nan(""); },
+                            "wall.vertices[6]");
+      });
+  add("walls3d_far_vertex_refused", "walls3d", K::refusal,
+      "a vertex at 1e9 R: InvalidScene \"wall.vertices[6]\"", [] {
+        return mesh_refused([](MeshSpec& m) { m.vertices[6] = Vec3(1e9, 1e9, 1e9); },
+                            "wall.vertices[6]");
+      });
+}
+
+// ---------------------------------------------------------------------------------------------
 
 std::vector<StabilityCase> make_catalogue() {
   using K = ExpectationKind;
@@ -798,6 +941,7 @@ std::vector<StabilityCase> make_catalogue() {
       });
   add_3d_cases(add);
   add_wall_cases(add);
+  add_walls3d_cases(add);
   return c;
 }
 

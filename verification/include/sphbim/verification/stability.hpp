@@ -26,9 +26,9 @@ struct StabilityOutcome {
 };
 
 struct StabilityCase {
-  std::string name;  ///< snake_case, unique
-  std::string
-      group;  ///< "stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d", "walls"
+  std::string name;   ///< snake_case, unique
+  std::string group;  ///< "stiff", "ratios", "probes", "lengths", "round-off", "refusal", "3d",
+                      ///< "walls", "walls3d"
   ExpectationKind kind = ExpectationKind::value;
   std::string expectation;  ///< in words, with its tolerance
   std::function<StabilityOutcome()> run;
