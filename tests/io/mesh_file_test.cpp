@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "io/scene_json.hpp"
 #include "test_support.hpp"
 
 namespace sphbim::test {
@@ -335,6 +336,30 @@ TEST(MeshWrite, BinaryStlRefusesCoordinatesBeyondSinglePrecision) {
   const MeshSpec far = box_mesh(Vec3(0, 0, 0), Vec3(1e39, 1, 1), FluidSide::inside);
   std::ostringstream out;
   EXPECT_THROW(io::write_stl(far, out), std::range_error);
+}
+
+// A scene's "wall": {"type": "mesh", "file": PATH} reads the file, takes "fluid" beside it, and
+// is written back as the mesh it read; a missing file is refused under wall.file.
+TEST_F(MeshFile, ASceneWallNamesItsFile) {
+  const std::string path = written("box.obj", kBox, io::write_obj);
+  const io::Json text = {{"dimension", 3},
+                         {"wall", {{"type", "mesh"}, {"file", path}, {"fluid", "outside"}}},
+                         {"probes", {{"points", {{2, 0, 0}}}}}};
+  const Scene s = io::scene_from_json(text);
+  MeshSpec expected = kBox;
+  expected.fluid = FluidSide::outside;
+  EXPECT_EQ(std::get<MeshSpec>(s.wall), expected);
+  EXPECT_EQ(io::scene_to_json(s).at("wall"), io::mesh_wall_json(expected));
+  io::Json missing = text;
+  missing["wall"]["file"] = dir_.file("absent.stl");
+  const io::InputError e = error_of([&] { io::scene_from_json(missing); });
+  EXPECT_EQ(e.key(), "wall.file");
+  EXPECT_NE(std::string(e.what()).find("absent.stl"), std::string::npos) << e.what();
+  io::Json both = text;
+  both["wall"]["vertices"] = io::Json::array();
+  EXPECT_EQ(error_of([&] { io::scene_from_json(both); }).key(), "wall.file");
+  const io::Json plane = {{"wall", {{"file", path}}}};
+  EXPECT_EQ(error_of([&] { io::scene_from_json(plane); }).key(), "wall.file");
 }
 
 TEST(MeshWallJson, IsTheSceneWallWithExactNumbers) {

@@ -112,6 +112,14 @@ TEST_F(Hostile, KernelRadiusOutsideWhatADoubleHolds) {
       << axis->body;
 }
 
+TEST_F(Hostile, AMeshFileOfTheHostIsNeverRead) {
+  // The file exists on the server's machine: the service still refuses to read it.
+  expect_refused(post(R"({"base": {"dimension": 3,
+                                   "wall": {"type": "mesh", "file": "/etc/hostname"},
+                                   "probes": {"points": [[0, 0, 0]]}}})"),
+                 422, "a mesh file", "base.wall.file");
+}
+
 TEST_F(Hostile, TooManyPoints) {
   expect_refused(post(grid_spec(40).dump()), 422, "1600 points over a limit of 1000");
   expect_refused(post(grid_spec(40).dump(), "/v1/sweeps:validate"), 422, "validate too");

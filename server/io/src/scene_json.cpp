@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "io/json_read.hpp"
+#include "io/mesh_file.hpp"
 #include "sphbim/evaluator.hpp"
 
 namespace sphbim::io {
@@ -194,9 +195,19 @@ PolygonSpec read_polygon(const ObjectReader& r) {
 
 /// The wall's type decides which other keys exist, so it is read first (as the field's is).
 /// A closed triangle mesh: its vertices (3 numbers each) and triangles (3 vertex indices each),
-/// both required; the engine checks the mesh itself (wall.triangles[t]: degenerate, ...).
+/// or an STL or OBJ file holding them (a path relative to the working directory); the engine
+/// checks the mesh itself (wall.triangles[t]: degenerate, ...).
 MeshSpec read_mesh(const ObjectReader& r) {
   MeshSpec mesh;
+  if (const Json* file = r.find("file")) {
+    if (r.find("vertices") != nullptr || r.find("triangles") != nullptr)
+      throw InputError(r.path_of("file"), "give either a file or vertices and triangles");
+    mesh = read_mesh_file(read_string(*file, r.path_of("file")));
+    r.optional("fluid", [&](const Json& v, const std::string& k) {
+      mesh.fluid = read_name(v, k, kFluidSideNames);
+    });
+    return mesh;
+  }
   const auto required = [&](std::string_view key) -> const Json& {
     const Json* v = r.find(key);
     if (v == nullptr) throw InputError(r.path_of(key), "a mesh wall needs vertices and triangles");
@@ -228,12 +239,13 @@ WallSpec read_wall(const Json& value, const std::string& path) {
       refuse_keys(value, path, {"vertices", "fluid"},
                   "applies to \"type\": \"polygon\" or \"mesh\" only");
       refuse_keys(value, path, {"closed"}, "applies to \"type\": \"polygon\" only");
-      refuse_keys(value, path, {"triangles"}, "applies to \"type\": \"mesh\" only");
+      refuse_keys(value, path, {"triangles", "file"}, "applies to \"type\": \"mesh\" only");
       const ObjectReader checks_the_keys(value, path, {"type"});
       return PlaneWall{};
     }
     case WallKind::mesh:
-      return read_mesh(ObjectReader(value, path, {"type", "vertices", "triangles", "fluid"}));
+      return read_mesh(
+          ObjectReader(value, path, {"type", "vertices", "triangles", "fluid", "file"}));
     case WallKind::polygon:
       break;
   }
@@ -497,14 +509,7 @@ Json scene_field_json(const Scene& s) {
 }
 
 Json wall_json(const Scene& s) {
-  if (const auto* mesh = std::get_if<MeshSpec>(&s.wall)) {
-    Json triangles = Json::array();
-    for (const auto& t : mesh->triangles) triangles.push_back({t[0], t[1], t[2]});
-    return {{"type", "mesh"},
-            {"vertices", points_json(mesh->vertices, 3)},
-            {"triangles", std::move(triangles)},
-            {"fluid", name_of(mesh->fluid, kFluidSideNames)}};
-  }
+  if (const auto* mesh = std::get_if<MeshSpec>(&s.wall)) return mesh_wall_json(*mesh);
   const auto* polygon = std::get_if<PolygonSpec>(&s.wall);
   if (polygon == nullptr) return {{"type", "plane"}};
   Json j = {{"type", "polygon"},

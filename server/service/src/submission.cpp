@@ -20,6 +20,12 @@ DecodedSubmission decode_submission(std::string_view body, const SubmissionLimit
   }
   io::Json spec_json = request;
   spec_json.erase("force");
+  // The service reads no file of its host on a client's behalf: a mesh comes as its vertices
+  // and triangles (`sphbim mesh file PATH` writes them).
+  if (spec_json.contains(io::Json::json_pointer("/base/wall/file")))
+    throw io::InputError("base.wall.file",
+                         "the service reads no files: send the mesh's vertices and triangles "
+                         "(sphbim mesh file PATH writes them)");
   // 3. The spec, then every point: parsed, validated, canonical, hashed.
   io::SweepLimits sweep_limits;
   sweep_limits.max_points = limits.max_points;
