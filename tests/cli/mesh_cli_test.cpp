@@ -11,6 +11,7 @@
 
 #include "io/json_input.hpp"
 #include "io/mesh_file.hpp"
+#include "mesh_support.hpp"
 #include "test_support.hpp"
 
 namespace sphbim::test {
@@ -68,25 +69,6 @@ double volume(const MeshSpec& mesh) {
              a.z() * (b.x() * c.y() - b.y() * c.x());
   }
   return six_v / 6;
-}
-
-MeshSpec in_first_appearance_order(const MeshSpec& mesh) {
-  MeshSpec out;
-  out.fluid = mesh.fluid;
-  std::vector<int> renamed(mesh.vertices.size(), -1);
-  for (const auto& t : mesh.triangles) {
-    std::array<int, 3> u{};
-    for (std::size_t c = 0; c < 3; ++c) {
-      int& r = renamed[static_cast<std::size_t>(t[c])];
-      if (r < 0) {
-        r = static_cast<int>(out.vertices.size());
-        out.vertices.push_back(mesh.vertices[static_cast<std::size_t>(t[c])]);
-      }
-      u[c] = r;
-    }
-    out.triangles.push_back(u);
-  }
-  return out;
 }
 
 class MeshCli : public ::testing::Test {

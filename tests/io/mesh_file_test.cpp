@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "io/scene_json.hpp"
+#include "mesh_support.hpp"
 #include "test_support.hpp"
 
 namespace sphbim::test {
@@ -19,27 +20,6 @@ namespace {
 
 using io::MeshFileLimits;
 using io::read_mesh_file;
-
-/// `mesh` with its vertices renumbered in order of first appearance in the triangle list: the
-/// numbering STL reading gives, since STL lists corners, not vertices.
-MeshSpec in_first_appearance_order(const MeshSpec& mesh) {
-  MeshSpec out;
-  out.fluid = mesh.fluid;
-  std::vector<int> renamed(mesh.vertices.size(), -1);
-  for (const auto& t : mesh.triangles) {
-    std::array<int, 3> u{};
-    for (std::size_t c = 0; c < 3; ++c) {
-      int& r = renamed[static_cast<std::size_t>(t[c])];
-      if (r < 0) {
-        r = static_cast<int>(out.vertices.size());
-        out.vertices.push_back(mesh.vertices[static_cast<std::size_t>(t[c])]);
-      }
-      u[c] = r;
-    }
-    out.triangles.push_back(u);
-  }
-  return out;
-}
 
 /// `mesh` with every coordinate rounded to single precision, as binary STL stores it. Through a
 /// volatile float: GCC 12.2 at -O3 vectorizes the plain loop and leaves the x and y of the last
