@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -37,8 +37,10 @@ void require_positive(Scalar v, Key key) {
 /// never a conversion that overflows.
 std::string approximate_number(Scalar v) {
   char text[32];
-  std::snprintf(text, sizeof text, std::abs(v) < 1e15 ? "%.0f" : "%.3g", v);
-  return text;
+  const auto end = std::abs(v) < 1e15
+                       ? std::to_chars(text, text + sizeof text, v, std::chars_format::fixed, 0)
+                       : std::to_chars(text, text + sizeof text, v, std::chars_format::general, 3);
+  return std::string(text, end.ptr);
 }
 
 template <class M>
