@@ -610,6 +610,35 @@ TEST_F(Cli, Table1ChosenRdxNotInThePaperHasNullPaperValue) {
   EXPECT_TRUE(rows[1]["paper_R_over_dl"].is_null());
 }
 
+TEST_F(Cli, Table1SearchesTheIntervalItIsGiven) {
+  // A mesh face of 6 R by 6 R is cut into sub-triangles of its diagonal over n: at R/dx = 2 the
+  // first subdivision as accurate as the particles lies below R/dl = 1, the default start.
+  const std::string cube =
+      R"({"dimension": 3, "wall": {"type": "mesh", "fluid": "inside",
+            "vertices": [[0,0,0],[6,0,0],[6,6,0],[0,6,0],[0,0,6],[6,0,6],[6,6,6],[0,6,6]],
+            "triangles": [[0,2,1],[0,3,2],[4,5,6],[4,6,7],[0,1,5],[0,5,4],
+                          [1,2,6],[1,6,5],[2,3,7],[2,7,6],[3,0,4],[3,4,7]]},
+          "probes": {"points": [[0, 3, 3]]}})";
+  const std::string scene = "--scene '" + dir_.write("cube.json", cube).string() + "'";
+  const RunOutput from_one = run_sphbim(dir_, "table1 --json --rdx 2 " + scene);
+  EXPECT_EQ(from_one.status, 3) << from_one.err;
+  EXPECT_NE(from_one.err.find("already as accurate"), std::string::npos) << from_one.err;
+  const RunOutput wider = run_sphbim(dir_, "table1 --json --rdx 2 --rdl-min 0.1 " + scene);
+  ASSERT_EQ(wider.status, 0) << wider.err;
+  const double rdl = Json::parse(wider.out)[0]["R_over_dl"];
+  EXPECT_GT(rdl, 0.1);
+  EXPECT_LT(rdl, 1.0);
+  const std::pair<const char*, const char*> refusals[] = {{"--rdl-min 0", "--rdl-min"},
+                                                          {"--rdl-min nan", "--rdl-min"},
+                                                          {"--rdl-max 0.5", "--rdl-max"},
+                                                          {"--rdl-min 2 --rdl-max 2", "--rdl-max"}};
+  for (const auto& [bad, option] : refusals) {
+    const RunOutput refused = run_sphbim(dir_, std::string("table1 --rdx 2 ") + bad);
+    EXPECT_EQ(refused.status, 2) << bad;
+    EXPECT_NE(refused.err.find(option), std::string::npos) << bad << ": " << refused.err;
+  }
+}
+
 TEST_F(Cli, Table1PrintsAReadableTable) {
   const RunOutput run = run_sphbim(dir_, "table1");
   ASSERT_EQ(run.status, 0) << run.err;

@@ -90,5 +90,40 @@ TEST(Table1Solver, ThrowsWhenNoCrossingIsBracketed) {
   EXPECT_THROW(solve_table1(Scene{}, {4.0}, options), NumericalError);
 }
 
+/// Table I at a corner of the cube [0, 6R]^3 (fluid inside, the lattice offset by half a spacing
+/// in every direction), along the corner's diagonal. A mesh's faces change only when the
+/// subdivision n = ceil(L R/dl) of its triangles (longest edge L = 6 sqrt 2 R) does, so |eps_dl|
+/// is a step function of R/dl and the crossing is one of its steps: the faces of n sub-triangles
+/// are worse than the particles, those of n + 1 are not.
+TEST(Table1Solver, AtAMeshCornerIsAStepOfTheSubdivision) {
+  Scene base;
+  base.dimension = 3;
+  base.wall = box_mesh(Vec3::Zero(), Vec3::Constant(6.0), FluidSide::inside);
+  base.particles.offset = Vec3::Constant(0.5);
+  base.quantity = Gradient{AffineField{}, Vec3::Constant(1.0 / std::sqrt(3.0))};
+  base.probes = PointProbes{{Vec3::Zero()}};
+  Table1Options options;
+  options.R_over_dl_min = 0.1;
+  const Scalar longest = 6.0 * std::sqrt(2.0);
+  const std::vector<Table1Row> rows = solve_table1(base, {4.0}, options);
+  ASSERT_EQ(rows.size(), 1u);
+  const Scalar steps = rows[0].R_over_dl * longest;
+  const Scalar n = std::round(steps);
+  EXPECT_NEAR(steps, n, 1e-8);
+  auto errors_at = [&](Scalar subdivisions) {
+    Scene scene = base;
+    scene.particles.R_over_dx = 4.0;
+    scene.faces.R_over_dl = (subdivisions - 0.5) / longest;  // ceil(L R/dl) = subdivisions
+    const ProbeResult p = evaluate(scene).probes.at(0);
+    return std::pair{std::abs(*p.boundary.exact - *p.boundary.discrete),
+                     std::abs(*p.fluid.exact - *p.fluid.discrete)};
+  };
+  const auto [dl_coarse, dx_coarse] = errors_at(n);
+  EXPECT_GT(dl_coarse, dx_coarse) << n << " sub-triangles per edge";
+  const auto [dl_fine, dx_fine] = errors_at(n + 1);
+  EXPECT_LE(dl_fine, dx_fine) << n + 1 << " sub-triangles per edge";
+  EXPECT_WITHIN(rows[0].eps_dx, dx_fine, (Tolerance{0, 1e-12}));
+}
+
 }  // namespace
 }  // namespace sphbim::test

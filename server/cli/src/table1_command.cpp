@@ -1,6 +1,7 @@
-// sphbim table1 [--json] [--rdx 2,2.5,...] [--scene SCENE.json]: the paper's Table I beside
-// our values, for the default scene or any scene of the paper's kind (e.g. with disorder, or
-// in 3D, where the paper gives no values and its columns stay empty).
+// sphbim table1 [--json] [--rdx 2,2.5,...] [--scene SCENE.json] [--rdl-min A --rdl-max B]: the
+// paper's Table I beside our values, for the default scene or any scene of the paper's kind (e.g.
+// with disorder, or in 3D, where the paper gives no values and its columns stay empty), or at a
+// point probe of any wall (an edge or a corner of a mesh).
 
 #include <chrono>
 #include <cmath>
@@ -17,10 +18,14 @@
 namespace sphbim::cli {
 namespace {
 
-struct Table1Options {
+struct Table1CommandOptions {
   bool json = false;
   std::vector<double> R_over_dx = {2.0, 2.5, 3.0, 3.5, 4.0};
   std::string scene_path;  ///< empty: the default scene
+  /// The R/dl search interval. A mesh's faces are cut by its triangles' longest edges, not by R,
+  /// so a coarse mesh face may need R/dl below 1.
+  double R_over_dl_min = sphbim::Table1Options{}.R_over_dl_min;
+  double R_over_dl_max = sphbim::Table1Options{}.R_over_dl_max;
 };
 
 /// The paper's row for R/dx; its table is 2D only, so a 3D scene has none.
@@ -70,17 +75,24 @@ void print_table(const std::vector<Table1Row>& rows, double seconds, const std::
               1e3 * seconds);
 }
 
-int run_table1(const Table1Options& options) {
+int run_table1(const Table1CommandOptions& options) {
   for (const double x : options.R_over_dx) {
     if (!std::isfinite(x) || x <= 0) throw io::InputError("--rdx", "values must be positive");
   }
+  if (!std::isfinite(options.R_over_dl_min) || !(options.R_over_dl_min > 0.0))
+    throw io::InputError("--rdl-min", "must be positive and finite");
+  if (!std::isfinite(options.R_over_dl_max) || !(options.R_over_dl_max > options.R_over_dl_min))
+    throw io::InputError("--rdl-max", "must be finite and above --rdl-min");
+  sphbim::Table1Options search;
+  search.R_over_dl_min = options.R_over_dl_min;
+  search.R_over_dl_max = options.R_over_dl_max;
   // The base scene's R/dx and probes are replaced by the solver; the rest (kernel, field,
   // lattice placement, disorder, faces offset) is the user's.
   const Scene base = options.scene_path.empty()
                          ? Scene{}
                          : io::scene_from_json(io::parse_json_text(read_input(options.scene_path)));
   const auto start = std::chrono::steady_clock::now();
-  const auto rows = solve_table1(base, options.R_over_dx);
+  const auto rows = solve_table1(base, options.R_over_dx, search);
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
   if (options.json) {
     std::cout << rows_json(rows, base.dimension).dump(2) << '\n';
@@ -93,14 +105,20 @@ int run_table1(const Table1Options& options) {
 }  // namespace
 
 Command add_table1_command(CLI::App& app) {
-  auto options = std::make_shared<Table1Options>();
+  auto options = std::make_shared<Table1CommandOptions>();
   CLI::App* sub = app.add_subcommand("table1", "Reproduce the paper's Table I (R/dx -> R/dl)");
   sub->add_flag("--json", options->json, "Print a JSON array instead of a table");
   sub->add_option("--rdx", options->R_over_dx, "R/dx values, comma separated")
       ->delimiter(',')
       ->capture_default_str();
   sub->add_option("--scene", options->scene_path,
-                  "Base scene (JSON file or -): its kernel, field, lattice, disorder and faces");
+                  "Base scene (JSON file or -): its kernel, field, lattice, disorder and faces; "
+                  "on a wall other than the plane, its first probe");
+  sub->add_option("--rdl-min", options->R_over_dl_min,
+                  "Smallest R/dl searched (the coarsest faces)")
+      ->capture_default_str();
+  sub->add_option("--rdl-max", options->R_over_dl_max, "Largest R/dl searched")
+      ->capture_default_str();
   return {sub, [options] { return run_table1(*options); }};
 }
 
