@@ -223,6 +223,60 @@ Outcome bench_plane3d(int reps) {
   return o;
 }
 
+/// edge3d: the cube mesh's face centre, edge and corner, beside the 3D plane, each evaluated
+/// whole (references and sums) in turn, repetition by repetition, so that all four see the same
+/// load. The face centre sees the plane within the support: its fluid sum must be the plane's
+/// (the same lattice about the probe, summed in another order), and its references, from the
+/// mesh's adaptive quadrature, the plane's closed forms. No NumPy counterpart.
+Outcome bench_edge3d(int reps) {
+  using sphbim::bench::Edge3dProbe;
+  using sphbim::bench::Edge3dResult;
+  constexpr std::array<Edge3dProbe, 4> probes{Edge3dProbe::plane, Edge3dProbe::face,
+                                              Edge3dProbe::edge, Edge3dProbe::corner};
+  constexpr std::array<const char*, 4> names{"plane", "face", "edge", "corner"};
+  std::array<Edge3dResult, 4> results;
+  std::array<std::vector<Scalar>, 4> times;
+  for (int r = 0; r < reps; ++r)
+    for (std::size_t i = 0; i < probes.size(); ++i)
+      times[i].push_back(
+          median_seconds(1, [&] { results[i] = sphbim::bench::run_edge3d(probes[i]); }));
+  auto median = [](std::vector<Scalar> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const Edge3dResult &plane = results[0], &face = results[1];
+  const Scalar sum_diff = relative_difference(face.fluid_discrete, plane.fluid_discrete);
+  const Scalar ref_diff =
+      std::max(relative_difference(face.F, plane.F), relative_difference(face.B, plane.B));
+  const Scalar plane_s = median(times[0]);
+  Outcome o{"edge3d", 0.0, {}, true, "", {}};
+  o.agree = sum_diff <= 1e-12 && ref_diff <= 1e-10 && face.particles == plane.particles;
+  Json rows = Json::object();
+  std::string text = "R/dx = R/dl = 32, whole evaluations:";
+  for (std::size_t i = 0; i < probes.size(); ++i) {
+    const Edge3dResult& e = results[i];
+    const Scalar seconds = median(times[i]);
+    if (i > 0) o.ours_seconds += seconds;
+    rows[names[i]] = {{"seconds", seconds},
+                      {"over_plane", seconds / plane_s},
+                      {"fluid_sum_seconds", e.fluid_seconds},
+                      {"boundary_sum_seconds", e.boundary_seconds},
+                      {"particles", e.particles},
+                      {"face_points", e.face_points},
+                      {"E_dx", e.E_dx},
+                      {"E_dl", e.E_dl}};
+    char part[160];
+    std::snprintf(part, sizeof part, "%s %s %.1f ms (%.1fx the plane; E_dx %.1e, E_dl %.1e)",
+                  i > 0 ? ";" : "", names[i], 1e3 * seconds, seconds / plane_s, e.E_dx, e.E_dl);
+    text += part;
+  }
+  o.ours = {{"R_over_dx", 32}, {"R_over_dl", 32}, {"probes", rows}};
+  text += "; the face centre's fluid sum is the plane's to " + sci(sum_diff) +
+          " (limit 1e-12), its references the plane's to " + sci(ref_diff) + " (limit 1e-10)";
+  o.agreement = text;
+  return o;
+}
+
 /// The disordered sum's cost per interaction against the ordered one's, measured in this run.
 Outcome bench_disorder_cost(int reps) {
   sphbim::bench::DisorderCost r;
@@ -292,16 +346,17 @@ Outcome bench_threads(int reps) {
 
 int main(int argc, char** argv) {
   CLI::App app{"sphbim-bench: the NumPy reference's workloads, side by side with it"};
-  std::vector<std::string> workloads{"map",     "disorder", "highres",
-                                     "plane3d", "corner",   "disorder_cost"};
+  std::vector<std::string> workloads{"map",    "disorder", "highres",      "plane3d",
+                                     "corner", "edge3d",   "disorder_cost"};
   int repetitions = 5;
   std::string reference = SPHBIM_NUMPY_REFERENCE, python;
   bool no_reference = false, json = false, require_reference = false;
-  app.add_option("--workload", workloads,
-                 "map, disorder, highres, plane3d, corner, disorder_cost, threads (default: all "
-                 "but threads)")
-      ->check(CLI::IsMember(
-          {"map", "disorder", "highres", "plane3d", "corner", "disorder_cost", "threads"}));
+  app.add_option(
+         "--workload", workloads,
+         "map, disorder, highres, plane3d, corner, edge3d, disorder_cost, threads (default: "
+         "all but threads)")
+      ->check(CLI::IsMember({"map", "disorder", "highres", "plane3d", "corner", "edge3d",
+                             "disorder_cost", "threads"}));
   app.add_option("--repetitions", repetitions, "runs of each workload; the median is reported")
       ->check(CLI::Range(1, 1000));
   app.add_option("--reference", reference, "path of numpy_reference.py");
@@ -326,10 +381,12 @@ int main(int argc, char** argv) {
   Json report = Json::array();
   bool all_agree = true, all_fast = true;
   for (const auto& w : workloads) {
-    if (w == "plane3d" || w == "corner" || w == "disorder_cost" || w == "threads") {
+    if (w == "plane3d" || w == "corner" || w == "edge3d" || w == "disorder_cost" ||
+        w == "threads") {
       // No NumPy counterpart: our time alone, said so.
       const Outcome o = w == "plane3d"         ? bench_plane3d(repetitions)
                         : w == "corner"        ? bench_corner(repetitions)
+                        : w == "edge3d"        ? bench_edge3d(repetitions)
                         : w == "disorder_cost" ? bench_disorder_cost(repetitions)
                                                : bench_threads(repetitions);
       all_agree = all_agree && o.agree;

@@ -153,6 +153,41 @@ Plane3dResult run_plane3d(int threads, int probes) {
           static_cast<long long>(p.cost.particles)};
 }
 
+Edge3dResult run_edge3d(Edge3dProbe probe) {
+  constexpr Scalar kSide = 6.0, kPhase = 0.3;
+  const Vec3 k(0.7, 0.4, 0.5), face_centre(0.0, 3.0, 3.0);
+  Scene scene;
+  scene.dimension = 3;
+  scene.particles.R_over_dx = 32;
+  scene.particles.offset = Vec3(0.5, 0.5, 0.5);
+  scene.faces.R_over_dl = 32;
+  if (probe == Edge3dProbe::plane) {
+    // The face centre's neighbourhood seen from the plane's frame: 3R is 96 spacings, so the
+    // lattice about the probe is the same, and the field's phase takes up the translation.
+    scene.quantity = Gradient{SineField{1.0, k, kPhase + k.dot(face_centre)}};
+    scene.probes = NormalProbes{{0.0}};
+  } else {
+    scene.wall = box_mesh(Vec3::Zero(), Vec3::Constant(kSide), FluidSide::inside);
+    scene.quantity = Gradient{SineField{1.0, k, kPhase}};
+    const Vec3 at = probe == Edge3dProbe::face   ? face_centre
+                    : probe == Edge3dProbe::edge ? Vec3(0.0, 0.0, 3.0)
+                                                 : Vec3::Zero();
+    scene.probes = PointProbes{{at}};
+  }
+  EvaluatorOptions options;
+  options.reuse_terms = false;
+  const ProbeResult p = Evaluator(options).evaluate(scene).probes.front();
+  return {*p.fluid.exact,
+          *p.boundary.exact,
+          *p.fluid.discrete,
+          *p.E_dx->value,
+          *p.E_dl->value,
+          static_cast<long long>(p.cost.particles),
+          static_cast<long long>(p.cost.faces),
+          p.cost.fluid_seconds,
+          p.cost.boundary_seconds};
+}
+
 DisorderSweepResult run_disorder_sweep(int threads) {
   std::vector<Scene> scenes;
   Scene scene = disorder_scene();

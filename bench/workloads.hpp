@@ -53,6 +53,21 @@ struct Plane3dResult {
 };
 Plane3dResult run_plane3d(int threads = 1, int probes = 1);
 
+/// edge3d: the cube [0, 6R]^3 of mesh_wall.hpp (fluid inside) at R/dx = R/dl = 32, the lattice
+/// offset by half a spacing, the field sin(0.7x + 0.4y + 0.5z + 0.3), one probe on a face centre
+/// (0, 3R, 3R), an edge (0, 0, 3R) or the corner (0, 0, 0), and the 3D plane with the same lattice
+/// and field about its probe (the phase moved by k.(0, 3R, 3R)): each evaluated whole (references
+/// and sums, all errors) by a fresh evaluator. No NumPy counterpart.
+enum class Edge3dProbe { plane, face, edge, corner };
+struct Edge3dResult {
+  Scalar F = 0, B = 0;        ///< the references, over gamma
+  Scalar fluid_discrete = 0;  ///< over gamma
+  Scalar E_dx = 0, E_dl = 0;  ///< relative
+  long long particles = 0, face_points = 0;
+  Scalar fluid_seconds = 0, boundary_seconds = 0;  ///< the engine's cost fields of the sums
+};
+Edge3dResult run_edge3d(Edge3dProbe probe);
+
 /// threads: the disorder workload's 15 scenes (200 realizations x 11 probes) at R/dx = 16, 14,
 /// 12, 10, 8 (descending, so the largest points do not end the sweep alone), as a sweep with
 /// `threads` threads evaluates them (one shared Evaluator, scenes claimed in order and finished
