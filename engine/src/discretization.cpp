@@ -18,14 +18,18 @@ Vec3 unit_probe(const Scene& s, std::size_t p) {
 }
 
 /// The sites of the ordered lattice strictly inside the fluid and the unit support of x: the
-/// runs the ordered fluid sum walks, each site where sum_lattice_run places it.
+/// runs the ordered fluid sum walks (along y in 2D, along z in 3D), each site where
+/// sum_lattice_run places it.
 void ordered_particles(const detail::WallGeometry& geometry, const detail::Lattice& lattice,
-                       const Vec3& x, std::vector<Vec2>& out) {
+                       int dimension, const Vec3& x, std::vector<Vec3>& out) {
   const detail::Ball support{x, 1.0};
   geometry.visit_site_runs(lattice, {&support, 1}, [&](std::span<const detail::SiteRun> runs) {
     for (const detail::SiteRun& run : runs)
       for (std::int64_t n = run.first; n < run.first + run.count; ++n)
-        out.emplace_back(lattice.coordinate(0, run.i), lattice.coordinate(1, n));
+        out.push_back(dimension == 2
+                          ? Vec3(lattice.coordinate(0, run.i), lattice.coordinate(1, n), 0.0)
+                          : Vec3(lattice.coordinate(0, run.i), lattice.coordinate(1, run.k),
+                                 lattice.coordinate(2, n)));
   });
 }
 
@@ -35,7 +39,7 @@ void ordered_particles(const detail::WallGeometry& geometry, const detail::Latti
 /// particles those the disordered sum counts (r^2 < 1, its test).
 void disordered_particles(const detail::WallGeometry& geometry, const detail::Lattice& lattice,
                           const Scene& s, Scalar sigma, int realization, const Vec3& x,
-                          std::vector<Vec2>& out) {
+                          std::vector<Vec3>& out) {
   const Scalar reach = 1.0 + detail::kDisorderReachInSigmas * sigma;
   const detail::Ball ball{x, reach};
   detail::ParticleCloud cloud;
@@ -48,16 +52,25 @@ void disordered_particles(const detail::WallGeometry& geometry, const detail::La
   for (const detail::Stretch& stretch : stretches) {
     for (std::int64_t n = 0; n < stretch.count; ++n) {
       const std::size_t j = stretch.offset + static_cast<std::size_t>(n);
-      const Scalar r0 = x.x() - cloud.x[j], r1 = x.y() - cloud.y[j];
-      if (r0 * r0 + r1 * r1 < 1.0) out.emplace_back(cloud.x[j], cloud.y[j]);
+      const Vec3 q(cloud.x[j], cloud.y[j], cloud.z.empty() ? 0.0 : cloud.z[j]);
+      const Scalar r0 = x.x() - q.x(), r1 = x.y() - q.y(), r2 = x.z() - q.z();
+      if (r0 * r0 + r1 * r1 + r2 * r2 < 1.0) out.push_back(q);
     }
   }
 }
 
-/// Every face of the lines reaching into the unit support of x and every point of them, as the
-/// boundary sum tiles them (face_lines, visit_line_faces), in units of R.
+/// 2D: every face of the lines reaching into the unit support of x and every point of them, as
+/// the boundary sum tiles them (face_lines, visit_line_faces); 3D: the points the boundary sum
+/// visits (face_points). In units of R.
 void faces_about(const detail::WallGeometry& geometry, const detail::FaceLayout& layout,
-                 const Vec3& x, SceneDiscretization& out) {
+                 int dimension, const Vec3& x, SceneDiscretization& out) {
+  if (dimension == 3) {
+    geometry.face_points(layout, x, [&](std::span<const detail::FacePoint> points) {
+      for (const detail::FacePoint& p : points)
+        out.face_points.push_back({p.position, p.normal_out, p.weight, 0, true});
+    });
+    return;
+  }
   std::vector<detail::FaceLine> lines;
   geometry.face_lines(layout, x, lines);
   const Vec2 x2(x.x(), x.y());
@@ -70,18 +83,30 @@ void faces_about(const detail::WallGeometry& geometry, const detail::FaceLayout&
               {f.origin + s_start * f.tangent, f.origin + s_end * f.tangent, f.normal_out});
         },
         [&](const detail::FacePoint& p, bool inside) {
-          out.face_points.push_back({Vec2(p.position.x(), p.position.y()),
-                                     Vec2(p.normal_out.x(), p.normal_out.y()), p.weight,
+          out.face_points.push_back({Vec3(p.position.x(), p.position.y(), 0.0),
+                                     Vec3(p.normal_out.x(), p.normal_out.y(), 0.0), p.weight,
                                      out.faces.size() - 1, inside});
         });
   }
 }
 
-/// From units of R to the scene's lengths.
-void scale_to(Scalar R, SceneDiscretization& d) {
-  for (Vec2& p : d.particles) p *= R;
+/// From units of R to the scene's lengths (a face point's weight is a length in 2D, an area in
+/// 3D).
+void scale_to(Scalar R, int dimension, SceneDiscretization& d) {
+  const Scalar weight_scale = dimension == 2 ? R : R * R;
+  for (Vec3& p : d.particles) p *= R;
   for (DiscreteFace& f : d.faces) f.start *= R, f.end *= R;
-  for (FaceQuadraturePoint& q : d.face_points) q.position *= R, q.weight *= R;
+  for (FaceQuadraturePoint& q : d.face_points) q.position *= R, q.weight *= weight_scale;
+}
+
+/// The 3D wall as triangles: a mesh's own, or the plane's square of side 2R about the foot of
+/// the probe x (scene frame), its normal (-1, 0, 0) out of the fluid x > 0.
+WallSurface surface_of(const Scene& s, const Vec3& x) {
+  if (const auto* mesh = std::get_if<MeshSpec>(&s.wall)) return {mesh->vertices, mesh->triangles};
+  const Scalar R = s.kernel.R;
+  return {{Vec3(0.0, x.y() - R, x.z() - R), Vec3(0.0, x.y() + R, x.z() - R),
+           Vec3(0.0, x.y() + R, x.z() + R), Vec3(0.0, x.y() - R, x.z() + R)},
+          {{{0, 3, 2}}, {{0, 2, 1}}}};
 }
 
 }  // namespace
@@ -103,11 +128,10 @@ int realization_count(const Scene& scene) {
 
 SceneDiscretization discretize(const Scene& s, std::size_t probe, int realization,
                                const Limits& limits) {
-  // 1. What can be drawn: a valid 2D scene, one of its probes and realizations.
-  if (s.dimension != 2)
-    throw InvalidScene("dimension", "only 2D scenes can be discretized for a picture");
+  // 1. What can be drawn: a valid scene, one of its probes and realizations.
   validate(s, limits);
   SceneDiscretization d;
+  d.dimension = s.dimension;
   d.support_radius = s.kernel.R;
   const Scalar sigma = detail::disorder_sigma_over_R(s);
   d.sigma = sigma * s.kernel.R;
@@ -134,21 +158,23 @@ SceneDiscretization discretize(const Scene& s, std::size_t probe, int realizatio
   if (sigma > 0.0) {
     disordered_particles(*geometry, lattice, s, sigma, realization, x, d.particles);
   } else {
-    ordered_particles(*geometry, lattice, x, d.particles);
+    ordered_particles(*geometry, lattice, s.dimension, x, d.particles);
   }
-  faces_about(*geometry, layout, x, d);
-  scale_to(s.kernel.R, d);
+  faces_about(*geometry, layout, s.dimension, x, d);
+  scale_to(s.kernel.R, s.dimension, d);
   // 4. The wall and the probes, as the scene gives them.
-  if (const auto* p = std::get_if<PolygonSpec>(&s.wall)) {
+  if (s.dimension == 3) {
+    d.surface = surface_of(s, x * s.kernel.R);
+  } else if (const auto* p = std::get_if<PolygonSpec>(&s.wall)) {
     d.wall = {p->vertices, p->closed};
   } else {
     d.wall = {{Vec2(0.0, s.kernel.R), Vec2(0.0, -s.kernel.R)}, false};
   }
   if (const auto* n = std::get_if<NormalProbes>(&s.probes)) {
-    for (const Scalar d_over_R : n->d_over_R) d.probes.emplace_back(d_over_R * s.kernel.R, 0.0);
+    for (const Scalar d_over_R : n->d_over_R)
+      d.probes.emplace_back(d_over_R * s.kernel.R, 0.0, 0.0);
   } else {
-    for (const Vec3& p : std::get<PointProbes>(s.probes).points)
-      d.probes.emplace_back(p.x(), p.y());
+    d.probes = std::get<PointProbes>(s.probes).points;
   }
   return d;
 }

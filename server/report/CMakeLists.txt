@@ -64,7 +64,8 @@ add_library(sphbim_report
   src/web_assets.cpp
   src/html.cpp
   src/summary.cpp
-  src/scene_svg.cpp)
+  src/scene_svg.cpp
+  src/scene_vtk.cpp)
 add_library(sphbim::report ALIAS sphbim_report)
 target_include_directories(sphbim_report PUBLIC include)
 target_link_libraries(sphbim_report

@@ -2,7 +2,11 @@
 add_executable(test_cli cli_test.cpp stability_cli_test.cpp scene_cli_test.cpp mesh_cli_test.cpp)
 target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_link_libraries(test_cli PRIVATE sphbim::io GTest::gtest_main sphbim::warnings)
-target_compile_definitions(test_cli PRIVATE SPHBIM_BINARY="$<TARGET_FILE:sphbim>")
+# The .vtp files of `sphbim scene --vtk` are read back by VTK itself: python3-vtk9 installs into
+# Debian's own python3 (scripts/packages.txt).
+target_compile_definitions(
+  test_cli PRIVATE SPHBIM_BINARY="$<TARGET_FILE:sphbim>"
+                   SPHBIM_VTP_READER="/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/read_vtp.py")
 add_dependencies(test_cli sphbim)
 gtest_discover_tests(test_cli)
 

@@ -113,6 +113,76 @@ TEST_F(SceneCli, HtmlHoldsTheSameSvg) {
       << h.substr(0, 400);
 }
 
+// A 3D mesh scene under disorder as a VTK file, read back by VTK's own XML reader: the box's
+// 12 triangles, as many face points and particles as `sphbim eval` counts for the drawn probe
+// (the face points on the box with unit normals out of it, the particles inside it and the
+// support), and every probe, the drawn one marked.
+TEST_F(SceneCli, A3dSceneIsAVtkFileThatVtkReads) {
+  const auto scene = dir_.write("box.json", R"({"dimension": 3,
+    "wall": {"type": "mesh", "fluid": "inside",
+             "vertices": [[0,0,0],[4,0,0],[4,4,0],[0,4,0],[0,0,4],[4,0,4],[4,4,4],[0,4,4]],
+             "triangles": [[0,2,1],[0,3,2],[4,5,6],[4,6,7],[0,1,5],[0,5,4],
+                           [1,2,6],[1,6,5],[2,3,7],[2,7,6],[3,0,4],[3,4,7]]},
+    "particles": {"R_over_dx": 5, "offset": [0.5, 0.5, 0.5],
+                  "disorder": {"sigma": 0.02, "seed": 4, "realizations": 3}},
+    "faces": {"R_over_dl": 2, "points_per_face": 2},
+    "probes": {"points": [[2, 2, 2], [0, 0.3, 2], [0.2, 0.2, 0.2]]}})");
+  const auto costs = eval_costs(scene);
+  ASSERT_EQ(costs.size(), 3u);
+  for (const std::size_t probe : {1u, 2u}) {
+    const auto vtp = dir_.path() / ("box" + std::to_string(probe) + ".vtp");
+    const SceneRun run = run_sphbim(dir_, "scene " + quoted(scene) + " --vtk " + quoted(vtp) +
+                                              " --probe " + std::to_string(probe));
+    ASSERT_EQ(run.status, 0) << run.err;
+    const std::string reader = std::string(SPHBIM_VTP_READER) + " " + quoted(vtp);
+    const auto read_out = dir_.path() / "read.json";
+    ASSERT_EQ(std::system((reader + " > " + quoted(read_out)).c_str()), 0)
+        << reader << ": VTK (python3-vtk9, scripts/packages.txt) could not read it";
+    const Json v = io::parse_json_text(read_file(read_out));
+    const std::int64_t particles = v.at("cells_of_role").at("2");
+    const std::int64_t face_points = v.at("cells_of_role").at("1");
+    // Disorder: the engine reports the mean over 3 realizations, the picture draws the first.
+    EXPECT_NEAR(static_cast<double>(particles), static_cast<double>(costs[probe].first),
+                0.1 * static_cast<double>(costs[probe].first))
+        << probe;
+    EXPECT_EQ(face_points, costs[probe].second) << probe;
+    EXPECT_GT(face_points, 0);
+    EXPECT_EQ(v.at("polys"), 12);
+    EXPECT_EQ(v.at("cells_of_role").at("0"), 12);
+    EXPECT_EQ(v.at("cells_of_role").at("3"), 2);
+    EXPECT_EQ(v.at("cells_of_role").at("4"), 1);
+    EXPECT_EQ(v.at("points"), 8 + face_points + particles + 3);
+    EXPECT_EQ(v.at("verts"), face_points + particles + 3);
+    const Json& drawn = v.at("positions").at("4").at(0);
+    const Json expected = io::parse_json_text(read_file(scene)).at("probes").at("points").at(probe);
+    EXPECT_EQ(drawn, expected);
+    for (const Json& p : v.at("positions").at("2")) {
+      double r2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double x = p.at(c), y = drawn.at(c);
+        EXPECT_GT(x, 0.0);
+        EXPECT_LT(x, 4.0);
+        r2 += (x - y) * (x - y);
+      }
+      EXPECT_LT(r2, 1.0);
+    }
+    const Json& normals = v.at("face_normals");
+    const Json& positions = v.at("positions").at("1");
+    ASSERT_EQ(normals.size(), positions.size());
+    for (std::size_t i = 0; i < normals.size(); ++i) {
+      int axis = 0, nonzero = 0;
+      for (int c = 0; c < 3; ++c) {
+        if (normals[i].at(c).get<double>() != 0.0) axis = c, ++nonzero;
+      }
+      ASSERT_EQ(nonzero, 1) << normals[i];
+      const double n = normals[i].at(axis), at = positions[i].at(axis);
+      EXPECT_EQ(std::abs(n), 1.0);
+      EXPECT_EQ(at, n > 0 ? 4.0 : 0.0) << positions[i];
+      EXPECT_GT(v.at("face_weights").at(i).get<double>(), 0.0);
+    }
+  }
+}
+
 TEST_F(SceneCli, APolygonWallWithSegmentProbesUnderDisorder) {
   const auto scene = dir_.write("wedge.json", R"({
     "wall": {"type": "polygon", "vertices": [[2, 1.2], [0, 0], [2, 0]]},
@@ -186,7 +256,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadRun{"UnknownKey", "SCENE --svg OUT", R"({"particles": {"R_over_dxx": 3}})",
                "particles.R_over_dxx: unknown key"},
         BadRun{"Malformed", "SCENE --svg OUT", R"({"particles": )", "malformed JSON"},
-        BadRun{"ThreeD", "SCENE --svg OUT", R"({"dimension": 3})", "dimension: "},
+        BadRun{"ThreeDAsSvg", "SCENE --svg OUT", R"({"dimension": 3})",
+               "--svg: draws 2D scenes; write a 3D scene with --vtk"},
+        BadRun{"TwoDAsVtk", "SCENE --vtk OUT", R"({})", "--vtk: is for 3D scenes"},
         BadRun{"TooManyParticles", "SCENE --svg OUT", R"({"particles": {"R_over_dx": 1000}})",
                "particles.R_over_dx: needs about"},
         BadRun{"MissingScene", "/nonexistent-folder/scene.json --svg OUT", "",

@@ -1,8 +1,9 @@
 // The discretized scene about a probe (sphbim/discretization.hpp) against the evaluator: the
 // particles drawn are as many as the probe's fluid sum visited (Cost::particles), the face points
-// in the support as many as its boundary sum (Cost::faces), for the plane and polygons, ordered
-// and disordered; every face's weights sum to its length; the particles lie in the fluid and the
-// support; and the refusals name their key.
+// in the support as many as its boundary sum (Cost::faces), for the plane and polygons in 2D and
+// the plane and a mesh in 3D, ordered and disordered; every 2D face's weights sum to its length,
+// and a 3D wall's face points lie on it; the particles lie in the fluid and the support; and the
+// refusals name their key.
 
 #include "sphbim/discretization.hpp"
 
@@ -69,10 +70,41 @@ std::vector<Case> cases() {
   cylinder.faces.R_over_dl = 6;
   cylinder.faces.points_per_face = 4;
   out.push_back({"cylinder_disordered", cylinder});
+  Scene plane3d;
+  plane3d.dimension = 3;
+  plane3d.kernel.R = 1.5;
+  plane3d.particles.R_over_dx = 5;
+  plane3d.particles.offset = Vec3(0.5, 0.25, 0.1);
+  plane3d.faces.R_over_dl = 3;
+  plane3d.faces.offset = 0.2;
+  plane3d.faces.points_per_face = 2;
+  plane3d.probes = NormalProbes{{0.0, 0.3}};
+  out.push_back({"plane3d_ordered", plane3d});
+  Scene box;
+  box.dimension = 3;
+  box.wall = box_mesh(Vec3::Zero(), Vec3::Constant(4.0), FluidSide::inside);
+  box.particles.R_over_dx = 4;
+  box.particles.offset = Vec3::Constant(0.5);
+  box.faces.R_over_dl = 2;
+  box.faces.points_per_face = 2;
+  box.probes = PointProbes{{Vec3(0, 0, 2), Vec3(0.5, 0.5, 0.5), Vec3(2, 2, 2)}};
+  out.push_back({"box_ordered", box});
+  box.particles.disorder = {0.05, SigmaRelativeTo::R, 3, 1};
+  out.push_back({"box_disordered", box});
+  return out;
+}
+
+/// The cases of one dimension.
+std::vector<Case> cases_in(int dimension) {
+  std::vector<Case> out;
+  for (const Case& c : cases())
+    if (c.scene.dimension == dimension) out.push_back(c);
   return out;
 }
 
 class Discretization : public ::testing::TestWithParam<Case> {};
+class Discretization2d : public Discretization {};
+class Discretization3d : public Discretization {};
 
 // One realization: the counts are the evaluator's, probe by probe, exactly.
 TEST_P(Discretization, CountsAreTheEvaluatorsForEveryProbe) {
@@ -120,11 +152,17 @@ TEST_P(Discretization, ParticlesLieInTheFluidAndTheSupport) {
   for (std::size_t p = 0; p < probe_count(s); ++p) {
     const SceneDiscretization d = discretize(s, p, 0);
     ASSERT_EQ(d.probes.size(), probe_count(s));
-    const Vec2 x = d.probes[p];
-    for (const Vec2& q : d.particles) {
+    const Vec3 x = d.probes[p];
+    for (const Vec3& q : d.particles) {
       EXPECT_LT((q - x).norm(), s.kernel.R * (1 + 1e-15));
       if (std::holds_alternative<PlaneWall>(s.wall)) {
         EXPECT_GT(q.x(), 0.0);
+      }
+      if (s.dimension == 2) {
+        EXPECT_EQ(q.z(), 0.0);
+      }
+      if (std::holds_alternative<MeshSpec>(s.wall)) {  // the box [0, 4]^3, fluid inside
+        EXPECT_TRUE((q.array() > 0.0).all() && (q.array() < 4.0).all()) << q.transpose();
       }
     }
   }
@@ -132,7 +170,7 @@ TEST_P(Discretization, ParticlesLieInTheFluidAndTheSupport) {
 
 // Each face's Gauss weights sum to its length, the faces of a line tile it without gap, and a
 // point is in the support exactly when it lies within R of the probe.
-TEST_P(Discretization, FacesAndTheirWeights) {
+TEST_P(Discretization2d, FacesAndTheirWeights) {
   const Scene& s = GetParam().scene;
   const SceneDiscretization d = discretize(s, 0, 0);
   ASSERT_FALSE(d.faces.empty());
@@ -169,7 +207,47 @@ TEST_P(Discretization, FacesAndTheirWeights) {
   }
 }
 
+// A 3D wall's face points are those in the support, on the wall (the plane x = 0, or a face of
+// the box [0, 4]^3) with its unit normal out of the fluid and a positive area; the wall's
+// triangles are the mesh's, or the plane's square of side 2R about the probe.
+TEST_P(Discretization3d, FacePointsLieOnTheWall) {
+  const Scene& s = GetParam().scene;
+  std::size_t points = 0;  // a probe far from the wall has none
+  for (std::size_t p = 0; p < probe_count(s); ++p) {
+    const SceneDiscretization d = discretize(s, p, 0);
+    EXPECT_EQ(d.dimension, 3);
+    EXPECT_TRUE(d.faces.empty());
+    points += d.face_points.size();
+    for (const FaceQuadraturePoint& q : d.face_points) {
+      EXPECT_TRUE(q.in_support);
+      EXPECT_LT((q.position - d.probes[p]).norm(), s.kernel.R);
+      EXPECT_GT(q.weight, 0.0);
+      if (const auto* mesh = std::get_if<MeshSpec>(&s.wall)) {
+        // On the face whose outward normal it carries: the coordinate of that axis at 0 or 4.
+        int axis = 0;
+        q.normal_out.cwiseAbs().maxCoeff(&axis);
+        EXPECT_TRUE(test::within(q.normal_out.cwiseAbs()[axis], 1.0, test::tol::kRoundOff));
+        const double side = q.normal_out[axis] > 0 ? 4.0 : 0.0;
+        EXPECT_TRUE(test::within(q.position[axis], side, {1e-14, 0})) << q.position.transpose();
+        EXPECT_EQ(d.surface.triangles, mesh->triangles);
+      } else {
+        EXPECT_EQ(q.normal_out, Vec3(-1, 0, 0));
+        EXPECT_EQ(q.position.x(), 0.0);
+        ASSERT_EQ(d.surface.vertices.size(), 4u);
+        for (const Vec3& v : d.surface.vertices)
+          EXPECT_TRUE(test::within((v - d.probes[p]).tail<2>().cwiseAbs().maxCoeff(), s.kernel.R,
+                                   test::tol::kRoundOff));
+      }
+    }
+  }
+  EXPECT_GT(points, 0u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, Discretization, ::testing::ValuesIn(cases()),
+                         [](const auto& param_info) { return param_info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Scenes, Discretization2d, ::testing::ValuesIn(cases_in(2)),
+                         [](const auto& param_info) { return param_info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Scenes, Discretization3d, ::testing::ValuesIn(cases_in(3)),
                          [](const auto& param_info) { return param_info.param.name; });
 
 // The paper's Fig. 1 configuration at the wall, counted by hand: an ordered lattice at
@@ -208,8 +286,6 @@ TEST(DiscretizationRefusals, NameTheirKey) {
   ordered.particles.disorder.sigma = 0;
   ordered.particles.disorder.realizations = 5;
   EXPECT_EQ(key_of([&] { discretize(ordered, 0, 1); }), "realization");
-  Scene three_d = v::default_scene(3);
-  EXPECT_EQ(key_of([&] { discretize(three_d, 0, 0); }), "dimension");
   Scene bad = s;
   bad.particles.R_over_dx = -1;
   EXPECT_EQ(key_of([&] { discretize(bad, 0, 0); }), "particles.R_over_dx");

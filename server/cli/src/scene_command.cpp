@@ -1,8 +1,9 @@
-// `sphbim scene [SCENE.json|-] --svg FILE | --html FILE [--probe K] [--realization N]`: the
-// discretized scene about one probe as a picture (the paper's Fig. 1 without a scene): the wall,
-// its faces and their quadrature points, the particles in the support, the support circle, the
-// probes. Bad input is an InputError naming the option or key (exit status 2); the files are
-// written under a temporary name and renamed, all of them only once every one is written.
+// `sphbim scene [SCENE.json|-] --svg FILE | --html FILE | --vtk FILE [--probe K]
+// [--realization N]`: the discretized scene about one probe as a picture (the paper's Fig. 1
+// without a scene): the wall, its faces and their quadrature points, the particles in the
+// support, the support circle, the probes; a 3D scene as a VTK file for ParaView. Bad input is an
+// InputError naming the option or key (exit status 2); the files are written under a temporary name
+// and renamed, all of them only once every one is written.
 
 #include <algorithm>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "io/scene_json.hpp"
 #include "report/scene_svg.hpp"
+#include "report/scene_vtk.hpp"
 #include "sphbim/discretization.hpp"
 
 namespace sphbim::cli {
@@ -20,7 +22,7 @@ namespace {
 
 struct SceneOptions {
   std::string scene_path;  ///< empty: Fig. 1's configuration
-  std::string svg_path, html_path;
+  std::string svg_path, html_path, vtk_path;
   std::size_t probe = 0;
   int realization = 0;
 };
@@ -42,13 +44,16 @@ Scene read_scene(const SceneOptions& o, const Limits& limits) {
 
 int run_scene(const SceneOptions& o) {
   // 1. The scene, the probe and the realization: every refusal before any work.
-  if (o.svg_path.empty() && o.html_path.empty())
-    throw io::InputError("--svg", "give --svg FILE or --html FILE (or both)");
+  if (o.svg_path.empty() && o.html_path.empty() && o.vtk_path.empty())
+    throw io::InputError("--svg", "give --svg FILE or --html FILE (or both), or --vtk FILE");
   Limits limits;
   limits.max_particles = report::kMaxDrawnParticles;
   const Scene scene = read_scene(o, limits);
-  if (scene.dimension != 2)
-    throw io::InputError("dimension", "only 2D scenes can be drawn in this version");
+  if (scene.dimension == 3 && !(o.svg_path.empty() && o.html_path.empty()))
+    throw io::InputError(o.svg_path.empty() ? "--html" : "--svg",
+                         "draws 2D scenes; write a 3D scene with --vtk FILE (.vtp, for ParaView)");
+  if (scene.dimension == 2 && !o.vtk_path.empty())
+    throw io::InputError("--vtk", "is for 3D scenes; draw a 2D scene with --svg or --html");
   const std::size_t probes = probe_count(scene);
   if (o.probe >= probes)
     throw io::InputError("--probe", "probe " + std::to_string(o.probe) + " does not exist: the " +
@@ -79,11 +84,18 @@ int run_scene(const SceneOptions& o) {
     files.back()->out() << report::scene_html(scene, d, title);
     files.back()->close();
   }
+  if (!o.vtk_path.empty()) {
+    files.push_back(std::make_unique<AtomicFile>(o.vtk_path, "--vtk"));
+    files.back()->out() << report::scene_vtp(d);
+    files.back()->close();
+  }
   for (const auto& f : files) f->commit();
   std::cerr << "sphbim: scene: probe " << o.probe << " of " << probes << ", realization "
             << o.realization << " of " << realizations << ": " << d.particles.size()
-            << " particles, " << d.faces.size() << " faces, " << d.face_points_in_support()
-            << " of " << d.face_points.size() << " face points in the support\n";
+            << " particles, ";
+  if (d.dimension == 2) std::cerr << d.faces.size() << " faces, ";
+  std::cerr << d.face_points_in_support() << " of " << d.face_points.size()
+            << " face points in the support\n";
   return kExitOk;
 }
 
@@ -98,6 +110,9 @@ Command add_scene_command(CLI::App& app) {
                   "R/dx = 3, R/dl = 1.5, delta = 0.05, probes every R/10 up to d = R)");
   sub->add_option("--svg", o->svg_path, "Write the picture as an SVG file");
   sub->add_option("--html", o->html_path, "Write the picture inside a minimal HTML page");
+  sub->add_option("--vtk", o->vtk_path,
+                  "Write a 3D scene as a VTK PolyData file (.vtp) for ParaView: the wall, the face "
+                  "points with normals and weights, the particles and the probes");
   sub->add_option("--probe", o->probe, "The probe whose support is drawn (0-based)")
       ->check(kIndex)
       ->capture_default_str();

@@ -98,6 +98,11 @@ Vec2 left_of(const Vec2& t) {
   return {-t.y(), t.x()};
 }
 
+/// A point of a 2D discretization (z = 0) in the drawing's plane.
+Vec2 in_plane(const Vec3& p) {
+  return p.head<2>();
+}
+
 class Svg {
  public:
   explicit Svg(const View& view) : view_(view) {}
@@ -195,7 +200,8 @@ void draw_faces(Svg& svg, const SceneDiscretization& d) {
       svg.line(end - tick * f.normal_out, end + tick * f.normal_out, "face-end");
   }
   for (const FaceQuadraturePoint& q : d.face_points) {
-    if (q.in_support) svg.line(q.position, q.position + arrow * q.normal_out, "normal");
+    if (q.in_support)
+      svg.line(in_plane(q.position), in_plane(q.position + arrow * q.normal_out), "normal");
   }
   for (const FaceQuadraturePoint& q : d.face_points) {
     const std::string title =
@@ -203,8 +209,8 @@ void draw_faces(Svg& svg, const SceneDiscretization& d) {
         ": (" + number(q.position.x()) + ", " + number(q.position.y()) + "), weight " +
         number(q.weight) + ", normal out (" + number(q.normal_out.x()) + ", " +
         number(q.normal_out.y()) + ")";
-    svg.circle(q.position, 3.5, q.in_support ? "face-point in-support" : "face-point outside",
-               title);
+    svg.circle(in_plane(q.position), 3.5,
+               q.in_support ? "face-point in-support" : "face-point outside", title);
   }
 }
 
@@ -212,11 +218,13 @@ void draw_faces(Svg& svg, const SceneDiscretization& d) {
 void draw_particles(Svg& svg, const Scene& scene, const SceneDiscretization& d) {
   const double dx = d.support_radius / scene.particles.R_over_dx;
   const double r = std::clamp(0.18 * dx * svg.view().scale, 0.7, 5.0);
-  for (const Vec2& p : d.particles) svg.circle(p, r, "particle");
+  for (const Vec3& p : d.particles) svg.circle(in_plane(p), r, "particle");
 }
 
 /// Whether the probes lie on one line (the plane's probe segment, or a segment of points).
-bool collinear(const std::vector<Vec2>& p, double R) {
+bool collinear(const std::vector<Vec3>& probes, double R) {
+  std::vector<Vec2> p;
+  for (const Vec3& q : probes) p.push_back(in_plane(q));
   if (p.size() < 2) return false;
   const Vec2 t = p.back() - p.front();
   if (t.norm() < 1e-12 * R) return false;
@@ -227,18 +235,18 @@ bool collinear(const std::vector<Vec2>& p, double R) {
 
 /// The support circle of the drawn probe.
 void draw_support(Svg& svg, const SceneDiscretization& d) {
-  svg.circle(d.probes[d.probe], d.support_radius * svg.view().scale, "support");
+  svg.circle(in_plane(d.probes[d.probe]), d.support_radius * svg.view().scale, "support");
 }
 
 /// The probes on top, the drawn one highlighted.
 void draw_probes(Svg& svg, const SceneDiscretization& d) {
-  const Vec2 x = d.probes[d.probe];
+  const Vec2 x = in_plane(d.probes[d.probe]);
   if (collinear(d.probes, d.support_radius))
-    svg.line(d.probes.front(), d.probes.back(), "probe-line");
+    svg.line(in_plane(d.probes.front()), in_plane(d.probes.back()), "probe-line");
   for (std::size_t p = 0; p < d.probes.size(); ++p) {
     const std::string title = "probe " + std::to_string(p) + " at (" + number(d.probes[p].x()) +
                               ", " + number(d.probes[p].y()) + ")";
-    if (p != d.probe) svg.circle(d.probes[p], 3, "probe", title);
+    if (p != d.probe) svg.circle(in_plane(d.probes[p]), 3, "probe", title);
   }
   svg.circle(x, 5, "probe selected",
              "probe " + std::to_string(d.probe) + " at (" + number(x.x()) + ", " + number(x.y()) +
@@ -275,7 +283,7 @@ void draw_legend(Svg& svg, const Scene& scene, const SceneDiscretization& d) {
     out += text_at(x0, y, text, cls);
     y += 19;
   };
-  const Vec2 x = d.probes[d.probe];
+  const Vec2 x = in_plane(d.probes[d.probe]);
   line_of_text("The discretized scene about probe " + std::to_string(d.probe), "heading");
   line_of_text("R/dx = " + number(scene.particles.R_over_dx) + ", R/dl = " +
                number(scene.faces.R_over_dl) + ", " + std::to_string(scene.faces.points_per_face) +
@@ -320,7 +328,11 @@ void draw_legend(Svg& svg, const Scene& scene, const SceneDiscretization& d) {
 }
 
 std::string svg_document(const Scene& scene, const SceneDiscretization& d, bool standalone) {
-  Svg svg(view_about(d.probes[d.probe], d.support_radius));
+  if (d.dimension != 2)
+    throw InvalidScene(
+        "dimension",
+        "a picture draws 2D scenes; a 3D scene is written as VTK (sphbim scene --vtk)");
+  Svg svg(view_about(in_plane(d.probes[d.probe]), d.support_radius));
   std::string head = standalone ? "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" : "";
   head += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + px(kWidth) + "\" height=\"" +
           px(kHeight) + "\" viewBox=\"0 0 " + px(kWidth) + " " + px(kHeight) + "\">\n";
