@@ -30,10 +30,10 @@ using detail::SumKey;
 using detail::TermKeyHash;
 
 /// Per field of the quantity, a vector in units of R: the gradient's one field, or the
-/// divergence's two components (its value is du_x/dx + du_y/dy, the x part of the first
-/// gradient plus the y part of the second, in every term alike: the operator is linear in the
-/// field).
-using PerField = std::array<Vec3, 2>;
+/// divergence's two or three components (its value is du_x/dx + du_y/dy [+ du_z/dz], the x part
+/// of the first gradient plus the y part of the second [plus the z part of the third], in every
+/// term alike: the operator is linear in the field).
+using PerField = std::array<Vec3, 3>;
 
 /// A scene as the pipeline evaluates it: lengths in units of R, the fields scaled to them.
 struct UnitScene {
@@ -58,6 +58,7 @@ void fill_unit_scene(const Scene& s, UnitScene& u) {
     const auto& d = std::get<Divergence>(s.quantity);
     u.fields.push_back(detail::field_in_units_of(d.field.x, u.R));
     u.fields.push_back(detail::field_in_units_of(d.field.y, u.R));
+    if (s.dimension == 3) u.fields.push_back(detail::field_in_units_of(d.field.z, u.R));
   }
   u.probes.clear();
   if (const auto* n = std::get_if<NormalProbes>(&s.probes)) {
@@ -699,8 +700,10 @@ struct Evaluator::Impl {
     const Scalar R = unit.R, g = ref.wall.gamma;
     // The reported scalar of a term: the gradient's component along the direction, or the
     // divergence; in physical units (a unit term over R).
+    const bool three_components = unit.fields.size() == 3;
     auto scalar = [&](const PerField& v) {
-      return (divergence ? v[0].x() + v[1].y() : v[0].dot(direction)) / R;
+      if (!divergence) return v[0].dot(direction) / R;
+      return (three_components ? v[0].x() + v[1].y() + v[2].z() : v[0].x() + v[1].y()) / R;
     };
     ProbeResult out;
     const Vec3& x = unit.probes[p];

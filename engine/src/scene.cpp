@@ -76,16 +76,17 @@ void check_field(const Field& field, const char* key) {
   std::visit(Check{key}, field);
 }
 
-/// The fields of the quantity with their keys (the second is empty for a gradient).
+/// The fields of the quantity with their keys: one for a gradient, one per component of the
+/// divergence's vector field.
 struct QuantityFields {
-  std::array<const Field*, 2> fields{};
-  std::array<const char*, 2> keys{};
+  std::array<const Field*, 3> fields{};
+  std::array<const char*, 3> keys{};
   int count = 0;
 };
 QuantityFields fields_of(const Scene& s) {
   if (const auto* g = std::get_if<Gradient>(&s.quantity)) return {{&g->field}, {"field"}, 1};
   const auto& d = std::get<Divergence>(s.quantity);
-  return {{&d.field.x, &d.field.y}, {"field.x", "field.y"}, 2};
+  return {{&d.field.x, &d.field.y, &d.field.z}, {"field.x", "field.y", "field.z"}, s.dimension};
 }
 
 constexpr const char* kFarReason =
@@ -280,8 +281,6 @@ void check_values(const Scene& s, const Limits& limits) {
       throw InvalidScene("probes.points",
                          "probes on the 3D plane lie on its normal line in this engine version "
                          "(probes.d_over_R); a mesh wall takes points");
-    if (std::holds_alternative<Divergence>(s.quantity))
-      throw InvalidScene("quantity", "the divergence is 2D only in this engine version");
   }
   check_wall(s);
   check_quantity(s);

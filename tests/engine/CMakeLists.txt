@@ -30,7 +30,8 @@ add_executable(engine_tests
   mesh_boundary_reference_test.cpp
   mesh_lattice_test.cpp
   mesh_wall_test.cpp
-  mesh_fluid_reference_test.cpp)
+  mesh_fluid_reference_test.cpp
+  divergence_3d_test.cpp)
 # Some suites check internal headers of the engine (engine/src: the quadrature, the disorder
 # generator, the geometries and the sums). sphbim::verification gives the suites the exact sum,
 # the independent 1D references, the scene builders and the order fit the stability catalogue

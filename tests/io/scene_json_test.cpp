@@ -383,6 +383,13 @@ INSTANTIATE_TEST_SUITE_P(
                     "field": {"type": "vector", "x": {"type": "affine", "c": 1, "g": [1, 0]},
                               "y": {"type": "affine", "c": 0, "g": [0, 1]}})"},
         TextCase{R"("quantity": "gradient")", R"("probes": {"d_over_R": [0]})"},
+        // In 3D the vector field has a z component, written back with its default.
+        TextCase{R"("dimension": 3, "quantity": "divergence",
+                    "field": {"type": "vector", "z": {"type": "sine", "k": [0, 1, 2]}})",
+                 R"("quantity": "divergence",
+                    "field": {"type": "vector", "x": {"type": "affine", "c": 1, "g": [1, 0, 0]},
+                              "y": {"type": "affine", "c": 0, "g": [0, 1, 0]},
+                              "z": {"type": "sine", "A": 1, "k": [0, 1, 2], "p": 0}})"},
         TextCase{R"("dimension": 3, "probes": {"d_over_R": [0.5], "direction": [0, 0.6, -0.8]})",
                  R"("probes": {"d_over_R": [0.5], "direction": [0, 0.6, -0.8]})"},
         // A mesh wall keeps its vertices, triangles and side; its probes have three components.
@@ -616,7 +623,12 @@ INSTANTIATE_TEST_SUITE_P(
         RefusalCase{
             R"({"dimension": 3, "wall": {"type": "polygon", "vertices": [[0, 1], [0, -1]]}})",
             "wall.type", "2D only"},
-        RefusalCase{R"({"dimension": 3, "quantity": "divergence"})", "quantity", "2D only"},
+        RefusalCase{R"({"dimension": 3, "quantity": "divergence",
+                        "field": {"type": "vector", "z": {"type": "sine", "k": [0, 0, 2000]}}})",
+                    "field.z.k", "oscillations"},
+        RefusalCase{R"({"dimension": 3, "quantity": "divergence",
+                        "field": {"type": "vector", "z": {"g": [0, 1]}}})",
+                    "field.z.g", "expected 3 numbers"},
         RefusalCase{R"({"quantity": "divergence",
                         "field": {"type": "vector", "y": {"type": "sine", "k": [2000, 0]}}})",
                     "field.y.k", "oscillations"},

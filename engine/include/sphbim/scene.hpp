@@ -56,13 +56,16 @@ struct Gradient {
   Vec3 direction = Vec3::UnitX();
 };
 
-/// A vector field u = (u_x, u_y), each component one of the scalar fields (2D).
+/// A vector field u = (u_x, u_y[, u_z]), each component one of the scalar fields; u_z is a 3D
+/// scene's only.
 struct VectorField {
   Field x = AffineField{};
   Field y = AffineField{0.0, Vec3Param(0.0, 1.0, 0.0)};
+  Field z = AffineField{0.0, Vec3Param(0.0, 0.0, 1.0)};
 };
 
-/// The divergence du_x/dx + du_y/dy of a vector field (2D), the paper's stated next step.
+/// The divergence du_x/dx + du_y/dy (+ du_z/dz in 3D) of a vector field, the paper's stated next
+/// step.
 struct Divergence {
   VectorField field;
 };

@@ -314,13 +314,16 @@ Field read_field(const Json& value, const std::string& path, int dim) {
                    "unknown value \"" + type + "\" (known: affine, quadratic, sine, exponential)");
 }
 
-/// The divergence's field {"type": "vector", "x": {...}, "y": {...}}, each component a scalar
-/// field (read_field).
+/// The divergence's field {"type": "vector", "x": {...}, "y": {...}[, "z": {...}]}, each
+/// component a scalar field (read_field); "z" in 3D only.
 VectorField read_vector_field(const Json& value, const std::string& path, int dim) {
-  const ObjectReader r(value, path, {"type", "x", "y"});
+  const ObjectReader r = dim == 3 ? ObjectReader(value, path, {"type", "x", "y", "z"})
+                                  : ObjectReader(value, path, {"type", "x", "y"});
   VectorField u;
   r.optional("x", [&](const Json& v, const std::string& k) { u.x = read_field(v, k, dim); });
   r.optional("y", [&](const Json& v, const std::string& k) { u.y = read_field(v, k, dim); });
+  if (dim == 3)
+    r.optional("z", [&](const Json& v, const std::string& k) { u.z = read_field(v, k, dim); });
   return u;
 }
 
@@ -504,8 +507,10 @@ Json field_json(const Field& field, int dim) {
 Json scene_field_json(const Scene& s) {
   if (const auto* g = std::get_if<Gradient>(&s.quantity)) return field_json(g->field, s.dimension);
   const VectorField& u = std::get<Divergence>(s.quantity).field;
-  return {
+  Json j = {
       {"type", "vector"}, {"x", field_json(u.x, s.dimension)}, {"y", field_json(u.y, s.dimension)}};
+  if (s.dimension == 3) j["z"] = field_json(u.z, s.dimension);
+  return j;
 }
 
 Json wall_json(const Scene& s) {
