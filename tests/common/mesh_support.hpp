@@ -1,11 +1,12 @@
 #pragma once
-// Shared by the mesh file and `sphbim mesh` tests.
+// Shared by the mesh wall, mesh file and `sphbim mesh` tests.
 
 #include <array>
 #include <cstddef>
 #include <vector>
 
 #include "sphbim/mesh_wall.hpp"
+#include "sphbim/scene.hpp"
 
 namespace sphbim::test {
 
@@ -28,6 +29,17 @@ inline MeshSpec in_first_appearance_order(const MeshSpec& mesh) {
     out.triangles.push_back(u);
   }
   return out;
+}
+
+/// A 3D scene whose wall is the box [0, side]^3 with the fluid inside, the lattice offset by half
+/// a spacing in every direction (no site on the walls' planes), and `probes`.
+inline Scene box_scene(Scalar side, std::vector<Vec3> probes) {
+  Scene s;
+  s.dimension = 3;
+  s.wall = box_mesh(Vec3::Zero(), Vec3::Constant(side), FluidSide::inside);
+  s.particles.offset = Vec3::Constant(0.5);
+  s.probes = PointProbes{std::move(probes)};
+  return s;
 }
 
 }  // namespace sphbim::test

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <string>
 
+#include "mesh_support.hpp"
 #include "sphbim/evaluator.hpp"
 #include "sphbim/verification/scenes.hpp"
 #include "tolerance.hpp"
@@ -80,14 +81,10 @@ std::vector<Case> cases() {
   plane3d.faces.points_per_face = 2;
   plane3d.probes = NormalProbes{{0.0, 0.3}};
   out.push_back({"plane3d_ordered", plane3d});
-  Scene box;
-  box.dimension = 3;
-  box.wall = box_mesh(Vec3::Zero(), Vec3::Constant(4.0), FluidSide::inside);
+  Scene box = test::box_scene(4.0, {Vec3(0, 0, 2), Vec3(0.5, 0.5, 0.5), Vec3(2, 2, 2)});
   box.particles.R_over_dx = 4;
-  box.particles.offset = Vec3::Constant(0.5);
   box.faces.R_over_dl = 2;
   box.faces.points_per_face = 2;
-  box.probes = PointProbes{{Vec3(0, 0, 2), Vec3(0.5, 0.5, 0.5), Vec3(2, 2, 2)}};
   out.push_back({"box_ordered", box});
   box.particles.disorder = {0.05, SigmaRelativeTo::R, 3, 1};
   out.push_back({"box_disordered", box});

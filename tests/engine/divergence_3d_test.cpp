@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "mesh_support.hpp"
 #include "sphbim/sphbim.hpp"
 #include "tolerance.hpp"
 
@@ -24,13 +25,9 @@ Scene plane_3d() {
 
 /// The box [0, 4]^3 with the fluid inside, probes on a face, an edge and a corner, and inside.
 Scene box_3d() {
-  Scene s;
-  s.dimension = 3;
-  s.wall = box_mesh(Vec3::Zero(), Vec3::Constant(4.0), FluidSide::inside);
+  Scene s = box_scene(4.0, {Vec3(0, 2, 2), Vec3(0, 0, 2), Vec3::Zero(), Vec3(0.3, 0.4, 0.5)});
   s.particles.R_over_dx = 6;
-  s.particles.offset = Vec3::Constant(0.5);
   s.faces.R_over_dl = 3;
-  s.probes = PointProbes{{Vec3(0, 2, 2), Vec3(0, 0, 2), Vec3::Zero(), Vec3(0.3, 0.4, 0.5)}};
   return s;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mesh_support.hpp"
 #include "sphbim/sphbim.hpp"
 #include "tolerance.hpp"
 
@@ -96,12 +97,8 @@ TEST(Table1Solver, ThrowsWhenNoCrossingIsBracketed) {
 /// is a step function of R/dl and the crossing is one of its steps: the faces of n sub-triangles
 /// are worse than the particles, those of n + 1 are not.
 TEST(Table1Solver, AtAMeshCornerIsAStepOfTheSubdivision) {
-  Scene base;
-  base.dimension = 3;
-  base.wall = box_mesh(Vec3::Zero(), Vec3::Constant(6.0), FluidSide::inside);
-  base.particles.offset = Vec3::Constant(0.5);
+  Scene base = box_scene(6.0, {Vec3::Zero()});
   base.quantity = Gradient{AffineField{}, Vec3::Constant(1.0 / std::sqrt(3.0))};
-  base.probes = PointProbes{{Vec3::Zero()}};
   Table1Options options;
   options.R_over_dl_min = 0.1;
   const Scalar longest = 6.0 * std::sqrt(2.0);
