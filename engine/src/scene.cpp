@@ -277,10 +277,6 @@ void check_values(const Scene& s, const Limits& limits) {
   if (s.dimension != 2) {
     if (std::holds_alternative<PolygonSpec>(s.wall))
       throw InvalidScene("wall.type", "polygon walls are 2D only in this engine version");
-    if (std::holds_alternative<PointProbes>(s.probes) && std::holds_alternative<PlaneWall>(s.wall))
-      throw InvalidScene("probes.points",
-                         "probes on the 3D plane lie on its normal line in this engine version "
-                         "(probes.d_over_R); a mesh wall takes points");
   }
   check_wall(s);
   check_quantity(s);

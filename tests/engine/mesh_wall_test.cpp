@@ -222,10 +222,6 @@ TEST(MeshWall, WhatAMeshSceneCannotBeIsRefusedByItsKey) {
   s = good;
   s.faces.R_over_dl = 1e4;
   EXPECT_EQ(thrown_key([&] { validate(s); }), "faces.R_over_dl");
-  // The 3D plane keeps its probes on its normal line.
-  Scene plane = verification::default_scene(3);
-  plane.probes = PointProbes{{{0.5, 0, 0}}};
-  EXPECT_EQ(thrown_key([&] { validate(plane); }), "probes.points");
 }
 
 }  // namespace

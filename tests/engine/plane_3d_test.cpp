@@ -27,6 +27,11 @@ using verification::error_value;
 
 constexpr double kPiTest = 3.141592653589793238462643383279502884;
 
+/// Point probe p of a scene.
+Vec3 off_probe_position(const Scene& s, std::size_t p) {
+  return std::get<PointProbes>(s.probes).points.at(p);
+}
+
 /// The default scene in 3D at the given ratios.
 Scene scene_3d(double R_over_dx = 4, double R_over_dl = 4) {
   Scene s = verification::default_scene(3);
@@ -166,6 +171,66 @@ TEST(Plane3dReferences, FluidPlusBoundaryIsTheGradientForAffineFields) {
         EXPECT_EQ(error_value(p.E_smooth), 0.0);
       }
     }
+  }
+}
+
+// A probe anywhere: at (d, y0, z0), with y0 and z0 whole numbers of spacings and of faces, the
+// lattice and the faces about it are those about the normal probe at d; the field moved by
+// (0, y0, z0) (moved here by hand, each family's own way) must then give every term the same, to
+// round-off, for every family and operator and along any direction.
+TEST(Plane3dReferences, AProbeOffTheAxisIsTheNormalProbeOfTheMovedField) {
+  const Vec3 t(0.0, 0.5, -1.0);  // 2 and -4 spacings at R/dx = 4, 1 and -2 faces at R/dl = 2
+  const QuadraticField quadratic{0.3, Vec3Param(0.5, -1, 2),
+                                 (Mat3Param() << 1, 2, 0, 2, 1, 0.5, 0, 0.5, 3).finished()};
+  const std::pair<Field, Field> fields[] = {
+      {AffineField{1.3, Vec3Param(0.8, -0.6, 0.45)},
+       AffineField{1.3 + Vec3Param(0.8, -0.6, 0.45).dot(t), Vec3Param(0.8, -0.6, 0.45)}},
+      {quadratic, QuadraticField{quadratic.value(t), quadratic.g + quadratic.H * t, quadratic.H}},
+      {SineField{1.0, Vec3Param(0.7, 0.4, 0.5), 0.7},
+       SineField{1.0, Vec3Param(0.7, 0.4, 0.5), 0.7 + 0.4 * 0.5 - 0.5}},
+      {ExponentialField{0.5, Vec3Param(-1.0, 0.3, 0.8)},
+       ExponentialField{0.5 * std::exp(0.3 * 0.5 - 0.8), Vec3Param(-1.0, 0.3, 0.8)}}};
+  const Vec3 direction = Vec3(0.6, 0.0, 0.8);
+  for (const auto& [field, moved] : fields) {
+    for (const Operator op : {Operator::plain, Operator::difference}) {
+      Scene off = scene_3d(4, 2);
+      off.op = op;
+      off.faces.points_per_face = 2;
+      off.quantity = Gradient{field, direction};
+      off.probes = PointProbes{{t, Vec3(0.3, 0.0, 0.0) + t, Vec3(0.9, 0.0, 0.0) + t}};
+      Scene normal = off;
+      normal.quantity = Gradient{moved, direction};
+      normal.probes = NormalProbes{{0.0, 0.3, 0.9}};
+      const auto a = evaluate(off).probes, b = evaluate(normal).probes;
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t p = 0; p < a.size(); ++p) {
+        const Tolerance tol{1e-14, 1e-13};
+        EXPECT_EQ(a[p].position, off_probe_position(off, p));
+        EXPECT_WITHIN(a[p].d_over_R, b[p].d_over_R, tol::kRoundOff);
+        EXPECT_WITHIN(a[p].gamma, b[p].gamma, tol::kRoundOff);
+        EXPECT_WITHIN(a[p].exact_gradient, b[p].exact_gradient, tol);
+        EXPECT_WITHIN(*a[p].fluid.exact, *b[p].fluid.exact, tol) << p;
+        EXPECT_WITHIN(*a[p].boundary.exact, *b[p].boundary.exact, tol) << p;
+        EXPECT_WITHIN(*a[p].fluid.discrete, *b[p].fluid.discrete, tol) << p;
+        EXPECT_WITHIN(*a[p].boundary.discrete, *b[p].boundary.discrete, tol) << p;
+        EXPECT_EQ(a[p].cost.particles, b[p].cost.particles);
+        EXPECT_EQ(a[p].cost.faces, b[p].cost.faces);
+      }
+    }
+  }
+}
+
+TEST(Plane3dReferences, FluidPlusBoundaryIsTheGradientAtAProbeAnywhere) {
+  // Probes off the axis, between lattice sites: F + B = grad phi . e to 1e-12.
+  for (const Operator op : {Operator::plain, Operator::difference, Operator::symmetric}) {
+    Scene s = scene_3d(5, 3);
+    s.op = op;
+    s.quantity = Gradient{AffineField{1.3, Vec3Param(0.8, -0.6, 0.45)}, Vec3(0.0, 0.6, 0.8)};
+    s.probes = PointProbes{{Vec3(0.0, 0.37, -2.11), Vec3(0.41, 10.3, 7.9)}};
+    for (const ProbeResult& p : evaluate(s).probes)
+      EXPECT_WITHIN(p.fluid.exact.value() + p.boundary.exact.value(), -0.6 * 0.6 + 0.45 * 0.8,
+                    tol::kReference)
+          << to_string(op) << " at " << p.position.transpose();
   }
 }
 
@@ -341,8 +406,13 @@ TEST(Plane3dValidation, RefusesWhatIsNotImplementedInThreeDimensions) {
     EXPECT_EQ(e.key(), "particles.disorder.sigma") << e.what();
   }
   s = scene_3d();
-  s.probes = PointProbes{{Vec3(0.5, 0.0, 0.0)}};
-  EXPECT_THROW(validate(s), InvalidScene);  // point probes are 2D only
+  s.probes = PointProbes{{Vec3(0.5, 0.0, 0.0), Vec3(-1e-9, 3.0, 1.0)}};
+  try {
+    validate(s);
+    ADD_FAILURE() << "a probe behind the wall was accepted";
+  } catch (const InvalidScene& e) {
+    EXPECT_EQ(e.key(), "probes.points[1]") << e.what();
+  }
   s = scene_3d();
   s.dimension = 4;
   EXPECT_THROW(validate(s), InvalidScene);

@@ -575,14 +575,14 @@ INSTANTIATE_TEST_SUITE_P(
                     "probes.segment.from", "expected 2 numbers"},
         RefusalCase{R"({"probes": {"direction": [1]}})", "probes.direction", "expected 2 numbers"},
         RefusalCase{R"({"probes": {"direction": "x"}})", "probes.direction", "expected an array"},
-        // Points have the scene's dimension; on the 3D plane the probes lie on its normal.
+        // Points have the scene's dimension, and lie in the fluid or on the wall.
         RefusalCase{R"({"dimension": 3, "probes": {"points": [[0.5, 0]]}})", "probes.points[0]",
                     "expected 3 numbers"},
-        RefusalCase{R"({"dimension": 3, "probes": {"points": [[0.5, 0, 0]]}})", "probes.points",
-                    "normal line"},
-        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0, 0], "to": [0.5, 1, 0],
-                                               "count": 2}}, "dimension": 3})",
-                    "probes.segment", "normal line"},
+        RefusalCase{R"({"dimension": 3, "probes": {"points": [[0.5, 0, 0], [-0.5, 0, 0]]}})",
+                    "probes.points[1]", "outside the fluid"},
+        RefusalCase{R"({"probes": {"segment": {"from": [0.5, 0, 0], "to": [-0.5, 1, 0],
+                                               "count": 3}}, "dimension": 3})",
+                    "probes.segment", "probe 2 of the segment lies outside the fluid"},
         // The direction has the scene's dimension: three components in 3D.
         RefusalCase{R"({"dimension": 3, "probes": {"direction": [1, 0]}})", "probes.direction",
                     "expected 3 numbers"},

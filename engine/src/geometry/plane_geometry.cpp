@@ -130,7 +130,16 @@ void PlaneGeometry::references(const Kernel& unit_kernel, std::span<const Field>
                                std::span<ReferenceSet> out) const {
   Section s;
   section(x, s);
-  references_on_section(s, unit_kernel, unit_fields, op, x, request, gamma, out);
+  if (dimension_ == 2 || (x.y() == 0.0 && x.z() == 0.0)) {
+    references_on_section(s, unit_kernel, unit_fields, op, x, request, gamma, out);
+    return;
+  }
+  // 3D off the axis: the meridian integrals are about the normal through the origin, so the
+  // fields are moved to put the probe's foot there (the plane is the same plane).
+  const Vec3 foot(0.0, x.y(), x.z());
+  std::vector<Field> moved;
+  for (const Field& f : unit_fields) moved.push_back(field_translated(f, foot));
+  references_on_section(s, unit_kernel, moved, op, Vec3(x.x(), 0.0, 0.0), request, gamma, out);
 }
 
 void PlaneGeometry::section(const Vec3& x, Section& out) const {

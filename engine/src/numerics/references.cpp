@@ -205,6 +205,26 @@ F scaled(F f, Scalar R) {
   return f;
 }
 
+AffineField translated(AffineField f, const Vec3& t) {
+  f.c += f.g.dot(t);
+  return f;
+}
+QuadraticField translated(QuadraticField f, const Vec3& t) {
+  // phi(y + t) = phi(t) + (g + H t) . y + y^T H y / 2, H symmetric (validate).
+  const Vec3 Ht = f.H * t;
+  f.c = f.value(t);
+  f.g += Ht;
+  return f;
+}
+SineField translated(SineField f, const Vec3& t) {
+  f.p += f.k.dot(t);
+  return f;
+}
+ExponentialField translated(ExponentialField f, const Vec3& t) {
+  f.A *= std::exp(f.k.dot(t));
+  return f;
+}
+
 }  // namespace
 
 ReferenceSet references(const Section& section, const Kernel& unit_kernel, const Field& unit_field,
@@ -256,6 +276,10 @@ WallFactorAt wall_factor_by_quadrature(const Kernel& unit_kernel, const Section&
 
 Field field_in_units_of(const Field& field, Scalar R) {
   return std::visit([R](const auto& f) -> Field { return scaled(f, R); }, field);
+}
+
+Field field_translated(const Field& field, const Vec3& t) {
+  return std::visit([&t](const auto& f) -> Field { return translated(f, t); }, field);
 }
 
 }  // namespace sphbim::detail

@@ -36,5 +36,7 @@ WallFactorAt wall_factor_by_quadrature(const Kernel& unit_kernel, const Section&
 
 /// The field phi(R y) of the scene's field phi: its parameters in units of R.
 Field field_in_units_of(const Field& field, Scalar R);
+/// The field phi(y + t): the same family, its parameters moved (exact but for rounding).
+Field field_translated(const Field& field, const Vec3& t);
 
 }  // namespace sphbim::detail
