@@ -647,8 +647,8 @@ TEST(GeneralWall, RefusesProbesOutsideTheFluidAndWhatThePathDoesNotHave) {
   EXPECT_EQ(key_of(plane), "probes.direction");
   plane = Scene{};
   plane.dimension = 3;
-  plane.probes = point_probes({Vec2(0.5, 0)});
-  EXPECT_EQ(key_of(plane), "probes.points");
+  plane.probes = point_probes({Vec2(0.5, 0), Vec2(-0.5, 0)});  // points on the 3D plane too
+  EXPECT_EQ(key_of(plane), "probes.points[1]");
   plane = Scene{};
   plane.probes = point_probes({Vec2(0.5, std::nan(""))});
   EXPECT_EQ(key_of(plane), "probes.points[0]");
