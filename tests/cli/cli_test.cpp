@@ -328,6 +328,28 @@ TEST_F(Cli, SweepAtACornerWritesThePositions) {
   EXPECT_NE(lines[2].find(",0.5,0.10000000000000001,"), std::string::npos) << lines[2];
 }
 
+TEST_F(Cli, A3dSweepsCsvRowsHoldTheProbesZ) {
+  const auto spec = dir_.write("box.json", R"({
+      "base": {"dimension": 3,
+               "wall": {"type": "mesh", "fluid": "inside",
+                        "vertices": [[0,0,0],[4,0,0],[4,4,0],[0,4,0],[0,0,4],[4,0,4],[4,4,4],[0,4,4]],
+                        "triangles": [[0,2,1],[0,3,2],[4,5,6],[4,6,7],[0,1,5],[0,5,4],
+                                      [1,2,6],[1,6,5],[2,3,7],[2,7,6],[3,0,4],[3,4,7]]},
+               "probes": {"points": [[0, 0, 2.5], [0.5, 1, 0.25]]}},
+      "axes": [{"key": "particles.R_over_dx", "list": [4]}]})");
+  const auto out = dir_.path() / "box.csv";
+  const RunOutput run =
+      run_sphbim(dir_, "sweep '" + spec.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto lines = lines_of(read_file(out));
+  ASSERT_EQ(lines.size(), 1u + 2);
+  EXPECT_EQ(
+      lines[0].rfind("particles.R_over_dx,d_over_R,position_x,position_y,position_z,gamma,", 0), 0u)
+      << lines[0];
+  EXPECT_EQ(lines[1].rfind("4,0,0,0,2.5,", 0), 0u) << lines[1];  // on the edge
+  EXPECT_EQ(lines[2].rfind("4,0.25,0.5,1,0.25,", 0), 0u) << lines[2];
+}
+
 TEST_F(Cli, SweepWritesOneCsvRowPerPointAndProbe) {
   const auto spec = dir_.write("spec.json", kSpec);
   const auto out = dir_.path() / "out" / "sweep.csv";

@@ -51,6 +51,18 @@ TEST(ResultColumns, StatisticsOnlyForTheErrorsTheDisorderMoves) {
   EXPECT_EQ(result_columns(kStatistics), expected);
 }
 
+TEST(ResultColumns, A3dShapeHasPositionZBesideY) {
+  for (const bool statistics : {false, true}) {
+    std::vector<std::string> expected = result_columns({.statistics = statistics});
+    expected.insert(expected.begin() + 3, "position_z");
+    EXPECT_EQ(result_columns({.statistics = statistics, .three_d = true}), expected);
+  }
+  Scene scene;
+  EXPECT_FALSE(result_shape(scene).three_d);
+  scene.dimension = 3;
+  EXPECT_TRUE(result_shape(scene).three_d);
+}
+
 TEST(ResultShape, StatisticsNeedDisorderAndSeveralRealizations) {
   Scene scene;
   EXPECT_FALSE(result_shape(scene).statistics);
@@ -118,15 +130,22 @@ TEST(FlattenResult, ProbesWithAPositionFillItsColumns) {
   EXPECT_EQ(csv_row({"d_over_R", "position_x", "position_y"}, row), "0.5,0.5,-0.25\n");
 }
 
-TEST(FlattenResult, ThreeDimensionalProbesFillXAndY) {
-  // A 3D probe lies on the plane's normal line (z = 0): x and y are its position.
+TEST(FlattenResult, ThreeDimensionalProbesFillXYAndZ) {
+  // A 3D sweep's rows hold z; a 2D probe among them (an axis over the dimension) has z = 0.
   const Json result = Json::parse(R"({"probes": [
-    {"d_over_R": 0.5, "position": [0.25, 0, 0], "gamma": 1, "errors": {}, "cost": {},
-     "vectors": {"exact_gradient": [1, 0, 0]}}]})");
-  const Json row = flatten_result(Json::object(), result, kPlain)[0];
-  EXPECT_EQ(row["position_x"], 0.25);
-  EXPECT_EQ(row["position_y"], 0);
-  EXPECT_EQ(row.size(), result_columns(kPlain).size());
+    {"d_over_R": 0.5, "position": [0.25, 1.5, -2], "gamma": 1, "errors": {}, "cost": {},
+     "vectors": {"exact_gradient": [1, 0, 0]}},
+    {"d_over_R": 0.5, "position": [0.25, 1.5], "gamma": 1, "errors": {}, "cost": {}}]})");
+  const ResultShape three_d{.statistics = false, .three_d = true};
+  const std::vector<Json> rows = flatten_result(Json::object(), result, three_d);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["position_x"], 0.25);
+  EXPECT_EQ(rows[0]["position_y"], 1.5);
+  EXPECT_EQ(rows[0]["position_z"], -2);
+  EXPECT_EQ(rows[1]["position_z"], 0.0);
+  EXPECT_EQ(rows[0].size(), result_columns(three_d).size());
+  // A 2D sweep's rows have no z.
+  EXPECT_FALSE(flatten_result(Json::object(), result, kPlain)[0].contains("position_z"));
 }
 
 TEST(FlattenResult, ProbesWithoutAPositionKeepTheirRow) {

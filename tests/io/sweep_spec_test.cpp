@@ -266,6 +266,23 @@ TEST(ResultShapeOfASweep, StatisticsWhereSomePointHasSeveralDisorderedRealizatio
   }
 }
 
+TEST(ResultShapeOfASweep, ThreeDWhereSomePointIs3d) {
+  const std::pair<const char*, bool> cases[] = {
+      {R"({"axes": [{"key": "particles.R_over_dx", "list": [2, 3]}]})", false},
+      {R"({"base": {"dimension": 3}, "axes": [{"key": "particles.R_over_dx", "list": [2]}]})",
+       true},
+      {R"({"axes": [{"key": "dimension", "list": [2, 3]}]})", true},
+      {R"({"base": {"dimension": 3}, "axes": [{"key": "dimension", "list": [2]}]})", false}};
+  for (const auto& [text, three_d] : cases) {
+    const SweepSpec spec = sweep_from_json(Json::parse(text));
+    bool any = false;
+    for (const SweepPoint& p : expand_points(spec))
+      any = any || result_shape(scene_of_point(p)).three_d;
+    EXPECT_EQ(any, three_d) << text;
+    EXPECT_EQ(result_shape(spec).three_d, three_d) << text;
+  }
+}
+
 TEST(PointHash, IsStableAndHex) {
   const Scene a = scene_from_json(Json::object());
   const Scene b = scene_from_json(scene_to_json(Scene{}));

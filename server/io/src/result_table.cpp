@@ -14,9 +14,11 @@ constexpr std::array<std::pair<const char*, const char*>, 5> kStats = {
     {{"std", "_std"}, {"rms", "_rms"}, {"min", "_min"}, {"max", "_max"}, {"stderr", "_stderr"}}};
 
 std::vector<std::string> make_columns(ResultShape shape) {
-  std::vector<std::string> columns = {"d_over_R",       "position_x",       "position_y",
-                                      "gamma",          "fluid_exact",      "fluid_discrete",
-                                      "boundary_exact", "boundary_discrete"};
+  std::vector<std::string> columns = {"d_over_R", "position_x", "position_y"};
+  if (shape.three_d) columns.emplace_back("position_z");
+  for (const char* c :
+       {"gamma", "fluid_exact", "fluid_discrete", "boundary_exact", "boundary_discrete"})
+    columns.emplace_back(c);
   for (const char* e : kErrors) columns.emplace_back(e);
   if (shape.statistics) {
     for (const char* e : kRandomErrors) {
@@ -53,10 +55,13 @@ void flatten_errors(const Json& errors, ResultShape shape, Json& row) {
 Json flatten_probe(const Json& parameters, const Json& probe, ResultShape shape) {
   Json row = parameters.is_object() ? parameters : Json::object();
   row["d_over_R"] = member(probe, "d_over_R");
-  // The probes of this engine version lie in the plane z = 0: x and y give their position.
+  // A position has the scene's dimension: a 2D probe's z is 0 where a 3D sweep asks for it.
   const Json position = member(probe, "position");
-  row["position_x"] = position.is_array() && position.size() >= 2 ? position[0] : Json(nullptr);
-  row["position_y"] = position.is_array() && position.size() >= 2 ? position[1] : Json(nullptr);
+  const bool located = position.is_array() && position.size() >= 2;
+  row["position_x"] = located ? position[0] : Json(nullptr);
+  row["position_y"] = located ? position[1] : Json(nullptr);
+  if (shape.three_d)
+    row["position_z"] = !located ? Json(nullptr) : position.size() >= 3 ? position[2] : Json(0.0);
   row["gamma"] = member(probe, "gamma");
   for (const char* term : {"fluid", "boundary"}) {
     const Json t = member(probe, term);
@@ -101,14 +106,17 @@ std::string quoted(const std::string& text) {
 }  // namespace
 
 const std::vector<std::string>& result_columns(ResultShape shape) {
-  static const std::vector<std::string> plain = make_columns({.statistics = false});
-  static const std::vector<std::string> with_statistics = make_columns({.statistics = true});
-  return shape.statistics ? with_statistics : plain;
+  static const std::array<std::vector<std::string>, 4> shapes = {
+      make_columns({.statistics = false, .three_d = false}),
+      make_columns({.statistics = true, .three_d = false}),
+      make_columns({.statistics = false, .three_d = true}),
+      make_columns({.statistics = true, .three_d = true})};
+  return shapes[(shape.statistics ? 1 : 0) + (shape.three_d ? 2 : 0)];
 }
 
 ResultShape result_shape(const Scene& scene) {
   const DisorderSpec& d = scene.particles.disorder;
-  return {.statistics = d.sigma > 0 && d.realizations > 1};
+  return {.statistics = d.sigma > 0 && d.realizations > 1, .three_d = scene.dimension == 3};
 }
 
 std::vector<Json> flatten_result(const Json& parameters, const Json& result, ResultShape shape) {

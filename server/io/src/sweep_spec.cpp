@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 
 #include "io/json_read.hpp"
@@ -289,30 +290,45 @@ SweepPoint point_at(const SweepSpec& spec, std::int64_t index) {
   return point;
 }
 
-ResultShape result_shape(const SweepSpec& spec) {
-  // A point's disorder comes from the base and the axes whose key leads to it: the sweep of
-  // those axes alone meets every combination of sigma and realizations the whole one does.
-  SweepSpec disorder_axes{.base = spec.base, .axes = {}, .combine = spec.combine};
+/// Whether some point of `spec` satisfies `holds`, checked on the sweep of the axes whose key
+/// leads to one of `keys` alone: it meets every combination of those values the whole one does.
+template <class Holds>
+bool some_point(const SweepSpec& spec, std::initializer_list<const char*> keys, Holds&& holds) {
+  SweepSpec reduced{.base = spec.base, .axes = {}, .combine = spec.combine};
   for (const SweepAxis& axis : spec.axes) {
-    if (is_prefix_key(axis.key, "particles.disorder.sigma") ||
-        is_prefix_key(axis.key, "particles.disorder.realizations"))
-      disorder_axes.axes.push_back(axis);
+    for (const char* key : keys) {
+      if (is_prefix_key(axis.key, key)) {
+        reduced.axes.push_back(axis);
+        break;
+      }
+    }
   }
-  auto number_at = [](const Json& scene, const char* key, double fallback) {
+  const std::int64_t count = point_count(reduced);
+  for (std::int64_t i = 0; i < count; ++i)
+    if (holds(point_at(reduced, i).scene)) return true;
+  return false;
+}
+
+ResultShape result_shape(const SweepSpec& spec) {
+  auto number_at = [](const Json& scene, std::initializer_list<const char*> path, double fallback) {
     const Json* node = &scene;
-    for (const char* part : {"particles", "disorder", key}) {
+    for (const char* part : path) {
       if (!node->is_object() || !node->contains(part)) return fallback;
       node = &(*node)[part];
     }
     return node->is_number() ? node->get<double>() : fallback;
   };
-  const std::int64_t count = point_count(disorder_axes);
-  for (std::int64_t i = 0; i < count; ++i) {
-    const Json scene = point_at(disorder_axes, i).scene;
-    if (number_at(scene, "sigma", 0) > 0 && number_at(scene, "realizations", 1) > 1)
-      return {.statistics = true};
-  }
-  return {.statistics = false};
+  ResultShape shape;
+  shape.statistics =
+      some_point(spec, {"particles.disorder.sigma", "particles.disorder.realizations"},
+                 [&](const Json& scene) {
+                   return number_at(scene, {"particles", "disorder", "sigma"}, 0) > 0 &&
+                          number_at(scene, {"particles", "disorder", "realizations"}, 1) > 1;
+                 });
+  shape.three_d = some_point(spec, {"dimension"}, [&](const Json& scene) {
+    return number_at(scene, {"dimension"}, 2) == 3;
+  });
+  return shape;
 }
 
 std::vector<SweepPoint> expand_points(const SweepSpec& spec) {

@@ -253,6 +253,7 @@ constexpr const char* kOpenApi = R"json({
           "d_over_R": {"$ref": "#/components/schemas/NumberOrNull"},
           "position_x": {"$ref": "#/components/schemas/NumberOrNull"},
           "position_y": {"$ref": "#/components/schemas/NumberOrNull"},
+          "position_z": {"$ref": "#/components/schemas/NumberOrNull"},
           "gamma": {"$ref": "#/components/schemas/NumberOrNull"},
           "fluid_exact": {"$ref": "#/components/schemas/NumberOrNull"},
           "fluid_discrete": {"$ref": "#/components/schemas/NumberOrNull"},

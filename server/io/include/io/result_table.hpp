@@ -17,9 +17,12 @@ struct ResultShape {
   /// errors the disorder moves, then get their statistics beside the mean. E_dl and E_smooth
   /// do not depend on the particles: they are one number in every result.
   bool statistics = false;
+  /// Some scene is 3D: its probes have a z coordinate, position_z beside position_y.
+  bool three_d = false;
 };
 
-/// The result columns, in order: d_over_R, position_x, position_y, gamma, fluid_exact,
+/// The result columns, in order: d_over_R, position_x, position_y (with `shape.three_d`
+/// position_z), gamma, fluid_exact,
 /// fluid_discrete, boundary_exact, boundary_discrete, E_dx, E_dl, E_discr, E_smooth (the mean
 /// over realizations with disorder); with `shape.statistics` E_dx and E_discr's _std, _rms, _min,
 /// _max, _stderr; then particles, runs, faces, fluid_seconds, boundary_seconds, realizations.
