@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "workloads.hpp"
@@ -27,6 +28,12 @@ using Json = nlohmann::json;
 using sphbim::Scalar;
 using Clock = std::chrono::steady_clock;
 
+/// The median of `v` (the upper one of an even count).
+Scalar median(std::vector<Scalar> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 /// Median wall time of `repetitions` runs of `work` (each run starts from scratch).
 Scalar median_seconds(int repetitions, const std::function<void()>& work) {
   std::vector<Scalar> times;
@@ -35,8 +42,7 @@ Scalar median_seconds(int repetitions, const std::function<void()>& work) {
     work();
     times.push_back(std::chrono::duration<Scalar>(Clock::now() - start).count());
   }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  return median(std::move(times));
 }
 
 std::optional<std::string> run_command(const std::string& command) {
@@ -169,10 +175,6 @@ Outcome bench_corner(int reps) {
     t_corner.push_back(
         median_seconds(1, [&] { corner = sphbim::bench::run_map_polygon(MapWall::corner); }));
   }
-  auto median = [](std::vector<Scalar> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   const Scalar plane_s = median(t_plane), polygon_s = median(t_polygon);
   Outcome o{"corner", median(t_corner), {}, true, "", {}};
   // The two geometries give the same sums; their references agree to ~1e-10 of |F|.
@@ -240,10 +242,6 @@ Outcome bench_edge3d(int reps) {
     for (std::size_t i = 0; i < probes.size(); ++i)
       times[i].push_back(
           median_seconds(1, [&] { results[i] = sphbim::bench::run_edge3d(probes[i]); }));
-  auto median = [](std::vector<Scalar> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   const Edge3dResult &plane = results[0], &face = results[1];
   const Scalar sum_diff = relative_difference(face.fluid_discrete, plane.fluid_discrete);
   const Scalar ref_diff =
@@ -316,10 +314,6 @@ Outcome bench_threads(int reps) {
           median_seconds(1, [&] { evals[t] = sphbim::bench::run_plane3d(t + 1, 8); }));
     }
   }
-  auto median = [](std::vector<Scalar> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   const Scalar s1 = median(sweep_times[0]), s2 = median(sweep_times[1]);
   const Scalar e1 = median(eval_times[0]), e2 = median(eval_times[1]);
   Outcome o{"threads", s2 + e2, {}, true, "", {}};

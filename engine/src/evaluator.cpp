@@ -700,10 +700,12 @@ struct Evaluator::Impl {
     const Scalar R = unit.R, g = ref.wall.gamma;
     // The reported scalar of a term: the gradient's component along the direction, or the
     // divergence; in physical units (a unit term over R).
-    const bool three_components = unit.fields.size() == 3;
+    const std::size_t components = unit.fields.size();
     auto scalar = [&](const PerField& v) {
       if (!divergence) return v[0].dot(direction) / R;
-      return (three_components ? v[0].x() + v[1].y() + v[2].z() : v[0].x() + v[1].y()) / R;
+      Scalar sum = v[0].x();  // component c's part along axis c, summed in order
+      for (std::size_t c = 1; c < components; ++c) sum += v[c][static_cast<Eigen::Index>(c)];
+      return sum / R;
     };
     ProbeResult out;
     const Vec3& x = unit.probes[p];
