@@ -106,10 +106,8 @@ std::string scene_vtp(const SceneDiscretization& d) {
   for (const auto& t : d.surface.triangles)
     for (const int i : t) triangles.push_back(i);
   std::vector<long long> verts;
-  std::vector<int> vert_roles;
   auto add_vertex = [&](const Vec3& p, VtkRole r, const Vec3& n = Vec3::Zero(), double w = 0.0) {
     verts.push_back(static_cast<long long>(points.position.size()));
-    vert_roles.push_back(static_cast<int>(r));
     points.add(p, r, n, w);
   };
   for (const FaceQuadraturePoint& q : d.face_points)
@@ -117,8 +115,10 @@ std::string scene_vtp(const SceneDiscretization& d) {
   for (const Vec3& p : d.particles) add_vertex(p, VtkRole::particle);
   for (std::size_t p = 0; p < d.probes.size(); ++p)
     add_vertex(d.probes[p], p == d.probe ? VtkRole::drawn_probe : VtkRole::probe);
-  // VTK orders a piece's cells as its Verts, then Lines, Strips and Polys.
-  std::vector<int> cell_roles = vert_roles;
+  // VTK orders a piece's cells as its Verts, then Lines, Strips and Polys; a vertex cell has its
+  // point's role.
+  std::vector<int> cell_roles;
+  for (const long long v : verts) cell_roles.push_back(points.role[static_cast<std::size_t>(v)]);
   cell_roles.insert(cell_roles.end(), d.surface.triangles.size(), static_cast<int>(VtkRole::wall));
 
   std::string out = "<?xml version=\"1.0\"?>\n";
