@@ -305,7 +305,12 @@ TEST(MeshLattice, MaxLinearInBallBoundsTheFluid) {
     const MeshLattice mesh(sphere, p.fluid_inside);
     ASSERT_EQ(mesh.contains(p.x + top_shift), p.top_in_fluid) << p.x.transpose();
     const Scalar bound = mesh.max_linear_in_ball(p.x, k, radius);
-    EXPECT_WITHIN(bound, k.dot(p.x) + k.norm() * radius, tol::kRoundOff);
+    const Scalar ball_top = k.dot(p.x) + k.norm() * radius;
+    if (p.top_in_fluid) {
+      EXPECT_WITHIN(bound, ball_top, tol::kRoundOff);
+    } else {
+      EXPECT_LE(bound, ball_top);
+    }
     Scalar best = -1e300;
     for (int n = 0; n < 20000; ++n) {
       const Vec3 d(g(rng), g(rng), g(rng));
@@ -315,10 +320,32 @@ TEST(MeshLattice, MaxLinearInBallBoundsTheFluid) {
       if (mesh.contains(rim)) best = std::max(best, k.dot(rim));
     }
     EXPECT_LE(best, bound);
-    if (p.top_in_fluid) {
+    // Sampled maxima fall short of the exact one by a few percent (the last probe's ball holds
+    // no fluid at all).
+    if (best > -1e300) {
       EXPECT_GT(best, bound - 0.02 * k.norm() * radius);
     }
   }
+}
+
+TEST(MeshLattice, MaxLinearInBallIsExactOverAFace) {
+  // The top beyond the face z = 0.3 of a big box: the disc's highest point on the face.
+  const TriangleMesh box = detail::mesh_box(Vec3(-3, -3, -3), Vec3(3, 3, 0.3));
+  const Vec3 x(0.1, -0.2, 0.0), k(0.4, -0.3, 5.0);
+  const MeshLattice inside(box, true);
+  // The foot (0.1, -0.2, 0.3), the disc's radius sqrt(0.25 - 0.09) = 0.4, |k in plane| = 0.5.
+  EXPECT_WITHIN(inside.max_linear_in_ball(x, k, 0.5), 0.04 + 0.06 + 1.5 + 0.4 * 0.5,
+                tol::kRoundOff);
+  // Outside the box the top (z = 0.2 + 0.5 |k_z| / |k| above it) is in the fluid.
+  const MeshLattice outside(box, false);
+  const Vec3 above(0.1, -0.2, 0.4);
+  EXPECT_WITHIN(outside.max_linear_in_ball(above, k, 0.5), k.dot(above) + 0.5 * k.norm(),
+                tol::kRoundOff);
+  // With k into the box from above the top is inside it: the face holds the maximum, k . y at
+  // z = 0.3 over the disc of radius sqrt(0.25 - 0.01).
+  const Vec3 down(0.4, -0.3, -5.0);
+  EXPECT_WITHIN(outside.max_linear_in_ball(above, down, 0.5),
+                Vec3(0.1, -0.2, 0.3).dot(down) + std::sqrt(0.24) * 0.5, tol::kRoundOff);
 }
 
 // The face points of `g` about x, collected from the chunks (none above 512).

@@ -384,7 +384,7 @@ Scalar MeshLattice::signed_distance(const Vec3& p) const {
 }
 
 Scalar MeshLattice::max_linear_in_ball(const Vec3& x, const Vec3& k, Scalar radius) const {
-  return k.dot(x) + k.norm() * radius;
+  return max_linear_over_fluid(mesh_.vertices, mesh_.triangles, fluid_inside_, x, k, radius);
 }
 
 void MeshLattice::face_points(const MeshFaceRule& rule, const Vec3& x, FaceSink sink) const {

@@ -69,9 +69,8 @@ class MeshLattice {
   /// The distance to the mesh, positive in the fluid (zero on the wall).
   Scalar signed_distance(const Vec3& p) const;
 
-  /// An upper bound of k . y over the fluid points y within `radius` of x: k . x + |k| radius,
-  /// the ball's own maximum. Exact when x + radius k / |k| is in the fluid; above the true
-  /// maximum otherwise (safe: the bound only has to keep an exponential's exponent finite).
+  /// An upper bound of k . y over the fluid points y within `radius` of x
+  /// (max_linear_over_fluid): the exponent a layer reaches in the fluid, not behind the wall.
   Scalar max_linear_in_ball(const Vec3& x, const Vec3& k, Scalar radius) const;
 
   /// The face points strictly inside the unit ball about x (|y - x| < 1): position, unit

@@ -552,6 +552,38 @@ bool inside(const TriangleMesh& mesh, const Vec3& p) {
   return winding_number(mesh, p) > 0.5;
 }
 
+Scalar max_linear_over_fluid(std::span<const Vec3> vertices,
+                             std::span<const std::array<int, 3>> triangles, bool fluid_inside,
+                             const Vec3& x, const Vec3& k, Scalar radius) {
+  const Scalar k_norm = k.norm();
+  const Scalar ball_top = k.dot(x) + k_norm * radius;
+  if (!(k_norm > 0.0)) return ball_top;
+  const Vec3 top = x + (radius / k_norm) * k;
+  Scalar solid_angle = 0;
+  for (const auto& t : triangles)
+    solid_angle += triangle_solid_angle(vertices[t[0]], vertices[t[1]], vertices[t[2]], top);
+  // A top on the mesh (winding near 1/2) may go either way: a triangle within the ball holds
+  // it, and that triangle's bound is at least the top's value.
+  const Scalar winding = solid_angle / (4.0 * kPi);
+  if (fluid_inside ? winding > 0.5 : winding < 0.5) return ball_top;
+  Scalar best = -std::numeric_limits<Scalar>::infinity();
+  for (const auto& t : triangles) {
+    const Vec3 &a = vertices[t[0]], &b = vertices[t[1]], &c = vertices[t[2]];
+    if ((closest_point_on_triangle(a, b, c, x) - x).squaredNorm() > radius * radius) continue;
+    const Vec3 normal = (b - a).cross(c - a);
+    const Scalar area2 = normal.norm();
+    if (area2 == 0.0) continue;
+    const Vec3 n = normal / area2;
+    const Scalar h = (a - x).dot(n);
+    const Scalar rho = std::sqrt(std::max(0.0, (radius - h) * (radius + h)));
+    const Vec3 k_in_plane = k - k.dot(n) * n;
+    const Scalar disc = k.dot(x + h * n) + rho * k_in_plane.norm();
+    best = std::max(best, std::min(std::max({k.dot(a), k.dot(b), k.dot(c)}), disc));
+  }
+  // No triangle within the ball and no top in the fluid: the ball holds no fluid but x.
+  return best == -std::numeric_limits<Scalar>::infinity() ? ball_top : std::min(best, ball_top);
+}
+
 Vec3 closest_point_on_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const Scalar d1 = ab.dot(ap), d2 = ac.dot(ap);

@@ -5,6 +5,7 @@
 // mesh, naming the offending entry; the queries assume a mesh that passed it.
 
 #include <array>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,17 @@ Vec3 closest_point_on_triangle(const Vec3& a, const Vec3& b, const Vec3& c, cons
 /// The unsigned distance from p to the closest triangle (exact point-triangle distance, every
 /// triangle visited).
 Scalar distance_to_mesh(const TriangleMesh& mesh, const Vec3& p);
+
+/// An upper bound of k . y over the fluid (the mesh's inside or outside) within the closed ball
+/// |y - x| <= radius, for an exponential's exponent. The largest of a linear function over the
+/// fluid in the ball is on that set's boundary: on the sphere, where it has no maximum but the
+/// ball's top x + radius k / |k|, or on the triangles within the ball. So it is the top's value
+/// if the fluid holds the top, else the largest over those triangles of the lesser of the
+/// vertices' values and the value over the disc where the triangle's plane meets the ball:
+/// exact when the ball holds the triangle or its disc's highest point lies on the triangle.
+Scalar max_linear_over_fluid(std::span<const Vec3> vertices,
+                             std::span<const std::array<int, 3>> triangles, bool fluid_inside,
+                             const Vec3& x, const Vec3& k, Scalar radius);
 
 /// Whether triangles (a0, a1, a2) and (b0, b1, b2), sharing no vertex, meet (touching counts,
 /// within `eps`): Moller's interval test along the planes' line, edge tests when coplanar.
