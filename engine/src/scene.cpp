@@ -344,8 +344,9 @@ void check_against_geometry(const Scene& s, const WallGeometry& geometry, const 
       if (std::holds_alternative<MeshSpec>(s.wall) && k.norm() > kMaxMeshLayerKR)
         throw InvalidScene(std::string(key) + ".k",
                            "|k| R exceeds " + approximate_number(kMaxMeshLayerKR) +
-                               " on a mesh wall: its fluid reference integrates behind the "
-                               "wall too, where the field grows by e^(|k| R)");
+                               " on a mesh wall: a layer thinner than R / " +
+                               approximate_number(kMaxMeshLayerKR) +
+                               " is beyond every 3D lattice under the particle cap");
     }
     Scalar log_bound = log_field_bound(unit, lo, hi);
     if (const auto* e = std::get_if<ExponentialField>(&unit)) {

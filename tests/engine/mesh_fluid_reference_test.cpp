@@ -3,9 +3,11 @@
 // middle of a big box's face, with the error estimates bounding the actual error; the identity
 // F + B = S (integration by parts, for every operator, with B from mesh_boundary_reference and,
 // for an affine field, S = grad phi gamma from mesh_wall_factor) near and on a box's edge and
-// corner, fluid inside and outside; inside + outside = the whole ball; translation invariance;
-// continuity 1e-14 from a face, an edge and a vertex; and bad input. (The cost per probe is
-// measured apart: 66-74 ms near a box corner with the affine field, 184-420 ms with a sine.)
+// corner, fluid inside and outside; both again for layers up to |k| = 200 (mirrored behind the
+// wall, where the cones would otherwise see e^200); inside + outside = the whole ball; translation
+// invariance; continuity 1e-14 from a face, an edge and a vertex; and bad input. (The cost per
+// probe is measured apart: 66-74 ms near a box corner with the affine field, 184-420 ms with a
+// sine.)
 #include "numerics/mesh_fluid_reference.hpp"
 
 #include <gtest/gtest.h>
@@ -152,6 +154,78 @@ TEST(MeshFluidReference, MatchesThePlaneAtAFaceOfABigBox) {
         }
       }
     }
+  }
+}
+
+// --- a thin layer: the cones' pieces behind the wall see the layer mirrored -----------------
+
+ExponentialField layer(const Vec3& k) {
+  ExponentialField e;
+  e.A = 1.0;
+  e.k = Vec3Param(k);
+  return e;
+}
+
+TEST(MeshFluidReference, MatchesThePlaneForAThinLayerAtAFace) {
+  // exp(-K x) decays into the fluid of the big box's face X = 0; behind the wall, where the
+  // cones reach, it would grow by up to e^K. Outside the box, exp(K x) decays into the fluid
+  // at X < 0, the plane's mirror image.
+  const TriangleMesh box = detail::mesh_box(Vec3(0, -10, -10), Vec3(20, 10, 10));
+  const Kernel k = unit_kernel(KernelType::wendland_c4);
+  struct Case {
+    Scalar K, relative;
+  };
+  for (const Case c : {Case{100.0, 1e-12}, Case{200.0, 1e-11}}) {
+    for (const Scalar d : {0.0, 0.02, 0.3}) {
+      for (const bool inside : {true, false}) {
+        SCOPED_TRACE(testing::Message() << "K " << c.K << " d " << d << " inside " << inside);
+        const Scalar side = inside ? 1.0 : -1.0;
+        const Vec3 x(side * d, 0, 0);
+        const ExponentialField e = layer(Vec3(-side * c.K, 0, 0));
+        const Scalar gamma =
+            detail::mesh_wall_factor(k, box.vertices, box.triangles, inside, x).gamma;
+        const auto plane =
+            plane_references(k, layer(Vec3(-c.K, 0, 0)), Operator::difference, d, gamma);
+        const Vec3 mirror(side, 1.0, 1.0);
+        const ReferenceValue F = fluid(k, e, Operator::difference, box, inside, x);
+        const Vec3 plane_F = mirror.cwiseProduct(plane.fluid->value);
+        EXPECT_LE(max_difference(F.value, plane_F), c.relative * plane_F.norm())
+            << F.value.transpose() << " vs " << plane_F.transpose();
+        EXPECT_LE(max_difference(F.value, plane_F), F.error_estimate + plane.fluid->error_estimate);
+        const ReferenceValue S = smoothed(k, e, box, inside, x);
+        const Vec3 plane_S = mirror.cwiseProduct(plane.smoothed->value);
+        EXPECT_LE(max_difference(S.value, plane_S), c.relative * plane_S.norm())
+            << S.value.transpose() << " vs " << plane_S.transpose();
+        EXPECT_LE(max_difference(S.value, plane_S),
+                  S.error_estimate + plane.smoothed->error_estimate);
+      }
+    }
+  }
+}
+
+TEST(MeshFluidReference, FluidPlusBoundaryIsSmoothedForAThinLayerAtAnEdgeAndACorner) {
+  // exp(k . y), |k| = 200, growing out of the fluid toward the edge x = y = 0 and toward the
+  // corner of [0, 20]^3: on the edge, near the corner and on it (where the mirror's plane passes
+  // through the probe and every piece has a kink along it).
+  const TriangleMesh box = detail::mesh_box(Vec3(0, 0, 0), Vec3(20, 20, 20));
+  const Kernel k = unit_kernel(KernelType::wendland_c4);
+  struct Case {
+    Vec3 x, direction;
+  };
+  for (const Case& c : {Case{Vec3(0, 0, 5), Vec3(-1.0, -0.6, 0.0)},
+                        Case{Vec3(0.05, 0.6, 0.02), Vec3(-1.0, -0.6, -0.3)},
+                        Case{Vec3(0, 0, 0), Vec3(-1.0, -0.6, -0.3)}}) {
+    SCOPED_TRACE(testing::Message() << "x " << c.x.transpose());
+    const ExponentialField e = layer(200.0 * c.direction.normalized());
+    const ReferenceValue F = fluid(k, e, Operator::difference, box, true, c.x);
+    const ReferenceValue B = detail::mesh_boundary_reference(
+        k, e, Operator::difference, box.vertices, box.triangles, true, c.x);
+    const ReferenceValue S = smoothed(k, e, box, true, c.x);
+    const Scalar error = max_difference(F.value + B.value, S.value);
+    // The estimates grow with |k|^2 (the exponent's rounding times the layer's largest value):
+    // 2.5e-8 to 8.6e-8 of |S| measured, against estimates of 7e-7 to 9e-5.
+    EXPECT_LE(error, 2e-7 * S.value.norm()) << S.value.transpose();
+    EXPECT_LE(error, F.error_estimate + B.error_estimate + S.error_estimate);
   }
 }
 

@@ -758,22 +758,22 @@ void add_walls3d_cases(Add& add) {
   add("walls3d_probe_1e-14_from_vertex", "walls3d", K::value,
       "a cube's vertex: the terms 1e-14 R from it within 1e-10 of the vertex's; gamma 1/8 on it",
       [] { return mesh_continuity(Vec3(0, 0, 0), Vec3(1e-14, 1e-14, 1e-14), 0.125); });
-  add("walls3d_corner_exp_layer_0.05", "walls3d", K::value,
-      "a cube's corner, phi = exp(-20 x) (the steepest layer a mesh takes): F + B = int W grad "
-      "phi / gamma to 1e-10, at the corner and 0.25 R from its three faces",
+  add("walls3d_corner_exp_layer_0.01", "walls3d", K::value,
+      "a cube's corner, phi = exp(-100 x) (behind the wall it would grow by e^100): F + B = int "
+      "W grad phi / gamma to 1e-10, at the corner and 0.25 R from its three faces",
       [] {
         Scene s = mesh_wall_scene(cube_mesh(), {Vec3(0, 0, 0), Vec3(0.25, 0.25, 0.25)});
-        s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-20, 0, 0)}};
+        s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-100, 0, 0)}};
         return mesh_integration_by_parts(s);
       });
-  add("walls3d_steeper_layer_refused", "walls3d", K::refusal,
-      "phi = exp(-21 x) on a mesh: InvalidScene \"field.k\" (behind the wall it grows by e^21, "
-      "beyond the cones' digits)",
+  add("walls3d_thinner_layer_refused", "walls3d", K::refusal,
+      "phi = exp(-201 x) on a mesh: InvalidScene \"field.k\" (thinner than every 3D lattice "
+      "under the particle cap resolves)",
       [] {
         return refused(
             [](Scene& s) {
               s = mesh_wall_scene(cube_mesh(), {Vec3(1, 1, 1)});
-              s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-21, 0, 0)}};
+              s.quantity = Gradient{ExponentialField{1.0, Vec3Param(-201, 0, 0)}};
             },
             "field.k");
       });

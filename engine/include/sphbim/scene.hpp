@@ -161,11 +161,11 @@ inline constexpr Scalar kMaxOscillationKR = 1000;
 /// thickness 1 / |k|, and reach their tolerance up to |k| R of about 2e4 (measured on the plane);
 /// a thinner layer is finer than any lattice the particle cap allows.
 inline constexpr Scalar kMaxLayerKR = 1e4;
-/// Largest |k| R of an exponential field on a mesh wall. A mesh's fluid reference integrates the
-/// whole support ball and subtracts cones behind the wall, where such a field grows by up to
-/// e^(|k| R): at |k| R = 20 it keeps 2e-13 of the plane's value (measured), and far less
-/// beyond.
-inline constexpr Scalar kMaxMeshLayerKR = 20;
+/// Largest |k| R of an exponential field on a mesh wall. In 3D the particle cap allows at most
+/// about R / dx = 290 in a support, so a layer thinner than R / 200 is unresolved by every
+/// lattice; and the mesh's adaptive cones grow costly beyond (measured: a layer growing along an
+/// edge's faces takes 0.4 s a reference at |k| R = 200, minutes at 1000).
+inline constexpr Scalar kMaxMeshLayerKR = 200;
 /// Largest |phi| accepted where the sums and references reach (the supports of the probes):
 /// beyond it, phi times the kernel and its gradient could overflow to infinity.
 inline constexpr Scalar kMaxFieldMagnitude = 1e250;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/triangle_mesh.hpp"
 #include "numerics/polar_integrator.hpp"
 #include "numerics/quadrature.hpp"
 #include "numerics/reference_terms.hpp"
@@ -287,8 +288,14 @@ ReferenceValue mesh_boundary_reference(const Kernel& unit_kernel, const Field& u
     const Vec3 n = normal / area2;
     add_pieces(a, b, c, n, fluid_inside ? n : Vec3(-n), x, pieces);
   }
-  return std::visit([&](const auto& k, const auto& f) { return integrate(k, f, op, pieces, x); },
-                    unit_kernel, unit_field);
+  auto top_of = [&](const Vec3& k) {
+    return max_linear_over_fluid(vertices, triangles, fluid_inside, x, k, 1.0);
+  };
+  return std::visit(
+      [&](const auto& k, const auto& f) {
+        return integrate(k, seen_from_the_fluid(f, top_of), op, pieces, x);
+      },
+      unit_kernel, unit_field);
 }
 
 }  // namespace sphbim::detail

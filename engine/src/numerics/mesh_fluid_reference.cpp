@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/triangle_mesh.hpp"
 #include "numerics/polar_integrator.hpp"
 #include "numerics/quadrature.hpp"
 #include "numerics/reference_terms.hpp"
@@ -59,6 +60,25 @@ struct Piece {
 std::vector<Scalar> panels(Scalar a, Scalar b, Scalar rate, bool oscillates) {
   std::vector<Scalar> breaks;
   add_line_panels(a, b, rate, oscillates, breaks);
+  return breaks;
+}
+
+/// The panels of a radial line x + r omega, r in [r0, 1], for the field's variation along it.
+template <class F>
+std::vector<Scalar> radial_panels(const F&, const Variation& v, const Vec3&, const Vec3& omega,
+                                  Scalar r0) {
+  return panels(r0, 1.0, v.k.dot(omega), v.oscillates);
+}
+/// A mirrored layer is largest at its mirror: panels graded toward it from both sides.
+std::vector<Scalar> radial_panels(const MirroredLayer& f, const Variation& v, const Vec3& x,
+                                  const Vec3& omega, Scalar r0) {
+  const Scalar rate = v.k.dot(omega);
+  const Scalar mirror = f.mirror_along(x, omega);
+  if (!(mirror > r0 && mirror < 1.0)) return panels(r0, 1.0, mirror <= r0 ? -rate : rate, false);
+  std::vector<Scalar> breaks;
+  add_line_panels(r0, mirror, rate, false, breaks);
+  breaks.pop_back();
+  add_line_panels(mirror, 1.0, -rate, false, breaks);
   return breaks;
 }
 
@@ -187,6 +207,35 @@ void add_wall_pieces(const Wedge& w, const Vec3& n, const Vec3& v, Scalar outer_
   fan(-w.b, false);
 }
 
+/// The polar angles in (0, theta_max) where the radial integrand's kink moves onto an end of
+/// the radial line (theta from `axis` toward e): none but for a mirrored layer, whose mirror
+/// meets the line at r = 1 where k . omega = D (D = top - k . x) and at the piece's plane,
+/// r0 = h / cos theta, where D cos theta = h k . omega. There the radial integral of the piece
+/// has a kink in theta, which the polar panels must see; where the mirror passes through x
+/// (D = 0, a probe at the layer's top on the wall) it is the great circle k . omega = 0, across
+/// every piece.
+template <class F>
+void add_mirror_angles(const F&, const Piece&, const Vec3&, const Vec3&, Scalar,
+                       std::vector<Scalar>&) {}
+void add_mirror_angles(const MirroredLayer& f, const Piece& p, const Vec3& e, const Vec3& x,
+                       Scalar theta_max, std::vector<Scalar>& breaks) {
+  const Vec3 k(f.layer.k);
+  const Scalar alpha = k.dot(p.axis), beta = k.dot(e), D = f.top - k.dot(x);
+  // The solutions of A cos theta + B sin theta = C.
+  auto solve = [&](Scalar A, Scalar B, Scalar C) {
+    const Scalar R = std::hypot(A, B);
+    if (!(R > 0.0) || !(std::abs(C) <= R)) return;
+    const Scalar center = std::atan2(B, A), half = std::acos(C / R);
+    for (const Scalar t : {center - half, center + half}) {
+      for (const Scalar turn : {-2.0 * kPi, 0.0, 2.0 * kPi}) {
+        if (t + turn > 0.0 && t + turn < theta_max) breaks.push_back(t + turn);
+      }
+    }
+  };
+  solve(alpha, beta, D);
+  if (!p.from_apex) solve(p.h * alpha - D, p.h * beta, 0.0);
+}
+
 /// What is integrated: F's integrand c(phi(y), phi_i) grad_x W or S's W grad phi(y).
 enum class Target { fluid, smoothed };
 
@@ -266,10 +315,18 @@ class MeshFluid {
                                     : kernel_.W(r) * r * r;
   }
 
+  /// The panels of an angle in [a, b]: a sine's by its phase; none for an exponential, whose
+  /// angular integrands are positive and smooth but for the mirror's kinks, which the polar
+  /// integral breaks at (uniform panels at the rate |k| would cost |k|^2 for nothing).
+  std::vector<Scalar> angular_panels(Scalar a, Scalar b) const {
+    if (!v_.oscillates) return {a, b};
+    return panels(a, b, v_.k.norm(), true);
+  }
+
   /// The radial integral along omega from r0 to 1.
   template <class T, class What>
   QuadratureResult<T> radial(const Vec3& omega, Scalar r0, const What& what, Level level) const {
-    const auto breaks = panels(r0, 1.0, v_.k.dot(omega), v_.oscillates);
+    const auto breaks = radial_panels(field_, v_, x_, omega, r0);
     return integrate_adaptive_panels([&](Scalar r) -> T { return what(omega, r); }, breaks,
                                      level.rel, level.abs,
                                      level.intervals > 0 ? level.intervals : kRadialIntervals);
@@ -282,7 +339,9 @@ class MeshFluid {
                             Level level) const {
     const Vec3 e = std::cos(phi) * p.nu + std::sin(phi) * p.tau;
     const Scalar theta_max = p.theta_max(phi);
-    const auto breaks = panels(0.0, theta_max, v_.k.norm(), true);
+    auto breaks = angular_panels(0.0, theta_max);
+    add_mirror_angles(field_, p, e, x_, theta_max, breaks);
+    std::sort(breaks.begin(), breaks.end());
     Scalar worst = 0;
     auto f = [&](Scalar theta) -> T {
       const Scalar r0 = p.r_min(theta);
@@ -303,7 +362,7 @@ class MeshFluid {
   template <class T, class What>
   QuadratureResult<T> azimuthal(const Piece& p, const What& what, Level radial_level,
                                 Level polar_level, Level level, Scalar& worst) const {
-    const auto breaks = panels(p.lo, p.hi, v_.k.norm(), true);
+    const auto breaks = angular_panels(p.lo, p.hi);
     auto f = [&](Scalar phi) -> T {
       const auto q = polar<T>(p, phi, what, radial_level, polar_level);
       worst = std::max(worst, q.error_estimate);
@@ -457,8 +516,13 @@ ReferenceValue mesh_integral(const Kernel& unit_kernel, const Field& unit_field,
     ball.hi = 2.0 * kPi;
     pieces.push_back(ball);
   }
+  auto top_of = [&](const Vec3& k) {
+    return max_linear_over_fluid(vertices, triangles, fluid_inside, x, k, 1.0);
+  };
   return std::visit(
-      [&](const auto& k, const auto& f) { return integrate(k, f, op, target, pieces, x); },
+      [&](const auto& k, const auto& f) {
+        return integrate(k, seen_from_the_fluid(f, top_of), op, target, pieces, x);
+      },
       unit_kernel, unit_field);
 }
 

@@ -38,6 +38,13 @@
 // Where the arithmetic is not exact (a mesh off the axes) a probe within about
 // 1e4 eps size of an edge or vertex that is not in it loses digits accordingly.
 //
+// The cones reach behind the wall, where their parts cancel. An exponential layer that decays
+// into the fluid grows there by up to e^(|k| R), beyond the digits of the cancellation, so it is
+// integrated as its MirroredLayer (reference_terms.hpp) about the bound max_linear_over_fluid of
+// its exponent over the fluid in the support: the same values in the fluid, none larger behind
+// the wall. The mirror's kink is a break of the radial lines, and of the polar integrals where it
+// meets a line's end.
+//
 // The tolerance policy is the polar integrator's and mesh_boundary_reference's: a first pass
 // measures the scale, the sum over the pieces of the integral of |integrand|; every piece gets
 // a share of kReferenceTolerance times that scale (plus the floor of its data's rounding). A

@@ -4,6 +4,7 @@
 // terms a field sums near a probe (the rounding floor no refinement removes).
 
 #include <cmath>
+#include <limits>
 
 #include "sphbim/field.hpp"
 #include "sphbim/scene.hpp"
@@ -59,6 +60,53 @@ inline Vec2 data_magnitude(const ExponentialField& f, const Vec3& x) {
   const Scalar k = f.k.norm();
   const Scalar v = std::abs(f.A) * std::exp(f.k.dot(x) + k) * (1.0 + k * (x.norm() + 1.0));
   return Vec2(v, v * k);
+}
+
+/// An exponential layer as a reference that integrates behind the wall too sees it (the mesh's
+/// signed cones cover the whole ball and cancel outside the fluid): unchanged below the plane
+/// k . y = top, the highest the exponent reaches over the fluid in the support, and mirrored in
+/// that plane above it, A exp(top - |k . y - top|). The fluid's integrals are the same; behind
+/// the wall the pieces no longer grow by up to e^(|k| R) to cancel to nothing, so the tolerance
+/// and the rounding are on the fluid's own scale. The gradient is the layer's k phi, mirrored
+/// likewise (continuous across the plane, which the mirror's own gradient is not): only its
+/// values in the fluid count, and there both are the layer's.
+struct MirroredLayer {
+  ExponentialField layer;
+  Scalar top = 0;
+
+  Scalar value(Scalar x, Scalar y, Scalar z) const {
+    // The exponent as ExponentialField::value writes it, so that the fluid's values are its own.
+    const Scalar e = layer.k[0] * x + layer.k[1] * y + layer.k[2] * z;
+    return layer.A * std::exp(e <= top ? e : 2.0 * top - e);
+  }
+  Vec3 gradient(const Vec3& y) const { return value(y.x(), y.y(), y.z()) * Vec3(layer.k); }
+  /// Where the line x + r e meets the mirror's plane, r > 0; infinity if it does not.
+  Scalar mirror_along(const Vec3& x, const Vec3& e) const {
+    const Scalar rate = Vec3(layer.k).dot(e);
+    if (!(rate > 0.0)) return std::numeric_limits<Scalar>::infinity();
+    return (top - Vec3(layer.k).dot(x)) / rate;
+  }
+};
+
+inline Variation variation_of(const MirroredLayer& f) {
+  return variation_of(f.layer);
+}
+/// The layer's magnitude with its exponent capped at top.
+inline Vec2 data_magnitude(const MirroredLayer& f, const Vec3& x) {
+  const Scalar k = Vec3(f.layer.k).norm();
+  const Scalar v = std::abs(f.layer.A) * std::exp(f.top) * (1.0 + k * (x.norm() + 1.0));
+  return Vec2(v, v * k);
+}
+
+/// The field as the mesh references integrate it: an exponential as its MirroredLayer about the
+/// top of its exponent over the fluid in the support (`top_of(k)`), any other field as it is.
+template <class F, class TopOf>
+F seen_from_the_fluid(const F& field, const TopOf&) {
+  return field;
+}
+template <class TopOf>
+MirroredLayer seen_from_the_fluid(const ExponentialField& field, const TopOf& top_of) {
+  return {field, top_of(Vec3(field.k))};
 }
 
 }  // namespace sphbim::detail
