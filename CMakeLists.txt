@@ -29,6 +29,15 @@ if(SPHBIM_SANITIZE)
   add_link_options(-fsanitize=${SPHBIM_SANITIZE})
 endif()
 
+# A static `sphbim` starts without the dynamic loader: mapping six libraries and looking up
+# their symbols was 2.5 ms of a 5.5 ms whole-process evaluation. SQLite and libmd are then
+# linked from their archives everywhere (server/store/, server/io/). The sanitizers need their
+# dynamic runtimes, so the release preset alone sets it.
+option(SPHBIM_STATIC_CLI "Link the sphbim executable statically" OFF)
+if(SPHBIM_STATIC_CLI AND SPHBIM_SANITIZE)
+  message(FATAL_ERROR "SPHBIM_STATIC_CLI cannot be combined with SPHBIM_SANITIZE")
+endif()
+
 
 # The engine needs Eigen. engine/ finds it itself, since it also builds alone (cmake -S engine);
 # found here as well because targets in server/ and tests/ name Eigen3::Eigen directly.

@@ -23,6 +23,11 @@ add_executable(sphbim
 target_link_libraries(sphbim
   PRIVATE sphbim::cli_core sphbim::report sphbim::io sphbim::engine sphbim::verification
           sphbim::warnings)
+if(SPHBIM_STATIC_CLI)
+  # SQLite's archive refers to dlopen (its extensions, unused here), so the linker warns that a
+  # static binary needs the glibc it was linked with for that; nothing else is loaded.
+  target_link_options(sphbim PRIVATE -static)
+endif()
 
 # `sphbim-mpi` (server/cli/mpi/), when MPI is found: the sweep across an MPI job's ranks.
 find_package(MPI COMPONENTS CXX)
