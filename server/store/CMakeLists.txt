@@ -3,10 +3,9 @@
 # `sphbim sweep --out FILE.db`, and the reads the report makes of a .db file. Depends on
 # io and the engine. Includes read "store/store.hpp".
 pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
-set(sqlite PkgConfig::SQLITE)
 if(SPHBIM_STATIC_CLI)  # the static sphbim links SQLite's archive (CMakeLists.txt)
   find_library(SPHBIM_SQLITE_ARCHIVE NAMES libsqlite3.a HINTS ${SQLITE_LIBRARY_DIRS} REQUIRED)
-  set(sqlite ${SPHBIM_SQLITE_ARCHIVE})
+  set_property(TARGET PkgConfig::SQLITE PROPERTY INTERFACE_LINK_LIBRARIES ${SPHBIM_SQLITE_ARCHIVE})
 endif()
 
 add_library(sphbim_store
@@ -19,5 +18,5 @@ add_library(sphbim_store
 add_library(sphbim::store ALIAS sphbim_store)
 target_include_directories(sphbim_store PUBLIC include)
 target_link_libraries(sphbim_store
-  PUBLIC sphbim::io sphbim::engine ${sqlite} Threads::Threads
+  PUBLIC sphbim::io sphbim::engine PkgConfig::SQLITE Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json sphbim::warnings)
