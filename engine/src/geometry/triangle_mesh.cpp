@@ -541,11 +541,16 @@ Scalar enclosed_volume(const TriangleMesh& mesh) {
   return sum;
 }
 
-Scalar winding_number(const TriangleMesh& mesh, const Vec3& p) {
+Scalar winding_number(std::span<const Vec3> vertices, std::span<const std::array<int, 3>> triangles,
+                      const Vec3& p) {
   Scalar sum = 0;
-  for (const auto& f : mesh.triangles)
-    sum += triangle_solid_angle(mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]], p);
+  for (const auto& f : triangles)
+    sum += triangle_solid_angle(vertices[f[0]], vertices[f[1]], vertices[f[2]], p);
   return sum / (4.0 * kPi);
+}
+
+Scalar winding_number(const TriangleMesh& mesh, const Vec3& p) {
+  return winding_number(mesh.vertices, mesh.triangles, p);
 }
 
 bool inside(const TriangleMesh& mesh, const Vec3& p) {
@@ -559,12 +564,9 @@ Scalar max_linear_over_fluid(std::span<const Vec3> vertices,
   const Scalar ball_top = k.dot(x) + k_norm * radius;
   if (!(k_norm > 0.0)) return ball_top;
   const Vec3 top = x + (radius / k_norm) * k;
-  Scalar solid_angle = 0;
-  for (const auto& t : triangles)
-    solid_angle += triangle_solid_angle(vertices[t[0]], vertices[t[1]], vertices[t[2]], top);
   // A top on the mesh (winding near 1/2) may go either way: a triangle within the ball holds
   // it, and that triangle's bound is at least the top's value.
-  const Scalar winding = solid_angle / (4.0 * kPi);
+  const Scalar winding = winding_number(vertices, triangles, top);
   if (fluid_inside ? winding > 0.5 : winding < 0.5) return ball_top;
   Scalar best = -std::numeric_limits<Scalar>::infinity();
   for (const auto& t : triangles) {

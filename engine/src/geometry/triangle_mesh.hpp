@@ -46,6 +46,9 @@ Scalar enclosed_volume(const TriangleMesh& mesh);
 /// The generalized winding number, sum of the triangles' solid angles over 4 pi: 1 inside a
 /// closed outward mesh, 0 outside. Exact arithmetic aside, undecided on the surface itself.
 Scalar winding_number(const TriangleMesh& mesh, const Vec3& p);
+/// The same of the mesh given by its parts (as the references take it).
+Scalar winding_number(std::span<const Vec3> vertices, std::span<const std::array<int, 3>> triangles,
+                      const Vec3& p);
 
 /// Whether p is inside the mesh: winding number above 1/2.
 bool inside(const TriangleMesh& mesh, const Vec3& p);
