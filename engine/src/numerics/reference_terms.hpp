@@ -56,10 +56,14 @@ inline Vec2 data_magnitude(const SineField& f, const Vec3& x) {
   const Scalar phase = 1.0 + f.k.norm() * (x.norm() + 1.0) + std::abs(f.p);
   return Vec2(std::abs(f.A) * phase, std::abs(f.A) * f.k.norm() * phase);
 }
-inline Vec2 data_magnitude(const ExponentialField& f, const Vec3& x) {
+/// An exponential's magnitude with its exponent at most `top` within the support.
+inline Vec2 layer_magnitude(const ExponentialField& f, Scalar top, const Vec3& x) {
   const Scalar k = f.k.norm();
-  const Scalar v = std::abs(f.A) * std::exp(f.k.dot(x) + k) * (1.0 + k * (x.norm() + 1.0));
+  const Scalar v = std::abs(f.A) * std::exp(top) * (1.0 + k * (x.norm() + 1.0));
   return Vec2(v, v * k);
+}
+inline Vec2 data_magnitude(const ExponentialField& f, const Vec3& x) {
+  return layer_magnitude(f, f.k.dot(x) + f.k.norm(), x);
 }
 
 /// An exponential layer as a reference that integrates behind the wall too sees it (the mesh's
@@ -93,9 +97,7 @@ inline Variation variation_of(const MirroredLayer& f) {
 }
 /// The layer's magnitude with its exponent capped at top.
 inline Vec2 data_magnitude(const MirroredLayer& f, const Vec3& x) {
-  const Scalar k = Vec3(f.layer.k).norm();
-  const Scalar v = std::abs(f.layer.A) * std::exp(f.top) * (1.0 + k * (x.norm() + 1.0));
-  return Vec2(v, v * k);
+  return layer_magnitude(f.layer, f.top, x);
 }
 
 /// The field as the mesh references integrate it: an exponential as its MirroredLayer about the

@@ -210,7 +210,7 @@ AffineField translated(AffineField f, const Vec3& t) {
   return f;
 }
 QuadraticField translated(QuadraticField f, const Vec3& t) {
-  // phi(y + t) = phi(t) + (g + H t) . y + y^T H y / 2, H symmetric (validate).
+  // phi(y + t) = phi(t) + (g + H t) . y + y^T H y / 2, H symmetric (the scene check's).
   const Vec3 Ht = f.H * t;
   f.c = f.value(t);
   f.g += Ht;
