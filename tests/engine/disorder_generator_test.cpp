@@ -1,5 +1,6 @@
 // The disorder generator (engine/src/numerics/disorder.hpp, internal): Philox4x32-10 against
-// Random123's known answers, Box-Muller's polynomials against libm, the normals' moments, their
+// Random123's known answers, Box-Muller's polynomials against libm, the documented blocks of a
+// site, the normals' moments, their
 // distribution (Kolmogorov-Smirnov) and their independence across seeds, realizations,
 // neighbouring sites and the two normals of a pair, and the SIMD draw of displace_cloud against
 // the scalar SiteRandom, bit for bit.
@@ -44,42 +45,95 @@ TEST(Philox4x32, MatchesRandom123KnownAnswers) {
 }
 
 TEST(BoxMuller, LogAndSinCosPolynomialsAgreeWithLibm) {
-  // Every exponent of u in [2^-52, 1], mantissas across [1, 2) and at the sqrt 2 switch.
+  // Every exponent of u in [2^-32, 1], mantissas across [1, 2) and at the sqrt 2 switch, against
+  // libm's double log of the same float.
   double worst_log = 0;
-  for (int e = 0; e <= 52; ++e) {
+  for (int e = 0; e <= 32; ++e) {
     for (int n = 0; n <= 1000; ++n) {
-      const double u = std::ldexp(1.0 + n / 1000.0 - (n == 1000 ? 0x1.0p-52 : 0.0), -e - 1);
-      if (u < 0x1.0p-52) continue;
-      const double err = std::abs(detail::disorder_log(u) - std::log(u));
-      worst_log = std::max(worst_log, err / std::max(1.0, std::abs(std::log(u))));
+      const float u = std::ldexp(
+          1.0f + static_cast<float>(n) / 1000.0f - (n == 1000 ? 0x1.0p-23f : 0.0f), -e - 1);
+      if (u < 0x1.0p-32f) continue;
+      const double exact = std::log(static_cast<double>(u));
+      const double err = std::abs(static_cast<double>(detail::disorder_log(u)) - exact);
+      worst_log = std::max(worst_log, err / std::max(1.0, std::abs(exact)));
     }
   }
-  EXPECT_EQ(detail::disorder_log(1.0), 0.0);
-  EXPECT_LE(worst_log, 4e-16);
+  EXPECT_EQ(detail::disorder_log(1.0f), 0.0f);
+  EXPECT_LE(worst_log, 2e-7);
   double worst_sin = 0, worst_cos = 0;
   for (int n = 0; n <= 100000; ++n) {
-    const double a = std::numbers::pi / 4 * n / 100000.0;
-    double s = 0, c = 0;
+    const float a = static_cast<float>(std::numbers::pi / 4 * n / 100000.0);
+    float s = 0, c = 0;
     detail::disorder_sincos_octant(a, s, c);
-    worst_sin = std::max(worst_sin, std::abs(s - std::sin(a)));
-    worst_cos = std::max(worst_cos, std::abs(c - std::cos(a)));
+    worst_sin =
+        std::max(worst_sin, std::abs(static_cast<double>(s) - std::sin(static_cast<double>(a))));
+    worst_cos =
+        std::max(worst_cos, std::abs(static_cast<double>(c) - std::cos(static_cast<double>(a))));
   }
-  EXPECT_LE(worst_sin, 3e-16);
-  EXPECT_LE(worst_cos, 3e-16);
+  EXPECT_LE(worst_sin, 1.2e-7);
+  EXPECT_LE(worst_cos, 1.2e-7);
 }
 
-TEST(BoxMuller, TheKnownAnswerBlockGivesTheTextbookPair) {
+TEST(BoxMuller, TheKnownAnswerBlockGivesTheTextbookPairs) {
   // The block of counter 0, key 0 (6627e8d5 e169c58d bc57ac4c 9b00dbd8), by the documented
-  // mapping: u = 1 - (top 52 bits of words 0, 1) 2^-52, angle 2 pi word2 / 2^32, then
-  // sqrt(-2 ln u) (cos, sin) with libm: the polynomials' pair to 1e-14.
+  // mapping of each pair of words: u = (top 31 bits of the first) 2^-31 + 2^-32, angle
+  // 2 pi (the second) / 2^32, then sqrt(-2 ln u) (cos, sin) with libm: the single-precision
+  // polynomials' pair to 4e-7 relative.
   const detail::Philox4x32 block = detail::philox4x32_10(0, 0, 0, 0, 0, 0);
-  const std::uint64_t top52 = ((std::uint64_t{0x6627e8d5} << 32) | 0xe169c58du) >> 12;
-  const double u = 1.0 - static_cast<double>(top52) * 0x1.0p-52;
-  const double angle = 2 * std::numbers::pi * static_cast<double>(0xbc57ac4cu) * 0x1.0p-32;
-  const double radius = std::sqrt(-2.0 * std::log(u));
-  const detail::NormalPair pair = detail::box_muller(block);
-  EXPECT_NEAR(pair.first, radius * std::cos(angle), 1e-14);
-  EXPECT_NEAR(pair.second, radius * std::sin(angle), 1e-14);
+  for (const int w : {0, 2}) {
+    const double u = static_cast<double>(block.v[w] >> 1) * 0x1.0p-31 + 0x1.0p-32;
+    const double angle = 2 * std::numbers::pi * static_cast<double>(block.v[w + 1]) * 0x1.0p-32;
+    const double radius = std::sqrt(-2.0 * std::log(u));
+    const detail::NormalPair pair = detail::box_muller(block.v[w], block.v[w + 1]);
+    EXPECT_NEAR(pair.first, radius * std::cos(angle), 4e-7 * radius) << "words " << w;
+    EXPECT_NEAR(pair.second, radius * std::sin(angle), 4e-7 * radius) << "words " << w;
+  }
+}
+
+TEST(BoxMuller, TheLargestRadiusIsBelowTheReach) {
+  // The smallest uniform, 2^-32: radius sqrt(64 ln 2) = 6.66, under kDisorderReachInSigmas.
+  const detail::NormalPair pair = detail::box_muller(0u, 0u);
+  EXPECT_NEAR(pair.first, std::sqrt(64 * std::numbers::ln2), 1e-6);
+  EXPECT_EQ(pair.second, 0.0);
+  EXPECT_LT(pair.first, detail::kDisorderReachInSigmas);
+  EXPECT_EQ(detail::box_muller(0xFFFFFFFFu, 0u).first, 0.0);  // u = 1
+}
+
+TEST(SiteRandom, FollowsTheDocumentedBlocks) {
+  // 2D: site (i, k) takes block (i, floor(k / 2), 0, 0), words (0, 1) for even k and (2, 3)
+  // for odd k, as (y, x); its redraws blocks (i, k, 0, 1 + j), four normals each. 3D: block
+  // (i, k, m, 0), words (0, 1) as (y, z) and the first of (2, 3) as x.
+  const std::uint64_t key = detail::disorder_key(9, 4);
+  auto block = [&](std::int64_t a, std::int64_t b, std::int64_t c, std::uint32_t d) {
+    return detail::site_block(key, a, b, c, d);
+  };
+  auto same = [](double a, double b) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a), std::bit_cast<std::uint64_t>(b));
+  };
+  for (const std::int64_t k : {-7, -6, 0, 1, 12, 13}) {
+    detail::SiteRandom random(9, 4, 2, 3, k);
+    const detail::Philox4x32 first = block(3, k >= 0 ? k / 2 : (k - 1) / 2, 0, 0);
+    const int w = (k % 2 == 0) ? 0 : 2;
+    const detail::NormalPair yx = detail::box_muller(first.v[w], first.v[w + 1]);
+    same(random.normal(), yx.first);
+    same(random.normal(), yx.second);
+    for (std::uint32_t j = 0; j < 2; ++j) {
+      const detail::Philox4x32 redraw = block(3, k, 0, 1 + j);
+      for (const int v : {0, 2}) {
+        const detail::NormalPair pair = detail::box_muller(redraw.v[v], redraw.v[v + 1]);
+        same(random.normal(), pair.first);
+        same(random.normal(), pair.second);
+      }
+    }
+  }
+  detail::SiteRandom random(9, 4, 3, -2, 5, -1);
+  const detail::Philox4x32 first = block(-2, 5, -1, 0);
+  const detail::NormalPair yz = detail::box_muller(first.v[0], first.v[1]);
+  same(random.normal(), yz.first);
+  same(random.normal(), yz.second);
+  same(random.normal(), detail::box_muller(first.v[2], first.v[3]).first);
+  const detail::Philox4x32 redraw = block(-2, 5, -1, 1);
+  same(random.normal(), detail::box_muller(redraw.v[0], redraw.v[1]).first);
 }
 
 /// n normals of SiteRandom: the first `per_site` of every site (i, k) of a square of sites.
@@ -89,7 +143,7 @@ std::vector<double> site_normals(std::uint64_t seed, std::uint64_t realization, 
   out.reserve(static_cast<std::size_t>(side) * side * per_site);
   for (int i = 0; i < side; ++i) {
     for (int k = 0; k < side; ++k) {
-      detail::SiteRandom random(seed, realization, i + di, k - side / 2 + dk);
+      detail::SiteRandom random(seed, realization, 2, i + di, k - side / 2 + dk);
       for (int q = 0; q < per_site; ++q) out.push_back(random.normal());
     }
   }
@@ -161,16 +215,21 @@ TEST(SiteRandom, IndependentAcrossSeedsRealizationsSitesAndPairs) {
   std::vector<double> squares(base.size());
   std::transform(base.begin(), base.end(), squares.begin(), [](double v) { return v * v; });
   EXPECT_LT(std::abs(correlation(squares, squares, 2, 0, 2, 1)), bound);
+  // The k-neighbour's squares: sites 2p and 2p + 1 share a block, one radius word each.
+  std::vector<double> next = site_normals(11, 3, side, 2, 0, 1);
+  std::transform(next.begin(), next.end(), next.begin(), [](double v) { return v * v; });
+  EXPECT_LT(std::abs(correlation(squares, next, 2, 0, 2, 0)), bound);
 }
 
 TEST(SiteRandom, SameSiteSameBitsOtherSiteOtherBits) {
-  detail::SiteRandom a(7, 3, 11, -5), b(7, 3, 11, -5), c(7, 3, 11, -4), d(7, 4, 11, -5),
-      e(7, 3, 11, -5, 1);
+  // c shares a's block (sites -6 and -5), from its other pair of words.
+  detail::SiteRandom a(7, 3, 2, 11, -5), b(7, 3, 2, 11, -5), c(7, 3, 2, 11, -6), d(7, 4, 2, 11, -5),
+      e(7, 3, 3, 11, -5, 0), f(7, 3, 3, 11, -5, 1);
   const double x = a.normal();
   EXPECT_EQ(std::bit_cast<std::uint64_t>(x), std::bit_cast<std::uint64_t>(b.normal()));
   EXPECT_NE(x, c.normal());
   EXPECT_NE(x, d.normal());
-  EXPECT_NE(x, e.normal());
+  EXPECT_NE(e.normal(), f.normal());
 }
 
 /// Bitwise identity is the property under test: doubles compared by their bits.
@@ -198,7 +257,7 @@ void expect_cloud_is_scalar_draw(int dimension, double sigma) {
                       three_d ? lattice.coordinate(2, m) : 0.0);
       const Vec3 p = detail::displaced(geometry, lattice, draw, run.i, k, m, site);
       // The scalar reference by hand: the first draw's x, before any redraw.
-      detail::SiteRandom random(draw.seed, draw.realization, run.i, k, m);
+      detail::SiteRandom random(draw.seed, draw.realization, dimension, run.i, k, m);
       for (int q = 0; q < dimension - 1; ++q) random.normal();
       redrawn += site.x() + sigma * random.normal() > 0.0 ? 0 : 1;
       const std::size_t j = cloud.start[r] + static_cast<std::size_t>(n);

@@ -445,7 +445,7 @@ TEST(Plane3dDisorder, OneRealizationIsTheSumOverTheDisplacedSitesComputedHere) {
         for (int m = -8; m <= 8; ++m) {
           const double ys = k * dx, zs = m * dx;
           if ((xs - d) * (xs - d) + ys * ys + zs * zs >= reach * reach) continue;
-          detail::SiteRandom random(3, 0, i, k, m);
+          detail::SiteRandom random(3, 0, 3, i, k, m);
           double y = ys + sigma * random.normal(), z = zs + sigma * random.normal();
           double x = xs + sigma * random.normal();
           for (int draws = 1; !(x > 0); ++draws) {

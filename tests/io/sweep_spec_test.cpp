@@ -295,12 +295,12 @@ TEST(PointHash, IsStableAndHex) {
 
 TEST(PointHash, IsTheSha256OfTheCanonicalTextAndTheEngineVersion) {
   // A stored result is reused only by the engine version that computed it: the hash of the
-  // default scene, whose canonical text scene_json_test.cpp pins, under engine version 0.3.0:
-  // hashlib.sha256((text + "0.3.0").encode()) in Python, from the text `sphbim eval` echoes (the
-  // same computation gives 0.2.0's aeaae42b...563f, the value this test held before).
-  ASSERT_STREQ(engine_version(), "0.3.0");
+  // default scene, whose canonical text scene_json_test.cpp pins, under engine version 0.4.0:
+  // hashlib.sha256((text + "0.4.0").encode()) in Python, from the text `sphbim eval` echoes (the
+  // same computation gives 0.3.0's 071c9e5d...e903, the value this test held before).
+  ASSERT_STREQ(engine_version(), "0.4.0");
   EXPECT_EQ(point_hash(Scene{}),
-            "071c9e5de3adb9ed56426c60373c7d3a9ebb896d067c3fe684bec8dcb329e903");
+            "be57b68b3c38fca03148d15455acb89cc6e2d79ea12ded1febcc0148a383fc34");
   EXPECT_EQ(point_hash_of_text(scene_to_json(Scene{}).dump()), point_hash(Scene{}));
 }
 

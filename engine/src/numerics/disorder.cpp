@@ -12,167 +12,236 @@ namespace {
 // The draw's floating-point steps, always inlined into the SIMD loop of first_draw and into
 // the scalar SiteRandom: one definition, one translation unit, one set of flags.
 
-/// ln u for u in [2^-52, 1]: u = 2^e m with m in [1/sqrt 2, sqrt 2), ln m = 2 atanh s with
-/// s = (m - 1)/(m + 1), |s| <= 0.1716, by its series to s^19 (truncation below 1e-17); the
-/// result is within 4e-16 of ln u. Bit manipulation instead of frexp, and the exponent turned
-/// into a double by the 2^52 trick, so the loop vectorises without int64 -> double conversions
-/// (SSE2 has none).
-[[gnu::always_inline]] inline double log_lanes(double u) {
-  const std::uint64_t bits = std::bit_cast<std::uint64_t>(u);
-  const std::uint64_t mantissa = bits & 0x000FFFFFFFFFFFFFull;
-  double m = std::bit_cast<double>(mantissa | 0x3FF0000000000000ull);
-  // 2^52 + biased exponent, exactly; minus 2^52 + 1023 is the exponent.
-  double e = std::bit_cast<double>(0x4330000000000000ull | (bits >> 52)) - 4503599627371519.0;
-  // m > sqrt 2: m / 2 (its exponent less one, exact) and e + 1. Masks, not branches: GCC does
-  // not if-convert the pair, and a branch keeps the loop from vectorising. The test is on the
-  // mantissa bits, m > sqrt 2 exactly when they exceed sqrt 2's (0x6A09E667F3BCD), as the
-  // carry into bit 52 of their sum with 2^52 - 1 - 0x6A09E667F3BCD: SSE2 has no 64-bit compare.
-  const std::uint64_t high = 0 - ((mantissa + (0x000FFFFFFFFFFFFFull - 0x6A09E667F3BCDull)) >> 52);
-  m = std::bit_cast<double>(std::bit_cast<std::uint64_t>(m) - (high & (1ull << 52)));
-  e += std::bit_cast<double>(high & std::bit_cast<std::uint64_t>(1.0));
-  const double s = (m - 1.0) / (m + 1.0);  // m - 1 is exact (Sterbenz): no cancellation
-  const double t = s * s;
-  double p = 1.0 / 19.0;
-  p = p * t + 1.0 / 17.0;
-  p = p * t + 1.0 / 15.0;
-  p = p * t + 1.0 / 13.0;
-  p = p * t + 1.0 / 11.0;
-  p = p * t + 1.0 / 9.0;
-  p = p * t + 1.0 / 7.0;
-  p = p * t + 1.0 / 5.0;
-  p = p * t + 1.0 / 3.0;
-  const double ln_m = 2.0 * s + 2.0 * s * (t * p);
-  // ln 2 split (fdlibm): e ln2_hi is exact for |e| < 2^11, so e ln 2 loses nothing.
-  return e * 6.93147180369123816490e-01 + (e * 1.90821492927058770002e-10 + ln_m);
+/// ln u for u in [2^-32, 1] (the single-precision Box-Muller's uniforms): u = 2^e m with m in
+/// [1/sqrt 2, sqrt 2), ln m = 2 atanh s with s = (m - 1)/(m + 1), |s| <= 0.1716, by its series to
+/// s^9 (truncation below 3e-9); the result is within 2e-7 of ln u. Bit manipulation instead of
+/// frexp, so the loop vectorises.
+[[gnu::always_inline]] inline float log_lanes(float u) {
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(u);
+  const std::uint32_t mantissa = bits & 0x007FFFFFu;
+  float m = std::bit_cast<float>(mantissa | 0x3F800000u);
+  // m > sqrt 2: m / 2 (its exponent less one, exact) and e + 1. Masks, not branches: a branch
+  // keeps the loop from vectorising. m > sqrt 2 exactly when the mantissa bits exceed sqrt 2's
+  // (0x3504F3): the carry into bit 23 of their sum with 2^23 - 1 - 0x3504F3.
+  const std::uint32_t high = 0u - ((mantissa + (0x007FFFFFu - 0x3504F3u)) >> 23);
+  m = std::bit_cast<float>(std::bit_cast<std::uint32_t>(m) - (high & (1u << 23)));
+  const float e = static_cast<float>(static_cast<std::int32_t>(bits >> 23) - 127 +
+                                     static_cast<std::int32_t>(high & 1u));
+  const float s = (m - 1.0f) / (m + 1.0f);  // m - 1 is exact (Sterbenz): no cancellation
+  const float t = s * s;
+  float p = 1.0f / 9.0f;
+  p = p * t + 1.0f / 7.0f;
+  p = p * t + 1.0f / 5.0f;
+  p = p * t + 1.0f / 3.0f;
+  const float ln_m = 2.0f * s + 2.0f * s * (t * p);
+  // ln 2 split (fdlibm's logf): e ln2_hi is exact for |e| < 2^7, so e ln 2 loses nothing.
+  return e * 6.9313812256e-01f + (e * 9.0580006145e-06f + ln_m);
 }
 
-/// sin and cos of a in [0, pi/4] by their Taylor series to a^15 and a^16 (truncation below
-/// 5e-17; within 3e-16 of the exact values).
-[[gnu::always_inline]] inline void sincos_lanes(double a, double& s, double& c) {
-  const double t = a * a;
-  double ps = -1.0 / 1307674368000.0;  // -1/15!
-  ps = ps * t + 1.0 / 6227020800.0;
-  ps = ps * t - 1.0 / 39916800.0;
-  ps = ps * t + 1.0 / 362880.0;
-  ps = ps * t - 1.0 / 5040.0;
-  ps = ps * t + 1.0 / 120.0;
-  ps = ps * t - 1.0 / 6.0;
+/// sin and cos of a in [0, pi/4] by their Taylor series to a^9 and a^10 (truncation below
+/// 2e-9; within 1.2e-7 of the exact values).
+[[gnu::always_inline]] inline void sincos_lanes(float a, float& s, float& c) {
+  const float t = a * a;
+  float ps = 1.0f / 362880.0f;  // 1/9!
+  ps = ps * t - 1.0f / 5040.0f;
+  ps = ps * t + 1.0f / 120.0f;
+  ps = ps * t - 1.0f / 6.0f;
   s = a + a * (t * ps);
-  double pc = 1.0 / 20922789888000.0;  // 1/16!
-  pc = pc * t - 1.0 / 87178291200.0;
-  pc = pc * t + 1.0 / 479001600.0;
-  pc = pc * t - 1.0 / 3628800.0;
-  pc = pc * t + 1.0 / 40320.0;
-  pc = pc * t - 1.0 / 720.0;
-  pc = pc * t + 1.0 / 24.0;
-  pc = pc * t - 0.5;
-  c = 1.0 + t * pc;
+  float pc = -1.0f / 3628800.0f;  // -1/10!
+  pc = pc * t + 1.0f / 40320.0f;
+  pc = pc * t - 1.0f / 720.0f;
+  pc = pc * t + 1.0f / 24.0f;
+  pc = pc * t - 0.5f;
+  c = 1.0f + t * pc;
 }
 
-/// Two independent standard normals from one block by Box-Muller: radius sqrt(-2 ln u) with
-/// u = 1 - (52 random bits) 2^-52 in [2^-52, 1] (never 0: the radius is at most 8.49, beyond
-/// the 8 sigma of kDisorderReachInSigmas), angle 2 pi (32 random bits) 2^-32 from its octant
-/// (3 bits) and the fraction in it (29 bits), odd octants reflected so the polynomial only
-/// sees [0, pi/4]. v[3] is not used.
-[[gnu::always_inline]] inline NormalPair box_muller_lanes(const Philox4x32& block) {
-  const std::uint64_t high52 = ((static_cast<std::uint64_t>(block.v[0]) << 32) | block.v[1]) >> 12;
-  // [1, 2) from the mantissa; 2 - it is exact.
-  const double u = 2.0 - std::bit_cast<double>(0x3FF0000000000000ull | high52);
-  const double radius = std::sqrt(-2.0 * log_lanes(u));
-  const std::uint32_t octant = block.v[2] >> 29;
-  const std::int32_t fraction = static_cast<std::int32_t>(block.v[2] & 0x1FFFFFFFu);
+/// Two independent standard normals from two 32-bit words by Box-Muller: radius sqrt(-2 ln u)
+/// with u = (top 31 bits of the radius word) 2^-31 + 2^-32 in [2^-32, 1] (never 0: the radius is
+/// at most 6.67), angle 2 pi (angle word) 2^-32 from its octant (3 bits) and the fraction in it
+/// (29 bits), odd octants reflected so the polynomial only sees [0, pi/4]. The products radius x
+/// cos and radius x sin are taken in double, where the product of two floats is exact.
+[[gnu::always_inline]] inline NormalPair box_muller_lanes(std::uint32_t radius_word,
+                                                          std::uint32_t angle_word) {
+  const float u =
+      static_cast<float>(static_cast<std::int32_t>(radius_word >> 1)) * 0x1.0p-31f + 0x1.0p-32f;
+  const float radius = std::sqrt(-2.0f * log_lanes(u));
+  const std::uint32_t octant = angle_word >> 29;
+  const std::int32_t fraction = static_cast<std::int32_t>(angle_word & 0x1FFFFFFFu);
   // In units of 2^-29 of an octant: 2^29 - fraction is the reflection, exact (masks: see
   // log_lanes).
   const std::int32_t odd = -static_cast<std::int32_t>(octant & 1u);
-  const double g = static_cast<double>(fraction + (odd & ((std::int32_t{1} << 29) - 2 * fraction)));
-  double s = 0, c = 0;
-  sincos_lanes(g * (0x1.0p-29 * 0.78539816339744830962), s, c);
+  const float g = static_cast<float>(fraction + (odd & ((std::int32_t{1} << 29) - 2 * fraction)));
+  float s = 0, c = 0;
+  sincos_lanes(g * (0x1.0p-29f * 0.785398163397448f), s, c);
   // Octants 1, 2, 5 and 6 swap sin and cos.
-  const std::uint64_t swap = 0 - static_cast<std::uint64_t>((octant ^ (octant >> 1)) & 1u);
-  const std::uint64_t s_bits = std::bit_cast<std::uint64_t>(s),
-                      c_bits = std::bit_cast<std::uint64_t>(c);
-  const std::uint64_t sin_abs = (s_bits & ~swap) | (c_bits & swap);
-  const std::uint64_t cos_abs = (c_bits & ~swap) | (s_bits & swap);
+  const std::uint32_t swap = 0u - ((octant ^ (octant >> 1)) & 1u);
+  const std::uint32_t s_bits = std::bit_cast<std::uint32_t>(s),
+                      c_bits = std::bit_cast<std::uint32_t>(c);
+  const std::uint32_t sin_abs = (s_bits & ~swap) | (c_bits & swap);
+  const std::uint32_t cos_abs = (c_bits & ~swap) | (s_bits & swap);
   // Sign bits: sin < 0 in octants 4-7, cos < 0 in octants 2-5.
-  const std::uint64_t sin_sign = static_cast<std::uint64_t>(octant >> 2) << 63;
-  const std::uint64_t cos_sign = static_cast<std::uint64_t>(((octant + 2) >> 2) & 1u) << 63;
-  const double sin_phi = std::bit_cast<double>(sin_abs ^ sin_sign);
-  const double cos_phi = std::bit_cast<double>(cos_abs ^ cos_sign);
-  return {radius * cos_phi, radius * sin_phi};
+  const std::uint32_t sin_sign = (octant >> 2) << 31;
+  const std::uint32_t cos_sign = (((octant + 2) >> 2) & 1u) << 31;
+  const auto r = static_cast<Scalar>(radius);
+  return {r * static_cast<Scalar>(std::bit_cast<float>(cos_abs ^ cos_sign)),
+          r * static_cast<Scalar>(std::bit_cast<float>(sin_abs ^ sin_sign))};
+}
+
+/// The first draw's normals of a 2D site (i, k): (y, x), its half of the block of its pair.
+[[gnu::always_inline]] inline NormalPair first_normals_2d(std::uint64_t key, std::int64_t i,
+                                                          std::int64_t k) {
+  const Philox4x32 block = site_block(key, i, k >> 1, 0, 0);  // >> floors negative k
+  return (k & 1) == 0 ? box_muller_lanes(block.v[0], block.v[1])
+                      : box_muller_lanes(block.v[2], block.v[3]);
 }
 
 }  // namespace
 
-NormalPair box_muller(const Philox4x32& block) {
-  return box_muller_lanes(block);
+NormalPair box_muller(std::uint32_t radius_word, std::uint32_t angle_word) {
+  return box_muller_lanes(radius_word, angle_word);
 }
-Scalar disorder_log(Scalar u) {
+float disorder_log(float u) {
   return log_lanes(u);
 }
-void disorder_sincos_octant(Scalar a, Scalar& s, Scalar& c) {
+void disorder_sincos_octant(float a, float& s, float& c) {
   sincos_lanes(a, s, c);
 }
 
-Scalar SiteRandom::normal() {
-  if ((index_ & 1u) == 0) pair_ = box_muller_lanes(site_block(key_, i_, k_, m_, index_ / 2));
-  return (index_++ & 1u) == 0 ? pair_.first : pair_.second;
+SiteRandom::SiteRandom(std::uint64_t seed, std::uint64_t realization, int dimension, std::int64_t i,
+                       std::int64_t k, std::int64_t m)
+    : key_(disorder_key(seed, realization)), i_(i), k_(k), m_(dimension == 3 ? m : 0) {
+  if (dimension == 3) {
+    const Philox4x32 block = site_block(key_, i, k, m, 0);
+    const NormalPair yz = box_muller_lanes(block.v[0], block.v[1]);
+    normals_[0] = yz.first;
+    normals_[1] = yz.second;
+    normals_[2] = box_muller_lanes(block.v[2], block.v[3]).first;
+    size_ = 3;
+  } else {
+    const NormalPair yx = first_normals_2d(key_, i, k);
+    normals_[0] = yx.first;
+    normals_[1] = yx.second;
+    size_ = 2;
+  }
 }
 
-Vec3 displaced(const WallGeometry& geometry, const Lattice& lattice, const DisorderDraw& draw,
-               std::int64_t i, std::int64_t k, std::int64_t m, const Vec3& site) {
-  const bool three_d = lattice.dimension == 3;
-  SiteRandom random(draw.seed, draw.realization, i, k, three_d ? m : 0);
-  auto draw_all = [&] {
-    Vec3 p = site;
-    p.y() += draw.sigma * random.normal();
-    if (three_d) p.z() += draw.sigma * random.normal();
-    p.x() += draw.sigma * random.normal();
-    return p;
-  };
-  Vec3 p = draw_all();
+SiteRandom SiteRandom::after_first_draw(std::uint64_t seed, std::uint64_t realization,
+                                        std::int64_t i, std::int64_t k, std::int64_t m) {
+  return SiteRandom(disorder_key(seed, realization), i, k, m);
+}
+
+Scalar SiteRandom::normal() {
+  if (next_ == size_) {
+    const Philox4x32 block = site_block(key_, i_, k_, m_, next_block_++);
+    const NormalPair a = box_muller_lanes(block.v[0], block.v[1]);
+    const NormalPair b = box_muller_lanes(block.v[2], block.v[3]);
+    normals_[0] = a.first;
+    normals_[1] = a.second;
+    normals_[2] = b.first;
+    normals_[3] = b.second;
+    next_ = 0;
+    size_ = 4;
+  }
+  return normals_[next_++];
+}
+
+namespace {
+
+/// The particle of a site's first draw p, redrawn while it is outside the fluid by the normals
+/// that follow in `random` (the header's rule).
+Vec3 redrawn_into_the_fluid(const WallGeometry& geometry, bool three_d, Scalar sigma,
+                            const Vec3& site, Vec3 p, SiteRandom& random) {
   const bool half_space = geometry.is_half_space();
   for (int draws = 1; !geometry.contains(p); ++draws) {
     if (draws == kMaxDraws) return site;
     if (half_space) {
-      p.x() = site.x() + draw.sigma * random.normal();
+      p.x() = site.x() + sigma * random.normal();
     } else {
-      p = draw_all();
+      p = site;
+      p.y() += sigma * random.normal();
+      if (three_d) p.z() += sigma * random.normal();
+      p.x() += sigma * random.normal();
     }
   }
   return p;
 }
 
+}  // namespace
+
+Vec3 displaced(const WallGeometry& geometry, const Lattice& lattice, const DisorderDraw& draw,
+               std::int64_t i, std::int64_t k, std::int64_t m, const Vec3& site) {
+  const bool three_d = lattice.dimension == 3;
+  SiteRandom random(draw.seed, draw.realization, lattice.dimension, i, k, m);
+  Vec3 p = site;
+  p.y() += draw.sigma * random.normal();
+  if (three_d) p.z() += draw.sigma * random.normal();
+  p.x() += draw.sigma * random.normal();
+  return redrawn_into_the_fluid(geometry, three_d, draw.sigma, site, p, random);
+}
+
 namespace {
 
+/// Sites (2D: pairs of sites) drawn at once, into a buffer: a multiple of every SIMD width, so the
+/// loop over them has no scalar remainder (which, a site costing tens of nanoseconds there, took
+/// more than the vector loop over a run of a hundred sites). The lanes beyond the run are drawn
+/// and dropped.
+constexpr std::int32_t kDrawChunk = 16;
+
 /// The first draw of every site of a run into x, y[, z]: the normals of SiteRandom, in SIMD
-/// lanes over the run (each lane its own site's counter; GCC's -O3 vectoriser does it, even for
-/// SSE2, since the loop has no branch and no int64 <-> double conversion). The run's index goes
-/// as a 32-bit integer, whose conversion to double SSE2 has; the double is the same, so the
-/// coordinate is lattice.coordinate's to the bit.
+/// lanes (each lane its own block's counter; GCC's -O3 vectoriser does it, even for SSE2, since
+/// the loop has no branch and no int64 <-> double conversion). In 2D a lane makes the pair of
+/// sites (2p, 2p + 1), and a run that starts on an odd site drops its pair's even one. The run's
+/// indices go as 32-bit integers, whose conversion to double SSE2 has; the double is the same,
+/// so the coordinate is lattice.coordinate's to the bit.
 void first_draw(const Lattice& lattice, const DisorderDraw& draw, std::uint64_t key,
                 const SiteRun& run, Scalar* x, Scalar* y, Scalar* z) {
   const Scalar sigma = draw.sigma, h = lattice.h;
   const auto first = static_cast<std::int32_t>(run.first);
   const auto count = static_cast<std::int32_t>(run.count);
+  Scalar bx[2 * kDrawChunk], by[2 * kDrawChunk], bz[kDrawChunk];
   if (lattice.dimension == 2) {
     const Scalar xs = lattice.coordinate(0, run.i), offset = lattice.offset[1];
-    for (std::int32_t n = 0; n < count; ++n) {
-      const std::int32_t k = first + n;
-      const NormalPair normals = box_muller_lanes(site_block(key, run.i, k, 0, 0));
-      y[n] = (static_cast<Scalar>(k) + offset) * h + sigma * normals.first;
-      x[n] = xs + sigma * normals.second;
+    const std::int32_t first_pair = first >> 1;  // floors a negative site index
+    const std::int32_t skip = first & 1;
+    for (std::int32_t c = 0; 2 * c < count + skip; c += kDrawChunk) {
+      for (std::int32_t n = 0; n < kDrawChunk; ++n) {
+        const std::int32_t p = first_pair + c + n;
+        const Philox4x32 block = site_block(key, run.i, p, 0, 0);
+        const NormalPair even = box_muller_lanes(block.v[0], block.v[1]);
+        const NormalPair odd = box_muller_lanes(block.v[2], block.v[3]);
+        by[2 * n] = (static_cast<Scalar>(2 * p) + offset) * h + sigma * even.first;
+        bx[2 * n] = xs + sigma * even.second;
+        by[2 * n + 1] = (static_cast<Scalar>(2 * p + 1) + offset) * h + sigma * odd.first;
+        bx[2 * n + 1] = xs + sigma * odd.second;
+      }
+      // Buffer slot t is the run's site 2 c + t - skip.
+      const std::int32_t begin = c == 0 ? skip : 0;
+      const std::int32_t end = std::min(2 * kDrawChunk, count + skip - 2 * c);
+      for (std::int32_t t = begin; t < end; ++t) {
+        y[2 * c + t - skip] = by[t];
+        x[2 * c + t - skip] = bx[t];
+      }
     }
     return;
   }
   const Scalar xs = lattice.coordinate(0, run.i), ys = lattice.coordinate(1, run.k);
   const Scalar offset = lattice.offset[2];
-  for (std::int32_t n = 0; n < count; ++n) {
-    const std::int32_t m = first + n;
-    const NormalPair yz = box_muller_lanes(site_block(key, run.i, run.k, m, 0));
-    const NormalPair x_ = box_muller_lanes(site_block(key, run.i, run.k, m, 1));
-    y[n] = ys + sigma * yz.first;
-    z[n] = (static_cast<Scalar>(m) + offset) * h + sigma * yz.second;
-    x[n] = xs + sigma * x_.first;
+  for (std::int32_t c = 0; c < count; c += kDrawChunk) {
+    for (std::int32_t n = 0; n < kDrawChunk; ++n) {
+      const std::int32_t m = first + c + n;
+      const Philox4x32 block = site_block(key, run.i, run.k, m, 0);
+      const NormalPair yz = box_muller_lanes(block.v[0], block.v[1]);
+      const NormalPair x_ = box_muller_lanes(block.v[2], block.v[3]);
+      by[n] = ys + sigma * yz.first;
+      bz[n] = (static_cast<Scalar>(m) + offset) * h + sigma * yz.second;
+      bx[n] = xs + sigma * x_.first;
+    }
+    const std::int32_t end = std::min(kDrawChunk, count - c);
+    for (std::int32_t t = 0; t < end; ++t) {
+      y[c + t] = by[t];
+      z[c + t] = bz[t];
+      x[c + t] = bx[t];
+    }
   }
 }
 
@@ -184,7 +253,8 @@ bool none_outside_half_space(const Scalar* x, std::int64_t count) {
 }
 
 bool fits_in_32_bits(const SiteRun& run) {
-  constexpr std::int64_t kMax = INT32_MAX;
+  // Room for the chunk's lanes beyond the run.
+  constexpr std::int64_t kMax = INT32_MAX - 2 * kDrawChunk;
   return run.first >= -kMax && run.count <= kMax && run.first + run.count <= kMax;
 }
 
@@ -225,19 +295,22 @@ void displace_cloud(const WallGeometry& geometry, const Lattice& lattice, const 
       // draw's time saved against testing each particle in the loop below).
       if (half_space && none_outside_half_space(x, run.count)) continue;
     }
-    // 2. The particles outside the fluid (a few near the wall) redraw, scalar: displaced()
-    // repeats their first draw bit for bit and goes on from there.
+    // 2. The particles outside the fluid (a few near the wall) redraw, scalar, from the normals
+    // after their first draw's (a run the lanes did not draw: displaced(), from the first).
     for (std::int64_t n = 0; n < run.count; ++n) {
       // The run's last axis is y in 2D, z in 3D.
       const std::int64_t k = three_d ? run.k : run.first + n, m = three_d ? run.first + n : 0;
-      if (lanes) {
-        const bool inside =
-            half_space ? x[n] > 0.0 : geometry.contains(Vec3(x[n], y[n], three_d ? z[n] : 0.0));
-        if (inside) continue;
-      }
       const Vec3 site(lattice.coordinate(0, run.i), lattice.coordinate(1, k),
                       three_d ? lattice.coordinate(2, m) : 0.0);
-      const Vec3 p = displaced(geometry, lattice, draw, run.i, k, m, site);
+      Vec3 p;
+      if (lanes) {
+        const Vec3 first(x[n], y[n], three_d ? z[n] : 0.0);
+        if (half_space ? first.x() > 0.0 : geometry.contains(first)) continue;
+        SiteRandom random = SiteRandom::after_first_draw(draw.seed, draw.realization, run.i, k, m);
+        p = redrawn_into_the_fluid(geometry, three_d, draw.sigma, site, first, random);
+      } else {
+        p = displaced(geometry, lattice, draw, run.i, k, m, site);
+      }
       x[n] = p.x();
       y[n] = p.y();
       if (three_d) z[n] = p.z();

@@ -1,8 +1,8 @@
 #pragma once
 // Disorder of the particle lattice: every site displaced by sigma N(0, 1) per coordinate, the
-// normals from a counter-based generator keyed by (seed, realization, site). A site's
-// displacement does not depend on which other sites were generated, so every probe sees the
-// same realization and the same scene and seed give the same bits. The draw is written once
+// normals from a counter-based generator keyed by (seed, realization) and counted by the site.
+// A site's displacement does not depend on which other sites were generated, so every probe sees
+// the same realization and the same scene and seed give the same bits. The draw is written once
 // for every wall: y, then (3D) z, then x; a particle outside the fluid redraws its x component
 // when the fluid is the half space x > 0 (only x can bring it back), all of them otherwise, at
 // most kMaxDraws times, after which it stays on its site.
@@ -10,13 +10,19 @@
 // The generator is Philox4x32-10 (Salmon, Moraes, Dror & Shaw, "Parallel random numbers: as
 // easy as 1, 2, 3", SC 2011): a keyed bijection of a 128-bit counter, so the normals of a site
 // are a pure function of (key, counter) and a loop over the sites of a run computes them in SIMD
-// lanes, no state carried from one site to the next. Its normals come by Box-Muller from one
-// 128-bit block each pair, with log, sin and cos written as polynomials of + - * / and sqrt
-// only: IEEE-exact operations give the same bits in a vector lane as in a scalar register, where
-// libm's functions (or libmvec's) would differ by the ISA. Every floating-point step of the draw
-// is in disorder.cpp, compiled with -ffp-contract=off: GCC fuses a * b + c into an FMA on an
-// FMA-capable target (-march=native) even in ISO mode, and could fuse one path and not the
-// other.
+// lanes, no state carried from one site to the next. A block's four 32-bit words make two pairs
+// of normals, (v0, v1) and (v2, v3), each by Box-Muller in single precision (a 32-bit word is
+// the radius's uniform, another the angle), so one block serves two sites in 2D and one in 3D:
+//   2D site (i, k): block (i, floor(k / 2), 0, 0), pair (v0, v1) for even k, (v2, v3) for odd k;
+//   3D site (i, k, m): block (i, k, m, 0), pair (v0, v1) for y and z, the first of (v2, v3) for x;
+//   the redraws of a site: blocks (i, k, m, 1 + j), j = 0, 1, ... (m = 0 in 2D), four each.
+// Single precision: a normal carries 24 bits, and the radius's uniform is at least 2^-32, so
+// |N| <= 6.67 (the normal's tail beyond it, P = 2^-32 of the radius, is cut). Log, sin and cos
+// are polynomials of + - * / and sqrt only: IEEE-exact operations give the same bits in a vector
+// lane as in a scalar register, where libm's functions (or libmvec's) would differ by the ISA.
+// Every floating-point step of the draw is in disorder.cpp, compiled with -ffp-contract=off: GCC
+// fuses a * b + c into an FMA on an FMA-capable target (-march=native) even in ISO mode, and
+// could fuse one path and not the other.
 
 #include <bit>
 #include <cmath>
@@ -60,16 +66,17 @@ struct Philox4x32 {
   return {{c0, c1, c2, c3}};
 }
 
-/// Two standard normals from one block (Box-Muller, disorder.cpp says how).
+/// Two standard normals from two 32-bit words (Box-Muller in single precision, disorder.cpp
+/// says how); a normal is a float's value, held as a double.
 struct NormalPair {
   Scalar first, second;
 };
-NormalPair box_muller(const Philox4x32& block);
+NormalPair box_muller(std::uint32_t radius_word, std::uint32_t angle_word);
 
-/// ln u for u in [2^-52, 1], within 4e-16 (the polynomial of box_muller, for its tests).
-Scalar disorder_log(Scalar u);
-/// sin and cos of a in [0, pi/4], within 3e-16 (the polynomials of box_muller).
-void disorder_sincos_octant(Scalar a, Scalar& s, Scalar& c);
+/// ln u for u in [2^-32, 1], within 2e-7 relative (the polynomial of box_muller, for its tests).
+float disorder_log(float u);
+/// sin and cos of a in [0, pi/4], within 1.2e-7 (the polynomials of box_muller).
+void disorder_sincos_octant(float a, float& s, float& c);
 
 /// The Philox key of a realization: (seed, realization) mixed by splitmix64 into 64 bits, so
 /// neighbouring seeds or realizations get unrelated keys.
@@ -83,35 +90,42 @@ inline std::uint64_t disorder_key(std::uint64_t seed, std::uint64_t realization)
   return mix(mix(seed ^ 0x5bf03635a1ad4f4dULL) + realization);
 }
 
-/// Normal number `index` of site (i, k, m) (m = 0 in 2D): block index / 2 of the counter
-/// (i, k, m, index / 2), its first or second normal. The lattice indices enter as 32-bit words
-/// (a lattice of more than 2^31 sites a side does not fit in memory).
-[[gnu::always_inline]] inline Philox4x32 site_block(std::uint64_t key, std::int64_t i,
-                                                    std::int64_t k, std::int64_t m,
-                                                    std::uint32_t block) {
-  return philox4x32_10(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(k),
-                       static_cast<std::uint32_t>(m), block, static_cast<std::uint32_t>(key),
+/// The block of counter (a, b, c, d) under a realization's key. The lattice indices enter as
+/// 32-bit words (a lattice of more than 2^31 sites a side does not fit in memory).
+[[gnu::always_inline]] inline Philox4x32 site_block(std::uint64_t key, std::int64_t a,
+                                                    std::int64_t b, std::int64_t c,
+                                                    std::uint32_t d) {
+  return philox4x32_10(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b),
+                       static_cast<std::uint32_t>(c), d, static_cast<std::uint32_t>(key),
                        static_cast<std::uint32_t>(key >> 32));
 }
 
-/// The normals of one site in order, scalar: the reference the SIMD loop of displace_cloud
-/// matches bit for bit, and the redraws' source.
+/// The normals of one site in order, scalar (its first draw's, then its redraws'): the
+/// reference the SIMD loop of displace_cloud matches bit for bit, and the redraws' source.
 class SiteRandom {
  public:
-  SiteRandom(std::uint64_t seed, std::uint64_t realization, std::int64_t i, std::int64_t k,
-             std::int64_t m = 0)
-      : key_(disorder_key(seed, realization)), i_(i), k_(k), m_(m) {}
-  /// A standard normal deviate: normal n of the site is block n / 2's first or second.
+  SiteRandom(std::uint64_t seed, std::uint64_t realization, int dimension, std::int64_t i,
+             std::int64_t k, std::int64_t m = 0);
+  /// A standard normal deviate: the first draw's dimension normals (y, [z,] x), then four of
+  /// each redraw block.
   Scalar normal();
+  /// The same site's normals from its first redraw on (the lanes drew the first): m = 0 in 2D.
+  static SiteRandom after_first_draw(std::uint64_t seed, std::uint64_t realization, std::int64_t i,
+                                     std::int64_t k, std::int64_t m);
 
  private:
+  SiteRandom(std::uint64_t key, std::int64_t i, std::int64_t k, std::int64_t m)
+      : key_(key), i_(i), k_(k), m_(m) {}
+
   std::uint64_t key_;
   std::int64_t i_, k_, m_;
-  std::uint32_t index_ = 0;
-  NormalPair pair_{};
+  std::uint32_t next_block_ = 1;
+  int next_ = 0, size_ = 0;
+  Scalar normals_[4] = {};
 };
 
-/// Multiple of sigma beyond which a site is not generated: P(|N(0,1)| > 8) = 1.2e-15.
+/// Multiple of sigma beyond which a site is not generated: a 2D displacement is at most 6.67
+/// sigma (box_muller's largest radius), a 3D one beyond 8 sigma has P < 1e-13.
 inline constexpr Scalar kDisorderReachInSigmas = 8.0;
 inline constexpr int kMaxDraws = 64;
 
