@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -261,6 +262,27 @@ INSTANTIATE_TEST_SUITE_P(Lattices, CostTest,
                          [](const ::testing::TestParamInfo<CostCase>& tp) {
                            return tp.param.name;
                          });
+
+TEST(OnlyWhatTheSceneNeeds, ASumThatRanLongEnoughIsNotTimedAgain) {
+  // Three repetitions asked: a sum whose runs took enough_seconds stops there (here at once),
+  // one that did not runs all three; the values are the same either way.
+  Scene scene;
+  scene.particles.R_over_dx = 64;
+  scene.particles.disorder = {0.02, SigmaRelativeTo::R, 1, 4};
+  scene.outputs = only(true, false, false, false);
+  EvaluatorOptions once;
+  once.timing = {3, 0.0, 100000, 0.0};
+  EvaluatorOptions thrice;
+  thrice.timing = {3, 0.0, 100000, std::numeric_limits<Scalar>::infinity()};
+  const ProbeResult a = Evaluator(once).evaluate(scene).probes.at(0);
+  const ProbeResult b = Evaluator(thrice).evaluate(scene).probes.at(0);
+  EXPECT_EQ(a.cost.timing_repetitions, 1);
+  EXPECT_EQ(b.cost.timing_repetitions, 3);
+  EXPECT_EQ(a.E_dx->stats->mean, b.E_dx->stats->mean);
+  scene.particles.disorder = {};
+  EXPECT_EQ(Evaluator(once).evaluate(scene).probes.at(0).cost.timing_repetitions, 1);
+  EXPECT_EQ(Evaluator(thrice).evaluate(scene).probes.at(0).cost.timing_repetitions, 3);
+}
 
 }  // namespace
 }  // namespace sphbim::test

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <span>
 #include <vector>
@@ -31,12 +32,14 @@ struct WorkCounters {
 
 /// How discrete sums are timed. One evaluation can take nanoseconds: each sum is repeated
 /// until it ran at least `min_repetitions` times and for at least `min_seconds` in total (at
-/// most `max_repetitions`), and the minimum time of one repetition is reported. Timing never
-/// changes a computed value.
+/// most `max_repetitions`, and no more once its runs took `enough_seconds`: a sum that long is
+/// timed well by one run, and every repetition would add its whole cost to the sweep), and the
+/// minimum time of one repetition is reported. Timing never changes a computed value.
 struct TimingOptions {
   int min_repetitions = 1;
   Scalar min_seconds = 0.0;
   int max_repetitions = 100000;
+  Scalar enough_seconds = std::numeric_limits<Scalar>::infinity();
 };
 
 struct EvaluatorOptions {

@@ -29,7 +29,7 @@ Timed time_repeated(const TimingOptions& options, Work&& work) {
     total += s;
     ++t.repetitions;
   } while ((t.repetitions < options.min_repetitions || total < options.min_seconds) &&
-           t.repetitions < options.max_repetitions);
+           t.repetitions < options.max_repetitions && total < options.enough_seconds);
   return t;
 }
 

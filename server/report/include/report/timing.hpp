@@ -2,18 +2,24 @@
 // How the sweeps that feed the report time each discrete sum (`sphbim sweep` and
 // sphbim-server, --time-min-seconds): repeated at least 3 times and for at least
 // `min_seconds` in total, the minimum over the repetitions kept. One sum can take tens of
-// nanoseconds; a single run of it measures the clock more than the sum.
+// nanoseconds; a single run of it measures the clock more than the sum. A sum whose runs took
+// kEnoughTimingSeconds is not repeated: one run of 10 ms is timed to well under its own
+// run-to-run spread, and three runs of a heavy disordered point tripled the sweep's time.
+
+#include <algorithm>
 
 #include "sphbim/evaluator.hpp"
 
 namespace sphbim::report {
 
 inline constexpr double kDefaultTimingSeconds = 2e-4;
+inline constexpr double kEnoughTimingSeconds = 1e-2;
 
 inline TimingOptions sweep_timing(double min_seconds = kDefaultTimingSeconds) {
   TimingOptions t;
   t.min_repetitions = min_seconds > 0 ? 3 : 1;
   t.min_seconds = min_seconds;
+  t.enough_seconds = std::max(min_seconds, kEnoughTimingSeconds);
   return t;
 }
 
