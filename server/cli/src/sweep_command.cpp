@@ -118,9 +118,7 @@ Command add_sweep_command(CLI::App& app) {
   sub->add_option("--max-points", options->max_points, "Refuse sweeps with more points")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  sub->add_option("--time-min-seconds", options->time_min_seconds,
-                  "Time each discrete sum over at least this long, keeping the minimum of the "
-                  "repetitions, for `sphbim report` (0: once)")
+  sub->add_option("--time-min-seconds", options->time_min_seconds, report::kTimingOptionHelp)
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   add_limit_options(*sub, options->limits);

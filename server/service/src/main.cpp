@@ -169,8 +169,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--web-root", o.web_root, "folder of the page's files (the build stages it)")
       ->capture_default_str();
-  app.add_option("--time-min-seconds", o.time_min_seconds,
-                 "time each discrete sum over at least this long, keeping the minimum (0: once)")
+  app.add_option("--time-min-seconds", o.time_min_seconds, sphbim::report::kTimingOptionHelp)
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   try {

@@ -35,8 +35,7 @@ int parse(int argc, char** argv, int rank, mpi::Options& options, bool& run) {
   options.time_min_seconds = sphbim::report::kDefaultTimingSeconds;
   sweep
       ->add_option("--time-min-seconds", options.time_min_seconds,
-                   "Time each discrete sum over at least this long, keeping the minimum of the "
-                   "repetitions, for `sphbim report` (0: once)")
+                   sphbim::report::kTimingOptionHelp)
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   add_limit_options(*sweep, options.limits);

@@ -14,6 +14,10 @@ namespace sphbim::report {
 
 inline constexpr double kDefaultTimingSeconds = 2e-4;
 inline constexpr double kEnoughTimingSeconds = 1e-2;
+/// The help of --time-min-seconds, the same for `sphbim sweep`, sphbim-mpi and sphbim-server.
+inline constexpr const char* kTimingOptionHelp =
+    "Time each discrete sum over at least this long (at least 3 runs, unless its runs took "
+    "10 ms), keeping the minimum, for `sphbim report` (0: once)";
 
 inline TimingOptions sweep_timing(double min_seconds = kDefaultTimingSeconds) {
   TimingOptions t;
