@@ -44,6 +44,29 @@ TEST(Philox4x32, MatchesRandom123KnownAnswers) {
   }
 }
 
+TEST(Philox4x32, SixteenLanesAreSixteenBlocks) {
+  // The draw's SIMD form (AVX-512 intrinsics where the build has them) against the scalar
+  // function, the counter stepping along word 1 and along word 2, across the 2^32 wrap.
+  const std::uint32_t bases[][4] = {{0, 0, 0, 0},
+                                    {0x243f6a88, 0xfffffff8, 0x13198a2e, 0x03707344},
+                                    {7, 0x80000000, 0xfffffff9, 1}};
+  for (const auto& c : bases) {
+    for (const int along : {1, 2}) {
+      const std::uint64_t key = detail::disorder_key(c[0], c[1]);
+      std::uint32_t out[4][detail::kPhiloxLanes];
+      detail::philox4x32_10_lanes(c[0], c[1], c[2], c[3], along, key, out);
+      for (int n = 0; n < detail::kPhiloxLanes; ++n) {
+        const auto step = static_cast<std::uint32_t>(n);
+        const detail::Philox4x32 block = detail::philox4x32_10(
+            c[0], c[1] + (along == 1 ? step : 0u), c[2] + (along == 2 ? step : 0u), c[3],
+            static_cast<std::uint32_t>(key), static_cast<std::uint32_t>(key >> 32));
+        for (int w = 0; w < 4; ++w)
+          EXPECT_EQ(out[w][n], block.v[w]) << "lane " << n << " word " << w;
+      }
+    }
+  }
+}
+
 TEST(BoxMuller, LogAndSinCosPolynomialsAgreeWithLibm) {
   // Every exponent of u in [2^-32, 1], mantissas across [1, 2) and at the sqrt 2 switch, against
   // libm's double log of the same float.

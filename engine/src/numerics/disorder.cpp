@@ -4,6 +4,9 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace sphbim::detail {
 
@@ -87,6 +90,65 @@ namespace {
           r * static_cast<Scalar>(std::bit_cast<float>(sin_abs ^ sin_sign))};
 }
 
+/// Philox4x32-10 of kPhiloxLanes counters at once (disorder.hpp). GCC vectorises
+/// philox4x32_10 with each 32-bit word in a 64-bit lane, eight blocks to a 512-bit register;
+/// AVX-512's intrinsics hold sixteen, the products of the even and the odd lanes shuffled into
+/// their high and low words: 1.6x faster in a loop of Philox alone. Integer operations, the same
+/// bits either way.
+[[gnu::always_inline]] inline void philox_lanes(std::uint32_t c0, std::uint32_t c1,
+                                                std::uint32_t c2, std::uint32_t c3, int along,
+                                                std::uint64_t key,
+                                                std::uint32_t (&out)[4][kPhiloxLanes]) {
+#if defined(__AVX512F__)
+  static_assert(kPhiloxLanes == 16);
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i zero = _mm512_setzero_si512();
+  __m512i w0 = _mm512_set1_epi32(static_cast<int>(c0));
+  __m512i w1 = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(c1)), along == 1 ? lane : zero);
+  __m512i w2 = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(c2)), along == 2 ? lane : zero);
+  __m512i w3 = _mm512_set1_epi32(static_cast<int>(c3));
+  const __m512i m0 = _mm512_set1_epi32(static_cast<int>(0xD2511F53u));
+  const __m512i m1 = _mm512_set1_epi32(static_cast<int>(0xCD9E8D57u));
+  // Word 2j + 1 of the 64-bit products of the even lanes, interleaved with those of the odd
+  // lanes: the high words in lane order; the low ones likewise.
+  const __m512i high = _mm512_setr_epi32(1, 17, 3, 19, 5, 21, 7, 23, 9, 25, 11, 27, 13, 29, 15, 31);
+  const __m512i low = _mm512_setr_epi32(0, 16, 2, 18, 4, 20, 6, 22, 8, 24, 10, 26, 12, 28, 14, 30);
+  auto k0 = static_cast<std::uint32_t>(key), k1 = static_cast<std::uint32_t>(key >> 32);
+  for (int round = 0; round < 10; ++round) {
+    // The zero-masked forms with every lane kept: GCC 12 warns that the plain forms' own
+    // _mm512_undefined_epi32() is used uninitialized (its bug 105593).
+    const __mmask8 all = 0xFF;
+    const __m512i even0 = _mm512_maskz_mul_epu32(all, w0, m0);
+    const __m512i odd0 = _mm512_maskz_mul_epu32(all, _mm512_maskz_srli_epi64(all, w0, 32), m0);
+    const __m512i even1 = _mm512_maskz_mul_epu32(all, w2, m1);
+    const __m512i odd1 = _mm512_maskz_mul_epu32(all, _mm512_maskz_srli_epi64(all, w2, 32), m1);
+    const __m512i hi0 = _mm512_permutex2var_epi32(even0, high, odd0);
+    const __m512i lo0 = _mm512_permutex2var_epi32(even0, low, odd0);
+    const __m512i hi1 = _mm512_permutex2var_epi32(even1, high, odd1);
+    const __m512i lo1 = _mm512_permutex2var_epi32(even1, low, odd1);
+    // 0x96: the xor of the three operands.
+    w0 = _mm512_ternarylogic_epi32(hi1, w1, _mm512_set1_epi32(static_cast<int>(k0)), 0x96);
+    w2 = _mm512_ternarylogic_epi32(hi0, w3, _mm512_set1_epi32(static_cast<int>(k1)), 0x96);
+    w1 = lo1;
+    w3 = lo0;
+    k0 += 0x9E3779B9u;
+    k1 += 0xBB67AE85u;
+  }
+  _mm512_storeu_si512(out[0], w0);
+  _mm512_storeu_si512(out[1], w1);
+  _mm512_storeu_si512(out[2], w2);
+  _mm512_storeu_si512(out[3], w3);
+#else
+  for (int n = 0; n < kPhiloxLanes; ++n) {
+    const auto step = static_cast<std::uint32_t>(n);
+    const Philox4x32 block =
+        philox4x32_10(c0, c1 + (along == 1 ? step : 0u), c2 + (along == 2 ? step : 0u), c3,
+                      static_cast<std::uint32_t>(key), static_cast<std::uint32_t>(key >> 32));
+    for (int w = 0; w < 4; ++w) out[w][n] = block.v[w];
+  }
+#endif
+}
+
 /// The first draw's normals of a 2D site (i, k): (y, x), its half of the block of its pair.
 [[gnu::always_inline]] inline NormalPair first_normals_2d(std::uint64_t key, std::int64_t i,
                                                           std::int64_t k) {
@@ -105,6 +167,10 @@ float disorder_log(float u) {
 }
 void disorder_sincos_octant(float a, float& s, float& c) {
   sincos_lanes(a, s, c);
+}
+void philox4x32_10_lanes(std::uint32_t c0, std::uint32_t c1, std::uint32_t c2, std::uint32_t c3,
+                         int along, std::uint64_t key, std::uint32_t (&out)[4][kPhiloxLanes]) {
+  philox_lanes(c0, c1, c2, c3, along, key, out);
 }
 
 SiteRandom::SiteRandom(std::uint64_t seed, std::uint64_t realization, int dimension, std::int64_t i,
@@ -185,7 +251,7 @@ namespace {
 /// loop over them has no scalar remainder (which, a site costing tens of nanoseconds there, took
 /// more than the vector loop over a run of a hundred sites). The lanes beyond the run are drawn
 /// and dropped.
-constexpr std::int32_t kDrawChunk = 16;
+constexpr std::int32_t kDrawChunk = kPhiloxLanes;
 
 /// The first draw of every site of a run into x, y[, z]: the normals of SiteRandom, in SIMD
 /// lanes (each lane its own block's counter; GCC's -O3 vectoriser does it, even for SSE2, since
@@ -199,16 +265,18 @@ void first_draw(const Lattice& lattice, const DisorderDraw& draw, std::uint64_t 
   const auto first = static_cast<std::int32_t>(run.first);
   const auto count = static_cast<std::int32_t>(run.count);
   Scalar bx[2 * kDrawChunk], by[2 * kDrawChunk], bz[kDrawChunk];
+  alignas(64) std::uint32_t words[4][kPhiloxLanes];
   if (lattice.dimension == 2) {
     const Scalar xs = lattice.coordinate(0, run.i), offset = lattice.offset[1];
     const std::int32_t first_pair = first >> 1;  // floors a negative site index
     const std::int32_t skip = first & 1;
     for (std::int32_t c = 0; 2 * c < count + skip; c += kDrawChunk) {
+      philox_lanes(static_cast<std::uint32_t>(run.i), static_cast<std::uint32_t>(first_pair + c), 0,
+                   0, 1, key, words);
       for (std::int32_t n = 0; n < kDrawChunk; ++n) {
         const std::int32_t p = first_pair + c + n;
-        const Philox4x32 block = site_block(key, run.i, p, 0, 0);
-        const NormalPair even = box_muller_lanes(block.v[0], block.v[1]);
-        const NormalPair odd = box_muller_lanes(block.v[2], block.v[3]);
+        const NormalPair even = box_muller_lanes(words[0][n], words[1][n]);
+        const NormalPair odd = box_muller_lanes(words[2][n], words[3][n]);
         by[2 * n] = (static_cast<Scalar>(2 * p) + offset) * h + sigma * even.first;
         bx[2 * n] = xs + sigma * even.second;
         by[2 * n + 1] = (static_cast<Scalar>(2 * p + 1) + offset) * h + sigma * odd.first;
@@ -227,11 +295,12 @@ void first_draw(const Lattice& lattice, const DisorderDraw& draw, std::uint64_t 
   const Scalar xs = lattice.coordinate(0, run.i), ys = lattice.coordinate(1, run.k);
   const Scalar offset = lattice.offset[2];
   for (std::int32_t c = 0; c < count; c += kDrawChunk) {
+    philox_lanes(static_cast<std::uint32_t>(run.i), static_cast<std::uint32_t>(run.k),
+                 static_cast<std::uint32_t>(first + c), 0, 2, key, words);
     for (std::int32_t n = 0; n < kDrawChunk; ++n) {
       const std::int32_t m = first + c + n;
-      const Philox4x32 block = site_block(key, run.i, run.k, m, 0);
-      const NormalPair yz = box_muller_lanes(block.v[0], block.v[1]);
-      const NormalPair x_ = box_muller_lanes(block.v[2], block.v[3]);
+      const NormalPair yz = box_muller_lanes(words[0][n], words[1][n]);
+      const NormalPair x_ = box_muller_lanes(words[2][n], words[3][n]);
       by[n] = ys + sigma * yz.first;
       bz[n] = (static_cast<Scalar>(m) + offset) * h + sigma * yz.second;
       bx[n] = xs + sigma * x_.first;
@@ -245,11 +314,13 @@ void first_draw(const Lattice& lattice, const DisorderDraw& draw, std::uint64_t 
   }
 }
 
-/// Whether every x[n], n < count, is > 0 (NaN is not).
+/// Whether every x[n], n < count, is > 0 (NaN is not). A count, which GCC vectorises, where
+/// an or of bools stayed scalar (7 % of the draw).
 bool none_outside_half_space(const Scalar* x, std::int64_t count) {
-  bool outside = false;
-  for (std::int64_t n = 0; n < count; ++n) outside |= !(x[n] > 0.0);
-  return !outside;
+  std::int64_t inside = 0;
+#pragma omp simd reduction(+ : inside)
+  for (std::int64_t n = 0; n < count; ++n) inside += x[n] > 0.0 ? 1 : 0;
+  return inside == count;
 }
 
 bool fits_in_32_bits(const SiteRun& run) {

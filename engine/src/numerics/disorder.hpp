@@ -66,6 +66,13 @@ struct Philox4x32 {
   return {{c0, c1, c2, c3}};
 }
 
+/// Philox4x32-10 of kPhiloxLanes counters at once, the draw's SIMD loop: counter n is
+/// (c0, c1 + n, c2, c3) when `along` is 1, (c0, c1, c2 + n, c3) when it is 2 (words wrap
+/// modulo 2^32); out[w][n] is word w of block n, as philox4x32_10 gives it.
+inline constexpr int kPhiloxLanes = 16;
+void philox4x32_10_lanes(std::uint32_t c0, std::uint32_t c1, std::uint32_t c2, std::uint32_t c3,
+                         int along, std::uint64_t key, std::uint32_t (&out)[4][kPhiloxLanes]);
+
 /// Two standard normals from two 32-bit words (Box-Muller in single precision, disorder.cpp
 /// says how); a normal is a float's value, held as a double.
 struct NormalPair {
