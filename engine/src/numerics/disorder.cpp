@@ -17,8 +17,8 @@ namespace {
 
 /// ln u for u in [2^-32, 1] (the single-precision Box-Muller's uniforms): u = 2^e m with m in
 /// [1/sqrt 2, sqrt 2), ln m = 2 atanh s with s = (m - 1)/(m + 1), |s| <= 0.1716, by its series to
-/// s^9 (truncation below 3e-9); the result is within 2e-7 of ln u. Bit manipulation instead of
-/// frexp, so the loop vectorises.
+/// s^9 (truncation below 3e-9); the result is within 2e-7 relative of ln u. Bit manipulation
+/// instead of frexp, so the loop vectorises.
 [[gnu::always_inline]] inline float log_lanes(float u) {
   const std::uint32_t bits = std::bit_cast<std::uint32_t>(u);
   const std::uint32_t mantissa = bits & 0x007FFFFFu;
@@ -59,9 +59,11 @@ namespace {
 }
 
 /// Two independent standard normals from two 32-bit words by Box-Muller: radius sqrt(-2 ln u)
-/// with u = (top 31 bits of the radius word) 2^-31 + 2^-32 in [2^-32, 1] (never 0: the radius is
-/// at most 6.67), angle 2 pi (angle word) 2^-32 from its octant (3 bits) and the fraction in it
-/// (29 bits), odd octants reflected so the polynomial only sees [0, pi/4]. The products radius x
+/// with u = (top 31 bits of the radius word) 2^-31 + 2^-32 in float, which rounds it to 24 bits
+/// in [2^-32, 1] (never 0: the radius is at most 6.67), angle 2 pi (angle word) 2^-32 from its
+/// octant (3 bits) and the fraction in it (29 bits, rounded to a float's 24), odd octants
+/// reflected so the polynomial only sees [0, pi/4]. The roundings move a normal by a few parts
+/// in 10^8, far below any statistic a sweep estimates. The products radius x
 /// cos and radius x sin are taken in double, where the product of two floats is exact.
 [[gnu::always_inline]] inline NormalPair box_muller_lanes(std::uint32_t radius_word,
                                                           std::uint32_t angle_word) {
@@ -70,8 +72,8 @@ namespace {
   const float radius = std::sqrt(-2.0f * log_lanes(u));
   const std::uint32_t octant = angle_word >> 29;
   const std::int32_t fraction = static_cast<std::int32_t>(angle_word & 0x1FFFFFFFu);
-  // In units of 2^-29 of an octant: 2^29 - fraction is the reflection, exact (masks: see
-  // log_lanes).
+  // In units of 2^-29 of an octant: 2^29 - fraction is the reflection, an exact integer before
+  // its conversion (masks: see log_lanes).
   const std::int32_t odd = -static_cast<std::int32_t>(octant & 1u);
   const float g = static_cast<float>(fraction + (odd & ((std::int32_t{1} << 29) - 2 * fraction)));
   float s = 0, c = 0;

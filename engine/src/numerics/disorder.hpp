@@ -16,8 +16,9 @@
 //   2D site (i, k): block (i, floor(k / 2), 0, 0), pair (v0, v1) for even k, (v2, v3) for odd k;
 //   3D site (i, k, m): block (i, k, m, 0), pair (v0, v1) for y and z, the first of (v2, v3) for x;
 //   the redraws of a site: blocks (i, k, m, 1 + j), j = 0, 1, ... (m = 0 in 2D), four each.
-// Single precision: a normal carries 24 bits, and the radius's uniform is at least 2^-32, so
-// |N| <= 6.67 (the normal's tail beyond it, P = 2^-32 of the radius, is cut). Log, sin and cos
+// Single precision: a normal is the exact product of a float radius and a float cosine (or
+// sine), and the radius's uniform is at least 2^-32, so |N| <= 6.67 (the normal's tail beyond
+// it, P = 2^-32 of the radius, is cut). Log, sin and cos
 // are polynomials of + - * / and sqrt only: IEEE-exact operations give the same bits in a vector
 // lane as in a scalar register, where libm's functions (or libmvec's) would differ by the ISA.
 // Every floating-point step of the draw is in disorder.cpp, compiled with -ffp-contract=off: GCC
@@ -74,7 +75,7 @@ void philox4x32_10_lanes(std::uint32_t c0, std::uint32_t c1, std::uint32_t c2, s
                          int along, std::uint64_t key, std::uint32_t (&out)[4][kPhiloxLanes]);
 
 /// Two standard normals from two 32-bit words (Box-Muller in single precision, disorder.cpp
-/// says how); a normal is a float's value, held as a double.
+/// says how); a normal is the exact double product of two floats.
 struct NormalPair {
   Scalar first, second;
 };
@@ -131,8 +132,9 @@ class SiteRandom {
   Scalar normals_[4] = {};
 };
 
-/// Multiple of sigma beyond which a site is not generated: a 2D displacement is at most 6.67
-/// sigma (box_muller's largest radius), a 3D one beyond 8 sigma has P < 1e-13.
+/// Multiple of sigma beyond which a site is not generated: a 2D first draw moves a site at most
+/// 6.67 sigma (box_muller's largest radius); after an x redraw, or in 3D, a displacement beyond
+/// 8 sigma has P < 1e-13.
 inline constexpr Scalar kDisorderReachInSigmas = 8.0;
 inline constexpr int kMaxDraws = 64;
 

@@ -542,19 +542,19 @@ Json point_table(const SweepRows& sweep, const std::vector<PointSummary>& s) {
 }
 
 Json method_section() {
-  return {
-      {"timing",
-       "each discrete sum is timed by the engine, repeated until it ran TimingOptions."
-       "min_repetitions times and min_seconds in total, and the minimum over the repetitions is "
-       "kept; a term shared by several points (the fluid term of an R/dx, the face term of an "
-       "R/dl) is timed once. Timings are not part of the reproducible result."},
-      {"seconds",
-       "per point: mean over its probes of fluid_seconds / realizations + "
-       "boundary_seconds (one gradient evaluation, one realization)"},
-      {"interactions", "per point: mean over its probes of particles + faces in the support"},
-      {"pareto",
-       "positions into point_table, by increasing cost; no other point is at most as "
-       "costly and more accurate"}};
+  return {{"timing",
+           "each discrete sum is timed by the engine, repeated until it ran TimingOptions."
+           "min_repetitions times and min_seconds in total, or until its runs took enough_seconds "
+           "(10 ms, or min_seconds if longer), and the minimum over the repetitions is kept; a "
+           "term shared by several points (the fluid term of an R/dx, the face term of an "
+           "R/dl) is timed once. Timings are not part of the reproducible result."},
+          {"seconds",
+           "per point: mean over its probes of fluid_seconds / realizations + "
+           "boundary_seconds (one gradient evaluation, one realization)"},
+          {"interactions", "per point: mean over its probes of particles + faces in the support"},
+          {"pareto",
+           "positions into point_table, by increasing cost; no other point is at most as "
+           "costly and more accurate"}};
 }
 
 Json measures_section(const std::vector<PointSummary>& s, const std::string& probe_name) {
