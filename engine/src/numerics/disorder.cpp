@@ -215,6 +215,15 @@ Scalar SiteRandom::normal() {
 
 namespace {
 
+/// The site displaced by the next normals of `random`, in the draw's order: y, (3D) z, x.
+Vec3 drawn_about(const Vec3& site, bool three_d, Scalar sigma, SiteRandom& random) {
+  Vec3 p = site;
+  p.y() += sigma * random.normal();
+  if (three_d) p.z() += sigma * random.normal();
+  p.x() += sigma * random.normal();
+  return p;
+}
+
 /// The particle of a site's first draw p, redrawn while it is outside the fluid by the normals
 /// that follow in `random` (the header's rule).
 Vec3 redrawn_into_the_fluid(const WallGeometry& geometry, bool three_d, Scalar sigma,
@@ -225,10 +234,7 @@ Vec3 redrawn_into_the_fluid(const WallGeometry& geometry, bool three_d, Scalar s
     if (half_space) {
       p.x() = site.x() + sigma * random.normal();
     } else {
-      p = site;
-      p.y() += sigma * random.normal();
-      if (three_d) p.z() += sigma * random.normal();
-      p.x() += sigma * random.normal();
+      p = drawn_about(site, three_d, sigma, random);
     }
   }
   return p;
@@ -240,10 +246,7 @@ Vec3 displaced(const WallGeometry& geometry, const Lattice& lattice, const Disor
                std::int64_t i, std::int64_t k, std::int64_t m, const Vec3& site) {
   const bool three_d = lattice.dimension == 3;
   SiteRandom random(draw.seed, draw.realization, lattice.dimension, i, k, m);
-  Vec3 p = site;
-  p.y() += draw.sigma * random.normal();
-  if (three_d) p.z() += draw.sigma * random.normal();
-  p.x() += draw.sigma * random.normal();
+  const Vec3 p = drawn_about(site, three_d, draw.sigma, random);
   return redrawn_into_the_fluid(geometry, three_d, draw.sigma, site, p, random);
 }
 
@@ -371,14 +374,14 @@ void displace_cloud(const WallGeometry& geometry, const Lattice& lattice, const 
     // 2. The particles outside the fluid (a few near the wall) redraw, scalar, from the normals
     // after their first draw's (a run the lanes did not draw: displaced(), from the first).
     for (std::int64_t n = 0; n < run.count; ++n) {
+      const Vec3 first(x[n], y[n], three_d ? z[n] : 0.0);  // the lanes' draw, if they drew
+      if (lanes && (half_space ? first.x() > 0.0 : geometry.contains(first))) continue;
       // The run's last axis is y in 2D, z in 3D.
       const std::int64_t k = three_d ? run.k : run.first + n, m = three_d ? run.first + n : 0;
       const Vec3 site(lattice.coordinate(0, run.i), lattice.coordinate(1, k),
                       three_d ? lattice.coordinate(2, m) : 0.0);
       Vec3 p;
       if (lanes) {
-        const Vec3 first(x[n], y[n], three_d ? z[n] : 0.0);
-        if (half_space ? first.x() > 0.0 : geometry.contains(first)) continue;
         SiteRandom random = SiteRandom::after_first_draw(draw.seed, draw.realization, run.i, k, m);
         p = redrawn_into_the_fluid(geometry, three_d, draw.sigma, site, first, random);
       } else {
